@@ -1,0 +1,1 @@
+//! # ascent-exo — exo-atmospheric analytical multiple shooting (placeholder, being filled in)

@@ -1,0 +1,1 @@
+//! # ascent-frames — coordinate frames and non-dimensional scales (placeholder, being filled in)

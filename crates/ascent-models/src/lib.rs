@@ -1,0 +1,1 @@
+//! # ascent-models — environment and vehicle models (placeholder, being filled in)

@@ -1,0 +1,1 @@
+//! # ascent-sim — simulation, mission files and the `ascent` tool (placeholder, being filled in)

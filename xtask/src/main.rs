@@ -1,0 +1,2 @@
+//! `cargo xtask` — project automation (placeholder, being filled in).
+fn main() {}
