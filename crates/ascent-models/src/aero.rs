@@ -1,0 +1,1 @@
+//! aero (being filled in)

@@ -1,0 +1,1 @@
+//! dispersion (being filled in)

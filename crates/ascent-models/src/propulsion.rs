@@ -1,0 +1,1 @@
+//! propulsion (being filled in)

@@ -1,0 +1,1 @@
+//! wind (being filled in)

@@ -1,0 +1,2 @@
+//! The `ascent` command-line tool (being filled in).
+fn main() {}

@@ -1,0 +1,1 @@
+//! cli (being filled in)

@@ -1,0 +1,1 @@
+//! wind_library (being filled in)
