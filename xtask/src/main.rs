@@ -1,13 +1,31 @@
-//! `cargo xtask` — project automation (being filled in).
+//! `cargo xtask` — project automation: architecture checks, fixture generation, and (as the
+//! guidance issues land) V&V tables and benchmarks.
+//!
+//! ```text
+//! cargo xtask tidy                 architecture checks (also run by `cargo test --workspace`)
+//! cargo xtask gen-winds [opts]     regenerate fixtures/winds/ksc-february-114.ron
+//! ```
 
 mod gen_winds;
+mod tidy;
+
+const USAGE: &str = "usage: cargo xtask <command>
+
+commands:
+  tidy         architecture checks: layered crate graph, unsafe forbidden, module docs
+  gen-winds    regenerate the committed KSC February wind-pair library (see --help)";
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
+        Some("tidy") => tidy::run(),
         Some("gen-winds") => gen_winds::run(&args[1..]),
+        Some("-h" | "--help" | "help") => {
+            println!("{USAGE}");
+            Ok(())
+        }
         _ => {
-            eprintln!("usage: cargo xtask <gen-winds>");
+            eprintln!("{USAGE}");
             std::process::exit(2)
         }
     }
