@@ -115,7 +115,9 @@ pub fn total_angle_of_attack_rad(
     finite_vec("v_rel", v_rel)?;
     let b = unit(x_b, "body axis 1_b is zero")?;
     let v = unit(v_rel, "relative velocity V_r is zero")?;
-    Ok(b.dot(&v).clamp(-1.0, 1.0).acos())
+    // atan2 of |b × v| and b·v keeps full precision near α = 0, where acos(b·v) loses it
+    // (angles below ~1e-8 rad would read as 0).
+    Ok(b.cross(&v).norm().atan2(b.dot(&v)))
 }
 
 fn unit(v: &Vector3<f64>, what: &'static str) -> Result<Vector3<f64>, FrameError> {
