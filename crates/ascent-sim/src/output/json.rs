@@ -1,0 +1,486 @@
+//! The machine-readable summaries printed by `--json`: [`RunSummary`] for `ascent plan` and
+//! `ascent fly`, [`McSummary`] (per-run rows and min/mean/max/σ statistics, as report Tables 3
+//! and 20) for `ascent mc`, and [`to_json_string`].
+//!
+//! Field names carry their unit (`_m`, `_m_s`, `_kg`, `_s`, `_deg`, `_pa`, `_pa_rad`); angles
+//! are in degrees because these summaries are read by people and scripts. Optional fields are
+//! omitted when unknown. serde_json writes non-finite numbers as `null`, so producers should
+//! leave an `Option` empty instead of storing `NaN`.
+
+use serde::{Deserialize, Serialize};
+
+use super::error::OutputError;
+
+/// Which command produced a summary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Command {
+    /// `ascent plan`: one open-loop optimal trajectory.
+    Plan,
+    /// `ascent fly`: one closed-loop guided flight.
+    Fly,
+    /// `ascent mc`: a Monte Carlo set of closed-loop flights.
+    Mc,
+}
+
+/// Kind of a trajectory arc.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ArcKind {
+    /// Powered arc (serialised `"burn"`).
+    Burn,
+    /// Unpowered coast (serialised `"coast"`).
+    Coast,
+}
+
+/// One arc of the burn/coast sequence, in flight order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ArcSummary {
+    /// `"burn"` or `"coast"`.
+    pub kind: ArcKind,
+    /// Duration of the arc, s.
+    pub duration_s: f64,
+    /// Index of the burning stage (0-based) for burns; omitted for coasts or when unknown.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stage: Option<usize>,
+}
+
+/// Orbit and state at insertion (the end of the last burn).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct InsertionSummary {
+    /// Semi-major axis, m.
+    pub a_m: f64,
+    /// Eccentricity, dimensionless.
+    pub e: f64,
+    /// Inclination, deg.
+    pub i_deg: f64,
+    /// Right ascension (longitude) of the ascending node Ω, deg.
+    pub raan_deg: f64,
+    /// Argument of perigee ω, deg.
+    pub argp_deg: f64,
+    /// True anomaly θ at insertion, deg.
+    pub true_anomaly_deg: f64,
+    /// Geocentric radius at insertion, m.
+    pub r_m: f64,
+    /// Inertial speed at insertion, m/s.
+    pub v_m_s: f64,
+    /// Inertial flight-path angle γ at insertion, deg.
+    pub fpa_deg: f64,
+}
+
+impl InsertionSummary {
+    /// From SI values with angles in radians (converted to degrees once, here).
+    pub fn from_radians(
+        a_m: f64,
+        e: f64,
+        i_rad: f64,
+        raan_rad: f64,
+        argp_rad: f64,
+        true_anomaly_rad: f64,
+        r_m: f64,
+        v_m_s: f64,
+        fpa_rad: f64,
+    ) -> Self {
+        Self {
+            a_m,
+            e,
+            i_deg: i_rad.to_degrees(),
+            raan_deg: raan_rad.to_degrees(),
+            argp_deg: argp_rad.to_degrees(),
+            true_anomaly_deg: true_anomaly_rad.to_degrees(),
+            r_m,
+            v_m_s,
+            fpa_deg: fpa_rad.to_degrees(),
+        }
+    }
+}
+
+/// Achieved minus targeted insertion conditions (the Δ rows of report Table 3); a quantity that
+/// the mission does not target is omitted (Table 3's "N/A").
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct InsertionError {
+    /// Δr_f, radius error, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dr_m: Option<f64>,
+    /// ΔV_f, speed error, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dv_m_s: Option<f64>,
+    /// Δa, semi-major-axis error, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub da_m: Option<f64>,
+    /// Δe, eccentricity error, dimensionless.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub de: Option<f64>,
+    /// Δi, inclination error, deg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub di_deg: Option<f64>,
+    /// ΔΩ, node error, deg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub draan_deg: Option<f64>,
+    /// Δω, argument-of-perigee error, deg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dargp_deg: Option<f64>,
+    /// Δγ, flight-path-angle error, deg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dfpa_deg: Option<f64>,
+}
+
+/// The `--json` object of `ascent plan` and `ascent fly`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Producing command (`"plan"` or `"fly"`).
+    pub command: Command,
+    /// Plan: the solver converged. Fly: the flight reached insertion with converged guidance.
+    pub converged: bool,
+    /// Mass at insertion, kg.
+    pub final_mass_kg: f64,
+    /// Burn/coast sequence in flight order.
+    pub arcs: Vec<ArcSummary>,
+    /// Orbit and state at insertion.
+    pub insertion: InsertionSummary,
+    /// Plan: solver (Newton/shooting) iterations. Fly: total solver iterations of all guidance
+    /// cycles.
+    pub iterations: usize,
+    /// Termination reason in words (`"converged"`, `"max iterations"`, `"impact"`, …).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub termination: Option<String>,
+    /// Final residual norm of the solver, dimensionless (non-dimensional variables, §4.4).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub residual_norm: Option<f64>,
+    /// Time of flight from lift-off to insertion, s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flight_time_s: Option<f64>,
+    /// Number of guidance cycles run (fly).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guidance_cycles: Option<usize>,
+    /// Number of guidance cycles whose solution failed and was not used (fly).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failed_cycles: Option<usize>,
+    /// Peak dynamic pressure, Pa.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_q_pa: Option<f64>,
+    /// Peak |q·α|, Pa·rad (report Table 3 "max |qα|", N-rad/m²).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_q_alpha_pa_rad: Option<f64>,
+    /// Achieved minus targeted insertion conditions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub insertion_error: Option<InsertionError>,
+    /// Files written (with `--out`), as given paths.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub files: Vec<String>,
+}
+
+impl RunSummary {
+    /// A summary with the required fields; the optional ones start empty.
+    pub fn new(
+        command: Command,
+        converged: bool,
+        final_mass_kg: f64,
+        arcs: Vec<ArcSummary>,
+        insertion: InsertionSummary,
+        iterations: usize,
+    ) -> Self {
+        Self {
+            command,
+            converged,
+            final_mass_kg,
+            arcs,
+            insertion,
+            iterations,
+            termination: None,
+            residual_norm: None,
+            flight_time_s: None,
+            guidance_cycles: None,
+            failed_cycles: None,
+            peak_q_pa: None,
+            peak_q_alpha_pa_rad: None,
+            insertion_error: None,
+            files: Vec::new(),
+        }
+    }
+}
+
+/// One Monte Carlo run (a row of the per-run table).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct McRunRow {
+    /// Run index (0-based).
+    pub run: usize,
+    /// Seed of the run's random stream (derived from the master seed and `run`).
+    pub seed: u64,
+    /// The run reached insertion with converged guidance.
+    pub converged: bool,
+    /// Termination reason in words.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub termination: Option<String>,
+    /// Mass at insertion (or at the end of the run), kg.
+    pub final_mass_kg: f64,
+    /// Time of flight, s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flight_time_s: Option<f64>,
+    /// Orbit and state at insertion, if reached.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub insertion: Option<InsertionSummary>,
+    /// Insertion errors, if reached.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub insertion_error: Option<InsertionError>,
+    /// Peak dynamic pressure, Pa.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_q_pa: Option<f64>,
+    /// Peak |q·α|, Pa·rad.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_q_alpha_pa_rad: Option<f64>,
+    /// Guidance cycles run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guidance_cycles: Option<usize>,
+    /// Guidance cycles that failed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failed_cycles: Option<usize>,
+}
+
+impl McRunRow {
+    /// The metrics aggregated by [`McSummary::new`], in table order, with their values for this
+    /// run (`None` when unknown).
+    fn metrics(&self) -> Vec<(&'static str, Option<f64>)> {
+        let ins = self.insertion.as_ref();
+        let err = self.insertion_error.as_ref();
+        vec![
+            ("dr_m", err.and_then(|e| e.dr_m)),
+            ("dv_m_s", err.and_then(|e| e.dv_m_s)),
+            ("da_m", err.and_then(|e| e.da_m)),
+            ("de", err.and_then(|e| e.de)),
+            ("di_deg", err.and_then(|e| e.di_deg)),
+            ("draan_deg", err.and_then(|e| e.draan_deg)),
+            ("dargp_deg", err.and_then(|e| e.dargp_deg)),
+            ("dfpa_deg", err.and_then(|e| e.dfpa_deg)),
+            ("r_m", ins.map(|i| i.r_m)),
+            ("v_m_s", ins.map(|i| i.v_m_s)),
+            ("fpa_deg", ins.map(|i| i.fpa_deg)),
+            ("i_deg", ins.map(|i| i.i_deg)),
+            ("a_m", ins.map(|i| i.a_m)),
+            ("e", ins.map(|i| i.e)),
+            ("peak_q_pa", self.peak_q_pa),
+            ("peak_q_alpha_pa_rad", self.peak_q_alpha_pa_rad),
+            ("final_mass_kg", Some(self.final_mass_kg)),
+            ("flight_time_s", self.flight_time_s),
+        ]
+    }
+}
+
+/// Statistics of one metric over the runs that have a finite value of it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MetricStatistics {
+    /// Metric name (a field name of [`McRunRow`], [`InsertionSummary`] or [`InsertionError`],
+    /// so it carries its unit).
+    pub metric: String,
+    /// Number of runs contributing.
+    pub count: usize,
+    /// Minimum.
+    pub min: f64,
+    /// Arithmetic mean.
+    pub mean: f64,
+    /// Maximum.
+    pub max: f64,
+    /// Sample standard deviation (n − 1 denominator; 0 for a single run).
+    pub std: f64,
+}
+
+/// Statistics of the finite `values`, or `None` if there are none.
+pub fn statistics(metric: &str, values: &[f64]) -> Option<MetricStatistics> {
+    let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+    let n = finite.len();
+    if n == 0 {
+        return None;
+    }
+    let mean = finite.iter().sum::<f64>() / n as f64;
+    let var = if n > 1 {
+        finite.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64
+    } else {
+        0.0
+    };
+    Some(MetricStatistics {
+        metric: metric.to_owned(),
+        count: n,
+        min: finite.iter().copied().fold(f64::INFINITY, f64::min),
+        mean,
+        max: finite.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        std: var.sqrt(),
+    })
+}
+
+/// The `--json` object of `ascent mc`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct McSummary {
+    /// Always `"mc"`.
+    pub command: Command,
+    /// Master seed of the Monte Carlo set.
+    pub master_seed: u64,
+    /// Number of runs.
+    pub n_runs: usize,
+    /// Number of runs with `converged == true`.
+    pub n_converged: usize,
+    /// Statistics over all runs with a finite value, in the order of report Table 3
+    /// (errors, insertion state, peaks, final mass, flight time); metrics no run has are
+    /// omitted.
+    pub statistics: Vec<MetricStatistics>,
+    /// One row per run, by run index.
+    pub runs: Vec<McRunRow>,
+}
+
+impl McSummary {
+    /// Sorts `runs` by index and aggregates their statistics (deterministic order).
+    pub fn new(master_seed: u64, mut runs: Vec<McRunRow>) -> Self {
+        runs.sort_by_key(|r| r.run);
+        let mut statistics_out = Vec::new();
+        if let Some(first) = runs.first() {
+            for (k, (metric, _)) in first.metrics().into_iter().enumerate() {
+                let values: Vec<f64> = runs.iter().filter_map(|r| r.metrics()[k].1).collect();
+                statistics_out.extend(statistics(metric, &values));
+            }
+        }
+        Self {
+            command: Command::Mc,
+            master_seed,
+            n_runs: runs.len(),
+            n_converged: runs.iter().filter(|r| r.converged).count(),
+            statistics: statistics_out,
+            runs,
+        }
+    }
+
+    /// The statistics of `metric`, if present.
+    pub fn metric(&self, metric: &str) -> Option<&MetricStatistics> {
+        self.statistics.iter().find(|s| s.metric == metric)
+    }
+}
+
+/// JSON text of `value` (one object; `pretty` adds indentation and newlines).
+pub fn to_json_string<T: Serialize>(value: &T, pretty: bool) -> Result<String, OutputError> {
+    let result =
+        if pretty { serde_json::to_string_pretty(value) } else { serde_json::to_string(value) };
+    result.map_err(|source| OutputError::Json { source })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::Value;
+
+    fn insertion() -> InsertionSummary {
+        InsertionSummary::from_radians(
+            6_460_810.91,
+            0.01588,
+            51.6f64.to_radians(),
+            (-104.0f64).to_radians(),
+            0.3,
+            0.1,
+            6_507_775.52,
+            7_797.74,
+            0.8089f64.to_radians(),
+        )
+    }
+
+    fn summary() -> RunSummary {
+        let mut s = RunSummary::new(
+            Command::Fly,
+            true,
+            38_131.1,
+            vec![
+                ArcSummary { kind: ArcKind::Burn, duration_s: 150.0, stage: Some(0) },
+                ArcSummary { kind: ArcKind::Coast, duration_s: 600.0, stage: None },
+            ],
+            insertion(),
+            42,
+        );
+        s.peak_q_alpha_pa_rad = Some(1268.3);
+        s
+    }
+
+    #[test]
+    fn run_summary_has_required_keys() {
+        let text = to_json_string(&summary(), false).unwrap();
+        let v: Value = serde_json::from_str(&text).unwrap();
+        for key in ["converged", "final_mass_kg", "arcs", "insertion", "iterations"] {
+            assert!(v.get(key).is_some(), "missing {key} in {text}");
+        }
+        for key in [
+            "a_m",
+            "e",
+            "i_deg",
+            "raan_deg",
+            "argp_deg",
+            "true_anomaly_deg",
+            "r_m",
+            "v_m_s",
+            "fpa_deg",
+        ] {
+            assert!(v["insertion"][key].is_number(), "insertion.{key} in {text}");
+        }
+        assert_eq!(v["command"], "fly");
+        assert_eq!(v["arcs"][0]["kind"], "burn");
+        assert_eq!(v["arcs"][1]["kind"], "coast");
+        assert_eq!(v["arcs"][1]["duration_s"], 600.0);
+        assert!(v["arcs"][1].get("stage").is_none(), "None is omitted");
+        assert_eq!(v["peak_q_alpha_pa_rad"], 1268.3);
+        assert!((v["insertion"]["i_deg"].as_f64().unwrap() - 51.6).abs() < 1e-12);
+        assert!(v.get("termination").is_none());
+        // Round trip through the typed struct.
+        let back: RunSummary = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, summary());
+    }
+
+    #[test]
+    fn mc_summary_statistics_and_rows() {
+        let row = |run: usize, dv: f64, mass: f64| McRunRow {
+            run,
+            seed: 1000 + run as u64,
+            converged: run != 1,
+            termination: None,
+            final_mass_kg: mass,
+            flight_time_s: Some(330.0 + run as f64),
+            insertion: Some(insertion()),
+            insertion_error: Some(InsertionError { dv_m_s: Some(dv), ..InsertionError::default() }),
+            peak_q_pa: None,
+            peak_q_alpha_pa_rad: Some(1000.0 + 100.0 * run as f64),
+            guidance_cycles: Some(300),
+            failed_cycles: Some(0),
+        };
+        let mc = McSummary::new(
+            7,
+            vec![row(2, 0.3, 38_000.0), row(0, 0.1, 38_200.0), row(1, 0.2, 38_100.0)],
+        );
+        assert_eq!(mc.n_runs, 3);
+        assert_eq!(mc.n_converged, 2);
+        assert_eq!(mc.runs.iter().map(|r| r.run).collect::<Vec<_>>(), [0, 1, 2]);
+        let dv = mc.metric("dv_m_s").unwrap();
+        assert_eq!((dv.count, dv.min, dv.max), (3, 0.1, 0.3));
+        assert!((dv.mean - 0.2).abs() < 1e-15);
+        assert!((dv.std - 0.1).abs() < 1e-15);
+        assert!(mc.metric("peak_q_pa").is_none(), "no run has it");
+        assert!(mc.metric("dr_m").is_none());
+        let v: Value = serde_json::from_str(&to_json_string(&mc, true).unwrap()).unwrap();
+        assert_eq!(v["command"], "mc");
+        assert_eq!(v["runs"].as_array().unwrap().len(), 3);
+        let names: Vec<&str> = v["statistics"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["metric"].as_str().unwrap())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "dv_m_s",
+                "r_m",
+                "v_m_s",
+                "fpa_deg",
+                "i_deg",
+                "a_m",
+                "e",
+                "peak_q_alpha_pa_rad",
+                "final_mass_kg",
+                "flight_time_s"
+            ]
+        );
+        assert!(statistics("x", &[f64::NAN]).is_none());
+    }
+}

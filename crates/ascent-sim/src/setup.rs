@@ -1,0 +1,1 @@
+//! setup (being filled in)
