@@ -9,7 +9,7 @@
 //!   Newton step lives (`ascent-endo`) and above;
 //! - every crate inherits the workspace lints (which forbid `unsafe_code`);
 //! - every `.rs` file starts with a `//!` module doc;
-//! - no `todo!()` / `unimplemented!()` in the code.
+//! - no placeholder macros (`todo` or `unimplemented` invocations) in the code.
 //!
 //! The manifests are parsed line by line (no TOML crate): our manifests only use the
 //! `name.workspace = true` and `name = { … }` forms, and the check fails loudly on anything else

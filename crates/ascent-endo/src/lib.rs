@@ -1,19 +1,116 @@
 //! # ascent-endo — endo-atmospheric optimal ascent guidance
 //!
-//! **Status: not yet implemented** (tracked by the endo-atmospheric issue). This crate holds only
-//! its charter until then; nothing here is callable.
+//! ## Executive summary
+//! The atmospheric guidance of the report (§4–§6, App. A; Lu et al.): the 3-D optimal ascent
+//! through the atmosphere is posed by the maximum principle as a two-point boundary-value
+//! problem in the state x = (r, V) and costate p = (p_r, p_V), discretised by the midpoint
+//! finite-difference scheme of §5.1 and solved by the modified Newton method of §5.2 with a
+//! halving line search. A cold start needs no hand-made guess: a vacuum problem (ε = 0) is
+//! solved from a linear interpolation (§5.4) and the density is phased in by continuation
+//! ρ̂ = ερ (eq. 19). The final time is found by the secant search of §6.1 on the orbital energy.
+//! A closed-loop caller re-solves from the current state every cycle, warm-started from the
+//! previous solution ([`Solution::remesh`], ε = 1 directly), and flies the first node's 1_b and
+//! throttle ([`Solution::command`]).
 //!
-//! ## What it will own
-//! - The dimensionless 3-DOF dynamics of report §4.4 (eqs. 10–14) with Earth-relative velocity,
-//!   winds, the zero-sideslip body frame of §4.3 and back-pressure thrust loss.
-//! - The optimal control of §4.6: α from eq. (33) (bracketed root), 1_b* from eq. (34), and the
-//!   costate equations (22)–(23) of App. A.
-//! - The path constraints of §4.7: |qα| ≤ Q_α (eqs. 35–41), T ≤ T_max by throttle (eq. 42),
-//!   q ≤ q_max by the throttle feedback law (eqs. 49–52).
-//! - The finite-difference transcription of §5.1 (midpoint rule, corrected per the report notes),
-//!   the modified Newton method with halving line search (§5.2), block elimination (§5.3) and
-//!   faer's sparse LU, density continuation (§5.4) and the final-time secant search (§6.1).
+//! ## Formulation (report equation numbers)
+//! | piece | equations | module |
+//! |---|---|---|
+//! | dimensionless dynamics, V_r = V − ω_E×r − V_w, A, N, T with back pressure | §4.4 (10)–(14) | [`dynamics`] |
+//! | prescribed throttle and mass m(t), T ≤ T_max by throttle | §4.6, §4.7 (42) | [`dynamics::Phase`] |
+//! | Φ = ∠(p_V, V_r), α from ∂H/∂α = 0, 1_b* in the (p_V, V_r) plane | §4.6 (33)–(34), (40) | [`control`] |
+//! | \|qα\| ≤ Q_α: α = Q_α/q, λ_qα = −H_α/q, p' = −H_x − λ S₁ₓ | §4.7 (35)–(41) | [`control`], [`costate`] |
+//! | max-q throttle feedback (closed-loop, for the simulator) | §4.7 (49)–(52) | [`control::max_q_throttle`] |
+//! | costate equations p' = −∂H/∂x by forward-mode AD (App. A's content) | §4.6 (21)–(23), App. A | [`costate`] |
+//! | midpoint defects E_k, k = 1..M, boundary rows, non-uniform steps | §5.1 (4)–(8) corrected, §6.1 | [`transcription`] |
+//! | modified Newton, σ = 2^−i line search | §5.2 (10)–(12) | [`newton`] |
+//! | sparse LU (faer, symbolic reuse) and banded elimination | §5.3 | [`linear`] |
+//! | density continuation, vacuum guess | §5.4 (19) | [`continuation`] |
+//! | four/five-constraint terminal sets (from `ascent-modes`), secant on t_f | §6.1 (1)–(15) | [`final_time`] |
+//!
+//! ## Assumptions
+//! - Point mass, zero sideslip (§4.3: the symmetry plane contains V_r), thrust along 1_b.
+//! - Central inverse-square gravity (μ = 1 in the §4.4 units), spherical altitude over the
+//!   launch-site radius R_s, atmosphere and winds as given by the caller.
+//! - The throttle is a **prescribed input** and the mass a known function of time (§4.6): η_prb
+//!   until the 4 g-type limit, then eq. (42) (without back pressure, so m(t) does not depend on
+//!   the trajectory). Staging times are known; only the last burn is adjusted by t_f.
+//! - The q ≤ q_max constraint is not part of the TPBVP (§4.7): the simulator applies
+//!   [`control::max_q_throttle`] outside it, as the report does.
+//!
+//! ## Numerics (measured, see the tests and benches)
+//! - The AD costate matches central differences of H (property test), and the AD Jacobian of
+//!   f matches central differences of f to < 1e-6 relative, on and off the qα arc.
+//! - The f64-only models enter AD through second-order local Taylor wrappers ([`dual`]); their
+//!   second derivatives are central differences of the analytic first derivatives.
+//! - The α root is found by Brent's method in f64; the AD derivative is that of the implicit
+//!   function via one dual Newton correction ([`control`]).
+//! - Defaults ([`NewtonOptions::auto`]): forward-AD Jacobian (5.1 ms vs 8.8 ms for the FD
+//!   block Jacobian at M = 40; same Newton iteration counts, 90 vs 86 on a cold X-33 solve)
+//!   and the banded solver (3.1 ms vs 11.0 ms for faer sparse LU at M = 200).
+//! - X-33-class surrogate, §6.2 four-constraint mission (launch mass 137 t, US-76, no wind,
+//!   |qα| ≤ 626.74 N·rad/m², T ≤ 4 g): cold start, 10 ε steps, t_f = 336.7 s,
+//!   m_f = 33,545 kg at M = 100 (57 Newton iterations, 4 secant steps, ≈ 1 s at the dev
+//!   profile). The report's Table 1 (real X-33 aero and mass): 320.48 s, 38,627.5 kg.
+//!
+//! ## Limitations
+//! - No q ≤ q_max arc inside the TPBVP (jump conditions of eq. 47 are not modelled).
+//! - The wind's second spatial derivatives are neglected in the AD Jacobian (first-order
+//!   wind Taylor model); the FD Jacobian has the same model.
+//! - α is the total angle of attack in [0, Φ]; the grid fallback ([`AlphaStatus::NoBracket`])
+//!   is flagged, not an error. Aero tables are C¹ inside, C⁰ at their edges (clamping).
+//! - f contains ∂C/∂M and ∂C/∂α, so its Jacobian contains second derivatives of the aero
+//!   tables, which jump at table knots (PCHIP is only C¹). When a midpoint sits near a knot,
+//!   Newton converges linearly (rate ≈ 0.2 observed on an X-33 warm start at M = 30, with AD
+//!   and FD Jacobians alike; quadratic at M = 40). C² aero fits — the report fits analytic
+//!   curves, §4.4 — would restore quadratic convergence.
+//! - The App. C fixed-point formulation is not implemented (optional in the brief).
+//!
+//! ## Interfaces
+//! Inputs: an [`EndoModel`] (scales, atmosphere, wind, Earth rate, phases, Q_α), an
+//! [`InitialState`] (SI, plumbline frame), a `TerminalConditions` set from `ascent-modes`
+//! ([`ascent_modes::FourConstraint`], [`ascent_modes::FiveConstraint`]), a final time or the
+//! target energy. Outputs: a [`Solution`] (SI nodes, nd costates, controls, counters) or a
+//! data-carrying [`EndoError`]. Non-dimensional variables stay inside the solver.
 //!
 //! ## What it never touches
-//! File formats, random numbers, threads and the simulator's integration loop (those belong to
-//! `ascent-sim`); the vacuum multiple-shooting solver (that is `ascent-exo`).
+//! File formats, random numbers, threads, wall-clock time and the simulator's integration loop
+//! (those belong to `ascent-sim`); the vacuum multiple-shooting solver (that is `ascent-exo`).
+//!
+//! # References
+//! - The report (`000_29aca29a00d40b1f.txt`), Part II §4–§6, App. A, App. C.
+//! - R. P. Brent, *Algorithms for Minimization without Derivatives*, Prentice-Hall, 1973 (ch. 4).
+//! - E. Anderson et al., *LAPACK Users' Guide*, SIAM, 1999 (`dgbtrf`: banded LU).
+
+extern crate self as ascent_endo;
+
+pub mod continuation;
+pub mod control;
+pub mod costate;
+pub mod dual;
+pub mod dynamics;
+pub mod error;
+pub mod final_time;
+pub mod linear;
+pub mod newton;
+pub mod solution;
+pub mod transcription;
+
+pub use continuation::{
+    ContinuationOptions, InitialState, VacuumGuess, linear_guess, solve_warm,
+    solve_with_continuation,
+};
+pub use control::{AlphaStatus, Control, QRate, max_q_throttle, q_rate};
+pub use dynamics::{
+    Calm, EndoModel, ModelParams, Phase, PhaseParams, ProfileWind, WindField, WindSample,
+};
+pub use error::EndoError;
+pub use final_time::{FinalTimeOptions, Start, solve_free_final_time, target_energy_nd};
+pub use linear::{BandedSolver, BlockSolver, LinearError, LinearSolverKind, SparseLuSolver};
+pub use newton::{NewtonOptions, NewtonReport, Termination};
+pub use solution::{GuidanceCommand, NodeSolution, Solution, SolveCounters};
+pub use transcription::{BlockJacobian, FdSystem, JacobianMethod, Mesh};
+
+#[cfg(test)]
+mod testkit;
+#[cfg(test)]
+mod tests;

@@ -9,6 +9,8 @@
 //! missing paths; clap's own parse errors also exit 2).
 
 pub mod check;
+pub mod fly;
+pub mod plan;
 pub mod report;
 
 use std::process::ExitCode;
@@ -37,12 +39,18 @@ pub enum Command {
     /// Validate mission, vehicle, launch-site, aero-table or wind-library files and print a
     /// summary of each (a directory checks every `.ron` file below it).
     Check(check::CheckArgs),
+    /// Solve the open-loop optimal trajectory of an exo-atmospheric mission.
+    Plan(plan::PlanArgs),
+    /// Fly an exo-atmospheric mission in closed loop (100 Hz simulation, 1 Hz guidance).
+    Fly(fly::FlyArgs),
 }
 
 /// Runs a parsed command line, printing to stdout/stderr; returns the process exit code.
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         Command::Check(args) => ExitCode::from(check::run(&args)),
+        Command::Plan(args) => ExitCode::from(plan::run(&args)),
+        Command::Fly(args) => ExitCode::from(fly::run(&args)),
     }
 }
 

@@ -1,0 +1,151 @@
+//! The Hamiltonian (§4.6 eq. 21, with the qα term of §4.7 eq. 35) and the costate equations
+//! (22)–(23) by **forward-mode AD**: p' = −∂H/∂x at fixed control 1_b, plus −λ_qα ∂S₁/∂x on a
+//! qα-constrained arc. Also the complete right-hand side f(t, y) of the TPBVP (§5.1 eq. 1).
+//!
+//! ```text
+//! H = p_rᵀV + p_Vᵀ[−r/r³ + (T − A) 1_b + N 1_n] + λ_qα (q α − Q_α)        (21), (35)
+//! ```
+//!
+//! H is evaluated with x = (r, V) as `DualVec<D, 6>` and p, 1_b, λ held constant, so the
+//! gradient carries every dependence App. A writes out by hand: α(V_r, 1_b), V_r(r, V) through
+//! ω_E × r and V_w(r), Mach(V_r, a(r)), ρ(r), p(r) (thrust loss) — the f64 models enter
+//! through the local Taylor wrappers of [`crate::dual`]. With D = f64 this is the costate
+//! equation; with D a dual number (the AD Jacobian of f) it is differentiated once more.
+//!
+//! REPORT TYPO (App. A eq. 3): the gravity part of p_r' is printed as
+//! p_V/r³ − (3 a_pvb/r⁴)(r/r) with a_pvb = p_Vᵀ1_b. Differentiating p_Vᵀ(−r/r³) gives
+//! p_V/r³ − 3(p_Vᵀr) r/r⁵, i.e. p_Vᵀr (= r p_Vᵀ1_r) where the report has a_pvb = p_Vᵀ1_b; they
+//! agree only when 1_b ∥ r. The AD gradient (checked against differences of H) is used here.
+//! App. A eq. (5) also drops a ∂ (it reads ∂α/V for ∂α/∂V).
+//!
+//! Near α = 0 the normal force is written N 1_n = K V_r² (C_N/sin α)(cos α 1_b − 1_Vr), which
+//! is smooth in (r, V); for sin α < [`SIN_ALPHA_SMALL`] the α-dependence of C_A and C_N/sin α is
+//! frozen at the current α (their α-derivatives vanish at α = 0 by symmetry; error O(α)).
+
+use crate::control::{AlphaStatus, Control, optimal_control};
+use crate::dual::V3;
+use crate::dynamics::EndoModel;
+use nalgebra::Const;
+use nalgebra::SVector;
+use num_dual::{DualNum, DualVec, gradient};
+
+/// sin α below which the small-angle form of the aerodynamic terms is used.
+pub const SIN_ALPHA_SMALL: f64 = 1e-7;
+
+/// The acceleration V' of eq. (10) for a given body axis, and the Hamiltonian value, in dual
+/// type `E`. `lambda` multiplies S₁ = qα − Q_α (0 off a constrained arc).
+pub(crate) fn hamiltonian<E: DualNum<Primitive = f64> + Copy>(
+    model: &EndoModel,
+    t_nd: f64,
+    x: &[E; 6],
+    p: &[E; 6],
+    one_b: &V3<E>,
+    lambda: E,
+    constrained: bool,
+) -> (E, V3<E>) {
+    let r = V3::from_slice(&x[0..3]);
+    let v = V3::from_slice(&x[3..6]);
+    let p_r = V3::from_slice(&p[0..3]);
+    let p_v = V3::from_slice(&p[3..6]);
+    let acc = acceleration(model, t_nd, &r, &v, one_b, lambda, constrained);
+    let h = p_r.dot(&v) + p_v.dot(&acc.0) + acc.1;
+    (h, acc.0)
+}
+
+/// V' (eq. 10) and the path-constraint term λ(qα − Q_α).
+fn acceleration<E: DualNum<Primitive = f64> + Copy>(
+    model: &EndoModel,
+    t_nd: f64,
+    r: &V3<E>,
+    v: &V3<E>,
+    one_b: &V3<E>,
+    lambda: E,
+    constrained: bool,
+) -> (V3<E>, E) {
+    let env = model.environment(t_nd, r, v);
+    let r3 = r.norm().powi(3);
+    let grav = r.scale(-r3.recip());
+    if env.kv2.re() == 0.0 || env.vr_norm.re() < crate::control::VR_MIN_ND {
+        return (grav.add(&one_b.scale(env.thrust)), E::from(0.0));
+    }
+    let u_vr = env.vr.scale(env.vr_norm.recip());
+    let c = one_b.dot(&u_vr);
+    let s = one_b.cross(&u_vr).norm();
+    let (alpha, a_acc, n_over_s) = if s.re() > SIN_ALPHA_SMALL {
+        let alpha = s.atan2(c);
+        let co = model.aero(t_nd, env.mach, alpha);
+        (alpha, env.kv2 * co.c_a, env.kv2 * co.c_n / s)
+    } else {
+        let frozen = E::from(s.re().atan2(c.re()));
+        let co = model.aero(t_nd, env.mach, frozen);
+        (s, env.kv2 * co.c_a, env.kv2 * co.c_n_alpha)
+    };
+    let n_vec = one_b.scale(c).sub(&u_vr).scale(n_over_s);
+    let acc = grav.add(&one_b.scale(env.thrust - a_acc)).add(&n_vec);
+    let path = if constrained {
+        let q_lim = model.q_alpha_limit_pa_rad().unwrap_or(0.0);
+        lambda * (env.q_pa * alpha - q_lim)
+    } else {
+        E::from(0.0)
+    };
+    (acc, path)
+}
+
+/// −∂H/∂x at fixed control (costate equations 22–23 / 35), by forward-mode AD; returns
+/// (H, p').
+pub(crate) fn costate_rate<D: DualNum<Primitive = f64> + Copy>(
+    model: &EndoModel,
+    t_nd: f64,
+    x: &[D; 6],
+    p: &[D; 6],
+    ctrl: &Control<D>,
+) -> (D, [D; 6]) {
+    let constrained = ctrl.status == AlphaStatus::QAlphaLimited;
+    let xv = SVector::<D, 6>::from_column_slice(x);
+    let lift = |d: D| DualVec::<D, Const<6>>::from_re(d);
+    let pl: [DualVec<D, Const<6>>; 6] = std::array::from_fn(|i| lift(p[i]));
+    let bl = ctrl.one_b.map(lift);
+    let ll = lift(ctrl.lambda_q_alpha);
+    let (h, g) = gradient(
+        |xe: SVector<DualVec<D, Const<6>>, 6>| {
+            let xa: [DualVec<D, Const<6>>; 6] = std::array::from_fn(|i| xe[i]);
+            hamiltonian(model, t_nd, &xa, &pl, &bl, ll, constrained).0
+        },
+        &xv,
+    );
+    (h, std::array::from_fn(|i| -g[i]))
+}
+
+/// Everything the right-hand side computes at one point.
+#[derive(Debug, Clone, Copy)]
+pub struct RhsEval<D> {
+    /// y' = f(t, y): (r', V', p_r', p_V').
+    pub dy: [D; 12],
+    /// The Hamiltonian value.
+    pub hamiltonian: D,
+    /// The optimal control used.
+    pub control: Control<D>,
+}
+
+/// The TPBVP right-hand side f(t, y) of §5.1 eq. (1): control from eqs. (33)–(34)/(41),
+/// state from eq. (10), costate from eqs. (22)–(23)/(35). `t_nd` is nd time.
+pub fn rhs<D: DualNum<Primitive = f64> + Copy>(
+    model: &EndoModel,
+    t_nd: f64,
+    y: &[D; 12],
+) -> RhsEval<D> {
+    let x: [D; 6] = std::array::from_fn(|i| y[i]);
+    let p: [D; 6] = std::array::from_fn(|i| y[6 + i]);
+    let r = V3::from_slice(&y[0..3]);
+    let v = V3::from_slice(&y[3..6]);
+    let p_v = V3::from_slice(&y[9..12]);
+    let ctrl = optimal_control(model, t_nd, &r, &v, &p_v);
+    let constrained = ctrl.status == AlphaStatus::QAlphaLimited;
+    let (_, acc) = hamiltonian(model, t_nd, &x, &p, &ctrl.one_b, ctrl.lambda_q_alpha, constrained);
+    let (h, pdot) = costate_rate(model, t_nd, &x, &p, &ctrl);
+    let mut dy = [D::from(0.0); 12];
+    dy[0..3].copy_from_slice(&v.0);
+    dy[3..6].copy_from_slice(&acc.0);
+    dy[6..12].copy_from_slice(&pdot);
+    RhsEval { dy, hamiltonian: h, control: ctrl }
+}

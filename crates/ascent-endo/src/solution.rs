@@ -1,0 +1,204 @@
+//! The guidance solution: node times, states, costates and controls (1_b, α, throttle, q, qα),
+//! the guidance command (first node), termination and counters; and the warm-start re-mesh of
+//! a previous solution onto a new [t₀, t_f] (closed-loop cycles).
+
+use crate::control::AlphaStatus;
+use crate::costate::rhs;
+use crate::dynamics::EndoModel;
+use crate::error::EndoError;
+use crate::newton::NewtonReport;
+use crate::transcription::{Mesh, NY};
+use nalgebra::Vector3;
+
+/// One node of the solution, SI except the costates (nd, §4.4 scaling).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NodeSolution {
+    /// Mission time, s.
+    pub time_s: f64,
+    /// Position (plumbline frame, from the Earth's centre), m.
+    pub position_m: Vector3<f64>,
+    /// Inertial velocity, m/s.
+    pub velocity_m_s: Vector3<f64>,
+    /// Position costate p_r (nd).
+    pub p_r: Vector3<f64>,
+    /// Velocity costate (primer vector) p_V (nd).
+    pub p_v: Vector3<f64>,
+    /// Optimal body axis 1_b (unit).
+    pub one_b: Vector3<f64>,
+    /// Total angle of attack α, rad.
+    pub alpha_rad: f64,
+    /// How α was obtained.
+    pub alpha_status: AlphaStatus,
+    /// Prescribed throttle η.
+    pub throttle: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Dynamic pressure q (with the model's ε), Pa.
+    pub q_pa: f64,
+    /// q·α, Pa·rad.
+    pub q_alpha_pa_rad: f64,
+    /// Thrust acceleration, m/s².
+    pub thrust_accel_m_s2: f64,
+}
+
+/// The attitude and throttle command: the first node of the solution (§4.7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuidanceCommand {
+    /// Commanded body axis 1_b (plumbline frame).
+    pub one_b: Vector3<f64>,
+    /// Commanded throttle η.
+    pub throttle: f64,
+}
+
+/// Counters of a complete solve (continuation and/or final-time search).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SolveCounters {
+    /// Continuation steps (ε values solved, including retries after halving).
+    pub epsilon_steps: usize,
+    /// Halvings of the ε step.
+    pub epsilon_halvings: usize,
+    /// Total Newton iterations.
+    pub newton_iterations: usize,
+    /// Total residual evaluations.
+    pub residual_evals: usize,
+    /// Final-time secant iterations (0 for a fixed-t_f solve).
+    pub final_time_iterations: usize,
+}
+
+/// A converged endo solution.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    /// Nodes t₀ … t_M.
+    pub nodes: Vec<NodeSolution>,
+    /// The Newton report of the last solve.
+    pub newton: NewtonReport,
+    /// Counters over the whole solve.
+    pub counters: SolveCounters,
+    /// H(t_f) (nd), used by eq. (9) of §6.1.
+    pub final_hamiltonian_nd: f64,
+    /// J = 1/r_f − V_f²/2 (nd, §6.1 eq. 1).
+    pub final_energy_nd: f64,
+    /// The unknown vector Y (nd) and the mesh, for warm starts.
+    pub(crate) y: Vec<f64>,
+    pub(crate) mesh: Mesh,
+}
+
+impl Solution {
+    /// Builds the solution from a converged Y.
+    pub(crate) fn from_y(
+        model: &EndoModel,
+        mesh: Mesh,
+        y: Vec<f64>,
+        newton: NewtonReport,
+        counters: SolveCounters,
+    ) -> Self {
+        let sc = model.scales();
+        let mut nodes = Vec::with_capacity(mesh.times_nd().len());
+        let mut h_final = 0.0;
+        let t_nd = mesh.times_nd();
+        let m = t_nd.len() - 1;
+        for (k, &t) in t_nd.iter().enumerate() {
+            let yk: [f64; NY] = std::array::from_fn(|i| y[NY * k + i]);
+            // Evaluate the phase of the interval the node starts (the last node: the one it ends).
+            let t_eval = if k == m { t - 1e-12 } else { t + 1e-12 };
+            let ev = rhs(model, t_eval, &yk);
+            let env = model.environment(
+                t_eval,
+                &crate::dual::V3([yk[0], yk[1], yk[2]]),
+                &crate::dual::V3([yk[3], yk[4], yk[5]]),
+            );
+            let t_s = sc.dim_time(t);
+            let (mass, eta, _) = model.mass_throttle(sc.dim_time(t_eval));
+            if k == m {
+                h_final = ev.hamiltonian;
+            }
+            nodes.push(NodeSolution {
+                time_s: t_s,
+                position_m: Vector3::new(yk[0], yk[1], yk[2]) * sc.length_m(),
+                velocity_m_s: Vector3::new(yk[3], yk[4], yk[5]) * sc.speed_m_s(),
+                p_r: Vector3::new(yk[6], yk[7], yk[8]),
+                p_v: Vector3::new(yk[9], yk[10], yk[11]),
+                one_b: ev.control.one_b.re(),
+                alpha_rad: ev.control.alpha,
+                alpha_status: ev.control.status,
+                throttle: eta,
+                mass_kg: mass,
+                q_pa: env.q_pa,
+                q_alpha_pa_rad: env.q_pa * ev.control.alpha,
+                thrust_accel_m_s2: env.thrust * sc.accel_m_s2(),
+            });
+        }
+        let yf: [f64; NY] = std::array::from_fn(|i| y[NY * m + i]);
+        let rf = Vector3::new(yf[0], yf[1], yf[2]).norm();
+        let vf2 = Vector3::new(yf[3], yf[4], yf[5]).norm_squared();
+        Self {
+            nodes,
+            newton,
+            counters,
+            final_hamiltonian_nd: h_final,
+            final_energy_nd: 1.0 / rf - 0.5 * vf2,
+            y,
+            mesh,
+        }
+    }
+
+    /// The guidance command (first node's 1_b and throttle).
+    pub fn command(&self) -> GuidanceCommand {
+        let n = &self.nodes[0];
+        GuidanceCommand { one_b: n.one_b, throttle: n.throttle }
+    }
+
+    /// Final time t_f, s.
+    pub fn final_time_s(&self) -> f64 {
+        self.nodes.last().map_or(f64::NAN, |n| n.time_s)
+    }
+
+    /// Final mass, kg.
+    pub fn final_mass_kg(&self) -> f64 {
+        self.nodes.last().map_or(f64::NAN, |n| n.mass_kg)
+    }
+
+    /// The nd unknown vector Y = (y₀ … y_M).
+    pub fn unknowns_nd(&self) -> &[f64] {
+        &self.y
+    }
+
+    /// Re-meshes this solution onto [t0_s, tf_s] with `n_intervals` intervals (warm start of
+    /// the next guidance cycle or of the next t_f of the secant search). Times in the last
+    /// phase are stretched linearly so that the old final node maps onto the new one; earlier
+    /// times keep their absolute value; y is interpolated linearly in time (clamped at the
+    /// ends).
+    pub fn remesh(
+        &self,
+        model: &EndoModel,
+        t0_s: f64,
+        tf_s: f64,
+        n_intervals: usize,
+    ) -> Result<(Mesh, Vec<f64>), EndoError> {
+        let mesh = Mesh::new(model, t0_s, tf_s, n_intervals)?;
+        let sc = model.scales();
+        let old_t = self.mesh.times_nd();
+        let old_tf = *old_t.last().unwrap_or(&0.0);
+        let new_tf = sc.nd_time(tf_s);
+        let last_start = model
+            .staging_times_s()
+            .last()
+            .map_or(sc.nd_time(t0_s), |&s| sc.nd_time(s).max(sc.nd_time(t0_s)));
+        let mut y = Vec::with_capacity(NY * (mesh.n_intervals() + 1));
+        for &t in mesh.times_nd() {
+            let to = if t > last_start && new_tf > last_start {
+                last_start + (t - last_start) * (old_tf - last_start) / (new_tf - last_start)
+            } else {
+                t
+            };
+            let to = to.clamp(old_t[0], old_tf);
+            let j = old_t.partition_point(|&s| s <= to).clamp(1, old_t.len() - 1);
+            let (ta, tb) = (old_t[j - 1], old_t[j]);
+            let w = if tb > ta { (to - ta) / (tb - ta) } else { 0.0 };
+            for i in 0..NY {
+                y.push((1.0 - w) * self.y[NY * (j - 1) + i] + w * self.y[NY * j + i]);
+            }
+        }
+        Ok((mesh, y))
+    }
+}

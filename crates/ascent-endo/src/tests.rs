@@ -1,0 +1,464 @@
+//! Crate-level tests: AD costate vs finite differences of H, AD vs FD Jacobian blocks, the two
+//! linear solvers, the vacuum limit and the X-33 end-to-end case.
+
+use crate::continuation::{ContinuationOptions, linear_guess, solve_with_continuation};
+use crate::control::AlphaStatus;
+use crate::costate::{costate_rate, hamiltonian, rhs};
+use crate::dynamics::EndoModel;
+use crate::final_time::{FinalTimeOptions, Start, solve_free_final_time, target_energy_nd};
+use crate::linear::{BandedSolver, BlockSolver, SparseLuSolver};
+use crate::newton::NewtonOptions;
+use crate::testkit::*;
+use crate::transcription::{Block, BlockJacobian, FdSystem, JacobianMethod, Mesh, NY};
+use ascent_modes::FourConstraint;
+use nalgebra::{SMatrix, Vector3};
+use proptest::prelude::*;
+use rand::{RngExt, SeedableRng};
+
+/// A sample point (t, y) in the atmospheric flight envelope: altitude `alt_m`, Earth-relative
+/// speed `speed_m_s` at flight-path angle `gamma`, primer direction at angle `dphi` from V_r.
+fn sample_point(
+    model: &EndoModel,
+    alt_m: f64,
+    speed_m_s: f64,
+    gamma: f64,
+    dphi: f64,
+    pr: [f64; 3],
+) -> (f64, [f64; NY]) {
+    let sc = *model.scales();
+    let r0 = initial_state().position_m.norm();
+    let r = Vector3::new(r0 + alt_m, 0.0, 0.0) / sc.length_m();
+    let dir = Vector3::new(gamma.sin(), 0.02, gamma.cos()).normalize();
+    let v = model.omega_nd().cross(&r) + dir * speed_m_s / sc.speed_m_s();
+    let pdir = Vector3::new((gamma + dphi).sin(), -0.01, (gamma + dphi).cos()).normalize();
+    let pv = pdir * 0.9;
+    let t = sc.nd_time(60.0);
+    (t, [r[0], r[1], r[2], v[0], v[1], v[2], pr[0], pr[1], pr[2], pv[0], pv[1], pv[2]])
+}
+
+/// Relative tolerance of AD vs central differences (FD truncation ~1e-9 relative, round-off
+/// ~1e-10; the second-order model terms are themselves central differences).
+const AD_FD_REL_TOL: f64 = 1e-6;
+/// Relative step of the central differences of H: truncation (δ/H_ρ)²/6 ≈ 1e-9 relative for a
+/// 7 km density scale height (δ ≈ 0.6 m), round-off ≈ 1e-16·|H|/δ ≈ 1e-9 relative.
+const COSTATE_FD_STEP: f64 = 1e-7;
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
+
+    /// Costate equations by AD = −∂H/∂x by central differences of H at fixed 1_b (and fixed
+    /// λ_qα on the constrained arc).
+    #[test]
+    fn costate_ad_matches_central_differences_of_h(
+        alt in 500.0..70_000.0f64,
+        speed in 50.0..2500.0f64,
+        gamma in 0.2..1.3f64,
+        dphi in -0.3..0.3f64,
+        pr in proptest::array::uniform3(-2.0..2.0f64),
+        constrained in proptest::bool::ANY,
+        windy in proptest::bool::ANY,
+    ) {
+        let q = if constrained { Some(Q_ALPHA_LIMIT) } else { None };
+        let model = crate::testkit::x33_model_full(LAUNCH_MASS_KG, q, None, windy);
+        let (t, y) = sample_point(&model, alt, speed, gamma, dphi, pr);
+        let x: [f64; 6] = std::array::from_fn(|i| y[i]);
+        let p: [f64; 6] = std::array::from_fn(|i| y[6 + i]);
+        let ev = rhs(&model, t, &y);
+        let ctrl = ev.control;
+        let is_c = ctrl.status == AlphaStatus::QAlphaLimited;
+        let (_, ad) = costate_rate(&model, t, &x, &p, &ctrl);
+        let mut scale: f64 = 1e-3;
+        let mut fd = [0.0; 6];
+        for i in 0..6 {
+            let d = COSTATE_FD_STEP * (1.0 + x[i].abs());
+            let (mut xp, mut xm) = (x, x);
+            xp[i] += d;
+            xm[i] -= d;
+            let hp = hamiltonian(&model, t, &xp, &p, &ctrl.one_b, ctrl.lambda_q_alpha, is_c).0;
+            let hm = hamiltonian(&model, t, &xm, &p, &ctrl.one_b, ctrl.lambda_q_alpha, is_c).0;
+            fd[i] = -(hp - hm) / (2.0 * d);
+            scale = scale.max(fd[i].abs());
+        }
+        for i in 0..6 {
+            prop_assert!((ad[i] - fd[i]).abs() <= AD_FD_REL_TOL * scale,
+                "component {i}: AD {} vs FD {} (scale {scale}), status {:?}", ad[i], fd[i], ctrl.status);
+        }
+    }
+}
+
+/// ∂f/∂y by forward AD (through the α root and the AD costate) agrees with central
+/// differences of f, unconstrained and on the qα arc.
+#[test]
+fn jacobian_blocks_ad_match_finite_differences() {
+    let mut r = rand_pcg::Pcg64Mcg::seed_from_u64(7);
+    for case in 0..12 {
+        let constrained = case % 2 == 1;
+        let model = x33_model(if constrained { Some(Q_ALPHA_LIMIT) } else { None }, None);
+        let alt = r.random_range(2_000.0..60_000.0);
+        let speed = r.random_range(200.0..2500.0);
+        let gamma = r.random_range(0.3..1.2);
+        let dphi = r.random_range(-0.2..0.2);
+        let pr = [r.random_range(-1.0..1.0), r.random_range(-1.0..1.0), r.random_range(-1.0..1.0)];
+        let (t, y) = sample_point(&model, alt, speed, gamma, dphi, pr);
+        let mesh = Mesh::new(&model, 0.0, 100.0, 4).unwrap();
+        let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, Vector3::z()).unwrap();
+        let sys = FdSystem { model: &model, mesh: &mesh, x0: [0.0; 6], terminal: &tc };
+        let ja = sys.rhs_jacobian(t, &y, JacobianMethod::ForwardAd);
+        let jf = sys.rhs_jacobian(t, &y, JacobianMethod::FiniteDifference);
+        let scale = jf.abs().max().max(1e-3);
+        let err = (ja - jf).abs().max();
+        let status = rhs(&model, t, &y).control.status;
+        assert!(
+            err <= AD_FD_REL_TOL * scale,
+            "case {case} ({status:?}): |AD − FD| = {err:e}, scale {scale:e}"
+        );
+    }
+}
+
+/// A random well-conditioned system with the block-bidiagonal structure.
+fn random_block_system(m: usize, seed: u64) -> (BlockJacobian, Vec<f64>) {
+    let mut r = rand_pcg::Pcg64Mcg::seed_from_u64(seed);
+    let mut rnd = |s: f64| -> Block { Block::from_fn(|_, _| s * r.random_range(-1.0..1.0)) };
+    let lower = (0..m).map(|_| -Block::identity() + rnd(0.05)).collect();
+    let upper = (0..m).map(|_| Block::identity() + rnd(0.05)).collect();
+    let mut r2 = rand_pcg::Pcg64Mcg::seed_from_u64(seed + 1);
+    let terminal = SMatrix::<f64, 6, NY>::from_fn(
+        |i, j| if j == 6 + i { 1.0 } else { 0.0 } + 0.1 * r2.random_range(-1.0..1.0),
+    );
+    let b = (0..NY * (m + 1)).map(|_| r2.random_range(-1.0..1.0)).collect();
+    (BlockJacobian { lower, upper, terminal }, b)
+}
+
+/// Tolerance of the two solvers' agreement (well-conditioned systems, n ≤ 2412).
+const SOLVER_AGREEMENT_TOL: f64 = 1e-10;
+
+/// Sparse LU and banded elimination give the same step, and it solves the system.
+#[test]
+fn sparse_and_banded_solvers_agree() {
+    for (m, seed) in [(3usize, 1u64), (30, 2), (100, 3)] {
+        let (jac, b) = random_block_system(m, seed);
+        let mut xs = b.clone();
+        let mut xb = b.clone();
+        let mut sparse = SparseLuSolver::new();
+        sparse.solve(&jac, &mut xs).unwrap();
+        // Second call reuses the symbolic factorisation.
+        let mut xs2 = b.clone();
+        sparse.solve(&jac, &mut xs2).unwrap();
+        BandedSolver::new().solve(&jac, &mut xb).unwrap();
+        let diff = xs.iter().zip(&xb).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
+        let reuse = xs.iter().zip(&xs2).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
+        let res = jac.apply(&xb).iter().zip(&b).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
+        assert!(diff < SOLVER_AGREEMENT_TOL, "M={m}: solvers differ by {diff:e}");
+        assert!(reuse == 0.0, "M={m}: symbolic reuse changed the answer by {reuse:e}");
+        assert!(res < SOLVER_AGREEMENT_TOL, "M={m}: residual {res:e}");
+    }
+}
+
+/// The X-33 §6.2 setup at fixed t_f (cold start from the vacuum guess by continuation).
+fn x33_fixed(tf_s: f64, m: usize, method: JacobianMethod) -> crate::solution::Solution {
+    let model = x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT));
+    let init = initial_state();
+    let (_, _, north) = ksc();
+    let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, north).unwrap();
+    let mesh = Mesh::new(&model, init.time_s, tf_s, m).unwrap();
+    let guess = vacuum_guess(0.15, 2.0);
+    let y = linear_guess(&model, &mesh, &init, &guess);
+    let mut opts = ContinuationOptions::auto();
+    opts.newton.jacobian = method;
+    solve_with_continuation(&model, &init, &tc, mesh, y, &opts).unwrap()
+}
+
+/// Vacuum limit (ε = 0): 1_b is along p_V at every node, and the discrete solution satisfies
+/// the Hamiltonian identity dH/dt = ∂H/∂t = |p_V| dT/dt (T = T(t) through m(t) only).
+#[test]
+fn vacuum_solution_thrusts_along_primer() {
+    let mut model = x33_model(None, Some(ACCEL_LIMIT));
+    model.set_epsilon(0.0).unwrap();
+    let init = initial_state();
+    let (_, _, north) = ksc();
+    let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, north).unwrap();
+    let mesh = Mesh::new(&model, init.time_s, 320.0, 40).unwrap();
+    let y0 = linear_guess(&model, &mesh, &init, &vacuum_guess(0.15, 2.0));
+    let mut y = y0.clone();
+    let rep = crate::continuation::newton_at(
+        &model,
+        &mesh,
+        init.nd(&model),
+        &tc,
+        &mut y,
+        &NewtonOptions::auto(),
+    )
+    .map_err(|e| e.1)
+    .unwrap();
+    let sol = crate::solution::Solution::from_y(&model, mesh, y, rep, Default::default());
+    for n in &sol.nodes {
+        let cosang = n.one_b.dot(&n.p_v) / n.p_v.norm();
+        assert!((cosang - 1.0).abs() < 1e-12, "1_b not along p_V at t = {}", n.time_s);
+        assert_eq!(n.alpha_status, AlphaStatus::Vacuum);
+    }
+    println!("vacuum: {:?}, m_f = {}", sol.newton, sol.final_mass_kg());
+}
+
+/// X-33 at a fixed t_f = 320 s: the cold start through continuation converges, and the
+/// atmosphere costs energy: J(ε = 1) > J(ε = 0) (drag and lift-induced losses; the back
+/// pressure is present in both).
+#[test]
+fn x33_fixed_final_time_atmosphere_costs_energy() {
+    let full = x33_fixed(320.0, 40, JacobianMethod::ForwardAd);
+    let mut vac_model = x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT));
+    vac_model.set_epsilon(0.0).unwrap();
+    let init = initial_state();
+    let (_, _, north) = ksc();
+    let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, north).unwrap();
+    let mesh = Mesh::new(&vac_model, init.time_s, 320.0, 40).unwrap();
+    let mut y = linear_guess(&vac_model, &mesh, &init, &vacuum_guess(0.15, 2.0));
+    let rep = crate::continuation::newton_at(
+        &vac_model,
+        &mesh,
+        init.nd(&vac_model),
+        &tc,
+        &mut y,
+        &NewtonOptions::auto(),
+    )
+    .map_err(|e| e.1)
+    .unwrap();
+    let vac = crate::solution::Solution::from_y(&vac_model, mesh, y, rep, Default::default());
+    println!(
+        "fixed t_f = 320 s: J(1) = {}, J(0) = {}, {:?}",
+        full.final_energy_nd, vac.final_energy_nd, full.counters
+    );
+    assert!(full.final_energy_nd > vac.final_energy_nd);
+}
+
+/// X-33 §6.2 end to end (launch mass 137 t, surrogate aero): cold start, continuation, secant
+/// on t_f to the circular speed at 185.2 km, |qα| ≤ 626.74 N·rad/m², T ≤ 4 g.
+#[test]
+fn x33_free_final_time() {
+    /// Constraint slack: the Newton tolerance 1e-9 (nd) on the defects.
+    const REL_SLACK: f64 = 1e-6;
+    let model = x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT));
+    let init = initial_state();
+    let (_, _, north) = ksc();
+    let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, north).unwrap();
+    let j_star = target_energy_nd(r_star(), 1.0 / r_star().sqrt());
+    let guess = vacuum_guess(0.15, 2.0);
+    let opts = FinalTimeOptions::auto(40);
+    let sol = solve_free_final_time(&model, &init, &tc, j_star, 320.0, Start::Cold(&guess), &opts)
+        .unwrap();
+    let max_qa = sol.nodes.iter().map(|n| n.q_alpha_pa_rad).fold(0.0, f64::max);
+    let max_acc = sol.nodes.iter().map(|n| n.thrust_accel_m_s2).fold(0.0, f64::max);
+    println!(
+        "t_f = {} s, m_f = {} kg, {:?}, {:?}, max qa {max_qa}, max accel {max_acc}",
+        sol.final_time_s(),
+        sol.final_mass_kg(),
+        sol.counters,
+        sol.newton
+    );
+    for n in sol.nodes.iter().step_by(4) {
+        println!(
+            "t {:7.2} h {:9.1} v {:8.1} alpha {:6.2} deg q {:8.1} qa {:7.1} {:?}",
+            n.time_s,
+            n.position_m.norm() - init.position_m.norm(),
+            n.velocity_m_s.norm(),
+            n.alpha_rad.to_degrees(),
+            n.q_pa,
+            n.q_alpha_pa_rad,
+            n.alpha_status
+        );
+    }
+    assert!(max_qa <= Q_ALPHA_LIMIT * (1.0 + REL_SLACK), "q alpha {max_qa}");
+    assert!(max_acc <= ACCEL_LIMIT * (1.0 + REL_SLACK), "accel {max_acc}");
+    let sc = model.scales();
+    let last = sol.nodes.last().unwrap();
+    let rf = last.position_m / sc.length_m();
+    let vf = last.velocity_m_s / sc.speed_m_s();
+    assert!((rf.norm() - r_star()).abs() < 1e-8, "r_f {}", rf.norm());
+    assert!((vf.norm() - 1.0 / r_star().sqrt()).abs() < 1e-8, "V_f {}", vf.norm());
+    assert!(rf.dot(&vf).abs() < 1e-8, "gamma_f not 0");
+    let h = rf.cross(&vf);
+    let inc = (h.dot(&north) / h.norm()).acos();
+    assert!((inc - TARGET_INC_RAD).abs() < 1e-8, "inclination {inc}");
+    assert!(sol.nodes.iter().any(|n| n.alpha_status == AlphaStatus::QAlphaLimited));
+}
+
+/// FD (report §5.2) and AD Jacobians: both converge on the X-33 fixed-t_f problem to the same
+/// solution; iteration counts and wall time are printed for the report (the timing comparison
+/// proper is `benches/jacobian.rs`).
+#[test]
+fn x33_fd_and_ad_jacobians_reach_the_same_solution() {
+    /// Agreement of the two converged solutions (nd), limited by the FD Jacobian's accuracy
+    /// only through the Newton path (both satisfy ‖E‖ ≤ 1e-9).
+    const SOLUTION_AGREEMENT_ND: f64 = 1e-7;
+    let t = std::time::Instant::now();
+    let ad = x33_fixed(330.0, 40, JacobianMethod::ForwardAd);
+    let t_ad = t.elapsed();
+    let t = std::time::Instant::now();
+    let fd = x33_fixed(330.0, 40, JacobianMethod::FiniteDifference);
+    let t_fd = t.elapsed();
+    let diff = ad
+        .unknowns_nd()
+        .iter()
+        .zip(fd.unknowns_nd())
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "AD: {:?} in {t_ad:?}; FD: {:?} in {t_fd:?}; max diff {diff:e}",
+        ad.counters, fd.counters
+    );
+    assert!(diff < SOLUTION_AGREEMENT_ND, "AD and FD solutions differ by {diff:e}");
+}
+
+/// Closed-loop warm start: re-mesh the converged solution onto [t₁, t_f] from its own state at
+/// the second node and solve at ε = 1 directly (no continuation) in a few iterations.
+#[test]
+fn x33_warm_start_next_cycle() {
+    /// A warm start from a neighbouring solution should need only a handful of iterations.
+    const MAX_WARM_ITERATIONS: usize = 6;
+    let model = x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT));
+    let (_, _, north) = ksc();
+    let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, north).unwrap();
+    let sol = x33_fixed(336.0, 40, JacobianMethod::ForwardAd);
+    let n1 = sol.nodes[1];
+    let next = crate::continuation::InitialState {
+        time_s: n1.time_s,
+        position_m: n1.position_m,
+        velocity_m_s: n1.velocity_m_s,
+    };
+    let (mesh, y) = sol.remesh(&model, next.time_s, 336.0, 40).unwrap();
+    let warm = crate::continuation::solve_warm(&model, &next, &tc, mesh, y, &NewtonOptions::auto())
+        .unwrap();
+    assert!(warm.newton.iterations <= MAX_WARM_ITERATIONS, "warm start took {:?}", warm.newton);
+    // The command of the new cycle is close to the old solution's 1_b at that time.
+    let ang = warm.command().one_b.dot(&n1.one_b).clamp(-1.0, 1.0).acos();
+    assert!(ang < 0.02, "command moved by {ang} rad");
+}
+
+/// A two-stage variant (the same engine, 3 t dropped at t = 150 s): the staging time is a mesh
+/// node and the free-t_f problem still converges from a cold start.
+#[test]
+fn two_stage_vehicle_stages_on_a_node_and_converges() {
+    use crate::dynamics::{ModelParams, PhaseParams};
+    let one = x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT));
+    let (site, omega, north) = ksc();
+    let staging_s = 150.0;
+    let (m_stage, _, _) = one.mass_throttle(staging_s);
+    let phase = |m0: f64, burn: Option<f64>| PhaseParams {
+        engine: x33_engine(),
+        engine_count: 1,
+        aero: x33_aero(),
+        initial_mass_kg: m0,
+        burn_time_s: burn,
+        throttle: 1.0,
+        acceleration_limit_m_s2: Some(ACCEL_LIMIT),
+    };
+    let model = EndoModel::new(ModelParams {
+        scales: *one.scales(),
+        atmosphere: std::sync::Arc::new(ascent_models::atmosphere::Us76::new()),
+        wind: std::sync::Arc::new(crate::dynamics::Calm),
+        earth_rotation_rad_s: omega,
+        surface_radius_m: site.radius_m(),
+        phases: vec![phase(LAUNCH_MASS_KG, Some(staging_s)), phase(m_stage - 3000.0, None)],
+        start_time_s: 0.0,
+        q_alpha_limit_pa_rad: Some(Q_ALPHA_LIMIT),
+    })
+    .unwrap();
+    let init = initial_state();
+    let mesh = Mesh::new(&model, init.time_s, 340.0, 40).unwrap();
+    let sc = *model.scales();
+    assert!(
+        mesh.times_nd().iter().any(|&t| (sc.dim_time(t) - staging_s).abs() < 1e-9),
+        "staging time is not a node"
+    );
+    let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, north).unwrap();
+    let j_star = target_energy_nd(r_star(), 1.0 / r_star().sqrt());
+    let guess = vacuum_guess(0.15, 2.0);
+    let sol = solve_free_final_time(
+        &model,
+        &init,
+        &tc,
+        j_star,
+        340.0,
+        Start::Cold(&guess),
+        &FinalTimeOptions::auto(40),
+    )
+    .unwrap();
+    let single = solve_free_final_time(
+        &one,
+        &init,
+        &tc,
+        j_star,
+        340.0,
+        Start::Cold(&guess),
+        &FinalTimeOptions::auto(40),
+    )
+    .unwrap();
+    println!(
+        "two-stage t_f = {} s, m_f = {} kg; single stage t_f = {} s",
+        sol.final_time_s(),
+        sol.final_mass_kg(),
+        single.final_time_s()
+    );
+    // Dropping mass lowers the burn time needed.
+    assert!(sol.final_time_s() < single.final_time_s());
+}
+
+/// §6.2 third mission: the five-constraint insertion (i = 51.6°, Ω = −104°) converges from a
+/// cold start; the final state lies in the target plane.
+#[test]
+fn x33_five_constraint_converges() {
+    /// Plane residual |r̂ᵀ1_h| allowed at the converged solution (nd, Newton tolerance 1e-9).
+    const PLANE_TOL: f64 = 1e-8;
+    let model = x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT));
+    let init = initial_state();
+    let h = plane_normal(TARGET_INC_RAD, (-104.0_f64).to_radians());
+    let tc = ascent_modes::FiveConstraint::new(r_star(), h).unwrap();
+    let j_star = target_energy_nd(r_star(), 1.0 / r_star().sqrt());
+    let guess = vacuum_guess(0.15, 2.0);
+    let sol = solve_free_final_time(
+        &model,
+        &init,
+        &tc,
+        j_star,
+        336.0,
+        Start::Cold(&guess),
+        &FinalTimeOptions::auto(40),
+    )
+    .unwrap();
+    let rf = sol.nodes.last().unwrap().position_m / model.scales().length_m();
+    println!(
+        "five-constraint: t_f = {} s, m_f = {} kg, {:?}",
+        sol.final_time_s(),
+        sol.final_mass_kg(),
+        sol.counters
+    );
+    assert!(rf.normalize().dot(&h).abs() < PLANE_TOL);
+}
+
+/// Winds (§6.3): starting from the zero-wind solution, the fixed-t_f problem with a 60 m/s
+/// jet-like profile converges at ε = 1 directly, as the report warm-starts its wind cases.
+#[test]
+fn x33_wind_case_warm_starts_from_calm_solution() {
+    let calm = x33_fixed(336.0, 40, JacobianMethod::ForwardAd);
+    let windy = crate::testkit::x33_model_full(
+        LAUNCH_MASS_KG,
+        Some(Q_ALPHA_LIMIT),
+        Some(ACCEL_LIMIT),
+        true,
+    );
+    let init = initial_state();
+    let (_, _, north) = ksc();
+    let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, north).unwrap();
+    let (mesh, y) = calm.remesh(&windy, init.time_s, 336.0, 40).unwrap();
+    let sol = crate::continuation::solve_warm(&windy, &init, &tc, mesh, y, &NewtonOptions::auto())
+        .unwrap();
+    let max_qa = sol.nodes.iter().map(|n| n.q_alpha_pa_rad).fold(0.0, f64::max);
+    println!(
+        "wind: {:?}, J {} vs calm {}, max qa {max_qa}",
+        sol.newton, sol.final_energy_nd, calm.final_energy_nd
+    );
+    assert!(max_qa <= Q_ALPHA_LIMIT * (1.0 + 1e-6));
+    assert!(
+        (sol.final_energy_nd - calm.final_energy_nd).abs() > 1e-6,
+        "the wind must change the optimum"
+    );
+}

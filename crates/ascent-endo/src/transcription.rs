@@ -1,0 +1,274 @@
+//! The finite-difference transcription of §5.1 (corrected, report-notes.md): unknowns
+//! Y = (y₀, …, y_M), y = (r, V, p_r, p_V) ∈ R¹², equations
+//!
+//! ```text
+//! E₀   = x(t₀) − x₀                                          (6 rows, eq. 6)
+//! E_k  = y_k − y_{k−1} − h_k f(t_{k−1/2}, (y_k + y_{k−1})/2),  k = 1..M   (12 rows each, eq. 5)
+//! E_M+ = B_f(y_M): the six terminal conditions (TerminalConditions)      (6 rows, eq. 7)
+//! ```
+//!
+//! 12(M+1) equations in 12(M+1) unknowns. REPORT TYPO (known, report-notes.md): eqs. (4)–(5)
+//! print the midpoint as (y_k − y_{k−1})/2 and k = 1..M−1. Steps h_k are non-uniform so that
+//! staging times fall on nodes (§6.1, end): each phase gets its own uniform step.
+//!
+//! # Jacobian blocks
+//! With J = ∂f/∂y at the interval midpoint, ∂E_k/∂y_{k−1} = −I − (h_k/2) J and
+//! ∂E_k/∂y_k = I − (h_k/2) J, so one 12×12 J per interval is needed, obtained either by
+//! central finite differences of f (the report's choice, §5.2) or by forward-mode AD
+//! (`DualSVec64<12>` through f, including the α root via one dual Newton correction, see
+//! [`crate::control`], and the AD costate, i.e. nested duals). The terminal block is the
+//! mode's analytic 6×12 Jacobian.
+
+use crate::costate::rhs;
+use crate::dynamics::EndoModel;
+use crate::error::EndoError;
+use ascent_modes::{Terminal, TerminalConditions};
+use nalgebra::{SMatrix, SVector};
+use num_dual::{DualSVec64, jacobian};
+
+/// Dimension of y.
+pub const NY: usize = 12;
+/// 12×12 block.
+pub type Block = SMatrix<f64, NY, NY>;
+
+/// How ∂f/∂y is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JacobianMethod {
+    /// Central differences of f (report §5.2), relative step [`FD_REL_STEP`].
+    FiniteDifference,
+    /// Forward-mode AD with num-dual.
+    ForwardAd,
+}
+
+/// Relative step of the central differences: δ_j = FD_REL_STEP·(1 + |y_j|).
+pub const FD_REL_STEP: f64 = 1e-6;
+
+/// The time mesh t₀ < … < t_M (nd time), staging times on nodes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    t_nd: Vec<f64>,
+}
+
+impl Mesh {
+    /// A mesh of `n_intervals` intervals on [t0_s, tf_s] (mission seconds) with every staging
+    /// time of `model` inside (t0, tf) on a node; each phase piece gets a share of the intervals
+    /// proportional to its duration (at least one).
+    pub fn new(
+        model: &EndoModel,
+        t0_s: f64,
+        tf_s: f64,
+        n_intervals: usize,
+    ) -> Result<Self, EndoError> {
+        if !(t0_s.is_finite() && tf_s.is_finite() && tf_s > t0_s) {
+            return Err(EndoError::InvalidParameter {
+                name: "final time (s) (must exceed the initial time)",
+                value: tf_s,
+                allowed: "finite, > t0",
+            });
+        }
+        let mut breaks = vec![t0_s];
+        breaks.extend(model.staging_times_s().into_iter().filter(|&s| s > t0_s && s < tf_s));
+        breaks.push(tf_s);
+        let pieces = breaks.len() - 1;
+        if n_intervals < pieces.max(2) {
+            return Err(EndoError::InvalidParameter {
+                name: "number of intervals",
+                value: n_intervals as f64,
+                allowed: ">= max(2, number of phase pieces)",
+            });
+        }
+        let total = tf_s - t0_s;
+        let mut counts: Vec<usize> = (0..pieces)
+            .map(|i| {
+                (((breaks[i + 1] - breaks[i]) / total * n_intervals as f64).round() as usize).max(1)
+            })
+            .collect();
+        // Adjust to the exact total on the longest pieces.
+        while counts.iter().sum::<usize>() != n_intervals {
+            let sum: usize = counts.iter().sum();
+            let imax = (0..pieces)
+                .max_by(|&a, &b| {
+                    let la = (breaks[a + 1] - breaks[a]) / counts[a] as f64;
+                    let lb = (breaks[b + 1] - breaks[b]) / counts[b] as f64;
+                    if sum < n_intervals { la.total_cmp(&lb) } else { lb.total_cmp(&la) }
+                })
+                .unwrap_or(0);
+            if sum < n_intervals {
+                counts[imax] += 1;
+            } else if counts[imax] > 1 {
+                counts[imax] -= 1;
+            } else {
+                break;
+            }
+        }
+        let sc = model.scales();
+        let mut t = vec![sc.nd_time(t0_s)];
+        for i in 0..pieces {
+            let (a, b) = (breaks[i], breaks[i + 1]);
+            for j in 1..=counts[i] {
+                t.push(sc.nd_time(a + (b - a) * j as f64 / counts[i] as f64));
+            }
+        }
+        Ok(Self { t_nd: t })
+    }
+
+    /// Node times, nd.
+    pub fn times_nd(&self) -> &[f64] {
+        &self.t_nd
+    }
+
+    /// Number of intervals M.
+    pub fn n_intervals(&self) -> usize {
+        self.t_nd.len() - 1
+    }
+}
+
+/// The Newton Jacobian ∂E/∂Y in block form (E₀'s block is [I 0] and is implicit).
+#[derive(Debug, Clone)]
+pub struct BlockJacobian {
+    /// ∂E_k/∂y_{k−1}, k = 1..M (index k−1).
+    pub lower: Vec<Block>,
+    /// ∂E_k/∂y_k, k = 1..M (index k−1).
+    pub upper: Vec<Block>,
+    /// ∂B_f/∂y_M.
+    pub terminal: SMatrix<f64, 6, NY>,
+}
+
+impl BlockJacobian {
+    /// Number of intervals M.
+    pub fn n_intervals(&self) -> usize {
+        self.lower.len()
+    }
+
+    /// y = J·x (for tests and residual checks).
+    pub fn apply(&self, x: &[f64]) -> Vec<f64> {
+        let m = self.n_intervals();
+        let mut out = vec![0.0; NY * (m + 1)];
+        out[..6].copy_from_slice(&x[..6]);
+        for k in 1..=m {
+            let a = SVector::<f64, NY>::from_column_slice(&x[NY * (k - 1)..NY * k]);
+            let c = SVector::<f64, NY>::from_column_slice(&x[NY * k..NY * (k + 1)]);
+            let e = self.lower[k - 1] * a + self.upper[k - 1] * c;
+            out[6 + NY * (k - 1)..6 + NY * k].copy_from_slice(e.as_slice());
+        }
+        let ym = SVector::<f64, NY>::from_column_slice(&x[NY * m..]);
+        let t = self.terminal * ym;
+        out[6 + NY * m..].copy_from_slice(t.as_slice());
+        out
+    }
+}
+
+/// The finite-difference system E(Y) = 0 of one fixed-final-time problem.
+pub struct FdSystem<'a, TC: TerminalConditions + ?Sized> {
+    /// Dynamics.
+    pub model: &'a EndoModel,
+    /// Mesh.
+    pub mesh: &'a Mesh,
+    /// Initial nd state (r, V).
+    pub x0: [f64; 6],
+    /// Terminal conditions B_f.
+    pub terminal: &'a TC,
+}
+
+impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
+    /// Number of unknowns 12(M+1).
+    pub fn n_unknowns(&self) -> usize {
+        NY * (self.mesh.n_intervals() + 1)
+    }
+
+    fn node(y: &[f64], k: usize) -> [f64; NY] {
+        std::array::from_fn(|i| y[NY * k + i])
+    }
+
+    fn midpoint(y: &[f64], k: usize) -> [f64; NY] {
+        std::array::from_fn(|i| 0.5 * (y[NY * (k - 1) + i] + y[NY * k + i]))
+    }
+
+    fn t_mid(&self, k: usize) -> (f64, f64) {
+        let t = self.mesh.times_nd();
+        (0.5 * (t[k - 1] + t[k]), t[k] - t[k - 1])
+    }
+
+    /// E(Y) into `out` (length 12(M+1)). With a wrong length of `y` or `out`, `out` is filled
+    /// with NaN (never a panic); Newton then stops with [`crate::Termination::NonFinite`].
+    pub fn residual(&self, y: &[f64], out: &mut [f64]) {
+        let m = self.mesh.n_intervals();
+        if y.len() != self.n_unknowns() || out.len() != self.n_unknowns() {
+            out.fill(f64::NAN);
+            return;
+        }
+        for i in 0..6 {
+            out[i] = y[i] - self.x0[i];
+        }
+        for k in 1..=m {
+            let (tm, h) = self.t_mid(k);
+            let f = rhs(self.model, tm, &Self::midpoint(y, k)).dy;
+            for i in 0..NY {
+                out[6 + NY * (k - 1) + i] = y[NY * k + i] - y[NY * (k - 1) + i] - h * f[i];
+            }
+        }
+        let b = self.terminal.residual(&terminal_of(&Self::node(y, m)));
+        out[6 + NY * m..].copy_from_slice(b.as_slice());
+    }
+
+    /// ∂f/∂y at one point.
+    pub fn rhs_jacobian(&self, t_nd: f64, y: &[f64; NY], method: JacobianMethod) -> Block {
+        match method {
+            JacobianMethod::ForwardAd => {
+                let yv = SVector::<f64, NY>::from_column_slice(y);
+                let (_, j) = jacobian(
+                    |yd: SVector<DualSVec64<NY>, NY>| {
+                        let ya: [DualSVec64<NY>; NY] = std::array::from_fn(|i| yd[i]);
+                        SVector::from(rhs(self.model, t_nd, &ya).dy)
+                    },
+                    &yv,
+                );
+                j
+            }
+            JacobianMethod::FiniteDifference => {
+                let mut j = Block::zeros();
+                for c in 0..NY {
+                    let d = FD_REL_STEP * (1.0 + y[c].abs());
+                    let mut yp = *y;
+                    let mut ym = *y;
+                    yp[c] += d;
+                    ym[c] -= d;
+                    let fp = rhs(self.model, t_nd, &yp).dy;
+                    let fm = rhs(self.model, t_nd, &ym).dy;
+                    for r in 0..NY {
+                        j[(r, c)] = (fp[r] - fm[r]) / (2.0 * d);
+                    }
+                }
+                j
+            }
+        }
+    }
+
+    /// The block Jacobian ∂E/∂Y at Y (NaN blocks if `y` has the wrong length).
+    pub fn jacobian(&self, y: &[f64], method: JacobianMethod) -> BlockJacobian {
+        let m = self.mesh.n_intervals();
+        if y.len() != self.n_unknowns() {
+            let nan = Block::from_element(f64::NAN);
+            return BlockJacobian {
+                lower: vec![nan; m],
+                upper: vec![nan; m],
+                terminal: SMatrix::<f64, 6, NY>::from_element(f64::NAN),
+            };
+        }
+        let mut lower = Vec::with_capacity(m);
+        let mut upper = Vec::with_capacity(m);
+        for k in 1..=m {
+            let (tm, h) = self.t_mid(k);
+            let j = self.rhs_jacobian(tm, &Self::midpoint(y, k), method) * (0.5 * h);
+            lower.push(-Block::identity() - j);
+            upper.push(Block::identity() - j);
+        }
+        let terminal = self.terminal.jacobian(&terminal_of(&Self::node(y, m)));
+        BlockJacobian { lower, upper, terminal }
+    }
+}
+
+/// The [`Terminal`] of a node vector.
+pub fn terminal_of(y: &[f64; NY]) -> Terminal {
+    Terminal::from_vector(&SVector::<f64, NY>::from_column_slice(y))
+}

@@ -1,0 +1,119 @@
+//! In-process tests of `ascent plan` and `ascent fly` (the binary only prints
+//! [`super::CliOutput`]): the `--json` object has the required keys, `--out` writes the CSV and
+//! the SVG, bad and unsupported missions exit non-zero with a message.
+
+use super::*;
+use crate::cli::fly::{FlyArgs, execute as fly_execute};
+use crate::run::{FIGURE_FILE, TRAJECTORY_FILE};
+
+fn mission_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/missions").join(name)
+}
+
+fn json_of(out: &CliOutput) -> serde_json::Value {
+    let lines: Vec<&str> = out.stdout.lines().collect();
+    assert_eq!(lines.len(), 1, "one JSON object on one line: {}", out.stdout);
+    serde_json::from_str(lines[0]).unwrap_or_else(|e| panic!("not JSON ({e}): {}", out.stdout))
+}
+
+fn check_required_keys(v: &serde_json::Value) {
+    for key in ["converged", "final_mass_kg", "arcs", "insertion", "iterations"] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    let arcs = v["arcs"].as_array().expect("arcs is a list");
+    assert!(!arcs.is_empty());
+    for a in arcs {
+        let kind = a["kind"].as_str().expect("kind");
+        assert!(kind == "burn" || kind == "coast", "{kind}");
+        assert!(a["duration_s"].as_f64().is_some(), "{a}");
+    }
+    for key in
+        ["a_m", "e", "i_deg", "raan_deg", "argp_deg", "true_anomaly_deg", "r_m", "v_m_s", "fpa_deg"]
+    {
+        assert!(v["insertion"][key].as_f64().is_some(), "insertion.{key}: {v}");
+    }
+}
+
+#[test]
+fn plan_json_and_out_files() {
+    let dir = std::env::temp_dir().join(format!("ascent-plan-test-{}", std::process::id()));
+    let args =
+        PlanArgs { mission: mission_path("exo/case-17.ron"), json: true, out: Some(dir.clone()) };
+    let out = execute(&args);
+    assert_eq!(out.code, EXIT_OK, "{out:?}");
+    let v = json_of(&out);
+    check_required_keys(&v);
+    assert_eq!(v["converged"], serde_json::Value::Bool(true));
+    assert_eq!(v["command"], "plan");
+    assert_eq!(v["arcs"].as_array().unwrap().len(), 3);
+    assert_eq!(v["files"].as_array().unwrap().len(), 2);
+    let csv = std::fs::read_to_string(dir.join(TRAJECTORY_FILE)).expect("csv written");
+    let header = csv.lines().next().unwrap();
+    for col in
+        ["t_s", "r_eci_x_m", "v_eci_z_m_s", "alt_m", "mass_kg", "u_eci_x", "pitch_deg", "yaw_deg"]
+    {
+        assert!(header.split(',').any(|c| c == col), "{col} not in {header}");
+    }
+    assert!(csv.lines().count() > 300, "{} rows", csv.lines().count());
+    let svg = std::fs::read_to_string(dir.join(FIGURE_FILE)).expect("svg written");
+    assert!(svg.starts_with("<?xml") && svg.contains("</svg>"));
+    let _ = std::fs::remove_dir_all(&dir);
+    // The human summary names the arcs and the orbit.
+    let text = execute(&PlanArgs { json: false, out: None, ..args });
+    assert_eq!(text.code, EXIT_OK);
+    assert!(text.stdout.contains("coast") && text.stdout.contains("orbit:"), "{}", text.stdout);
+}
+
+#[test]
+fn fly_json_has_the_required_keys_and_out_writes_files() {
+    let dir = std::env::temp_dir().join(format!("ascent-fly-test-{}", std::process::id()));
+    let args = FlyArgs {
+        mission: mission_path("exo/case-39.ron"),
+        json: true,
+        out: Some(dir.clone()),
+        j2: false,
+        hold: crate::guidance::DEFAULT_TERMINAL_HOLD_S,
+    };
+    let out = fly_execute(&args);
+    assert_eq!(out.code, EXIT_OK, "{out:?}");
+    let v = json_of(&out);
+    check_required_keys(&v);
+    assert_eq!(v["command"], "fly");
+    assert_eq!(v["failed_cycles"], 0);
+    assert!(v["guidance_cycles"].as_u64().unwrap() > 100);
+    assert!(dir.join(TRAJECTORY_FILE).is_file() && dir.join(FIGURE_FILE).is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
+    let missing = execute(&PlanArgs {
+        mission: PathBuf::from("/nonexistent/mission.ron"),
+        json: true,
+        out: None,
+    });
+    assert_eq!(missing.code, EXIT_INVALID, "{missing:?}");
+    assert!(missing.stdout.is_empty());
+    assert!(missing.stderr.contains("mission.ron"), "{}", missing.stderr);
+    let endo = fly_execute(&FlyArgs {
+        mission: mission_path("ares-i-iss.ron"),
+        json: false,
+        out: None,
+        j2: false,
+        hold: 10.0,
+    });
+    assert_eq!(endo.code, EXIT_INVALID, "{endo:?}");
+    assert!(
+        endo.stderr.contains("endo") && endo.stderr.contains("ares-i-iss.ron"),
+        "{}",
+        endo.stderr
+    );
+    let bad_hold = fly_execute(&FlyArgs {
+        mission: mission_path("exo/case-09.ron"),
+        json: false,
+        out: None,
+        j2: false,
+        hold: -1.0,
+    });
+    assert_eq!(bad_hold.code, EXIT_INVALID, "{bad_hold:?}");
+}

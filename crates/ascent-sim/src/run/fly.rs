@@ -1,0 +1,269 @@
+//! [`fly`]: the closed-loop exo-atmospheric flight of a mission ([`FlyReport`], report §11).
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use ascent_exo::ArcKind;
+use ascent_models::gravity::{GravityModel, J2Gravity};
+use nalgebra::Vector3;
+
+use super::RunError;
+use super::insertion::{Insertion, InsertionErrors, insertion_errors};
+use super::plan::launch_frames;
+use crate::config::MissionConfig;
+use crate::flight::{
+    Environment, EventKind, FinalState, FlightCounters, FlightEvent, FlightOutcome, FlightSpec,
+    InitialState, SimOptions, SimTime, Trajectory, simulate,
+};
+use crate::guidance::{CycleKind, CycleRecord, ExoGuidance, ExoGuidanceOptions, GuidanceStats};
+use crate::setup::{CoastAfter, exo_setup};
+
+/// Options of [`fly`] beyond the mission file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlyOptions {
+    /// Fly (not guide) with the J2 zonal term (EGM96 J2, pole = ECI Z) on top of the
+    /// inverse-square field. The report's closed loop uses inverse-square gravity (§11).
+    pub j2: bool,
+    /// Terminal hold of the guidance, s ([`crate::guidance`] module doc).
+    /// ```text
+    /// finite, >= 0
+    /// ```
+    pub terminal_hold_s: f64,
+    /// Trajectory sample period, s (events are sampled too).
+    /// ```text
+    /// finite, > 0
+    /// ```
+    pub sample_period_s: f64,
+    /// Longest simulated flight after the initial state, s.
+    /// ```text
+    /// finite, > 0
+    /// ```
+    pub max_flight_s: f64,
+}
+
+impl FlyOptions {
+    /// Inverse-square gravity, [`crate::guidance::DEFAULT_TERMINAL_HOLD_S`], 1 s samples,
+    /// 3600 s limit.
+    pub fn standard() -> Self {
+        Self {
+            j2: false,
+            terminal_hold_s: crate::guidance::DEFAULT_TERMINAL_HOLD_S,
+            sample_period_s: 1.0,
+            max_flight_s: 3600.0,
+        }
+    }
+
+    fn validate(&self) -> Result<(), RunError> {
+        let bad =
+            |quantity, value, allowed| Err(RunError::InvalidOption { quantity, value, allowed });
+        if !(self.terminal_hold_s.is_finite() && self.terminal_hold_s >= 0.0) {
+            return bad("terminal_hold_s", self.terminal_hold_s, "finite, >= 0");
+        }
+        if !(self.sample_period_s.is_finite() && self.sample_period_s > 0.0) {
+            return bad("sample_period_s", self.sample_period_s, "finite, > 0");
+        }
+        if !(self.max_flight_s.is_finite() && self.max_flight_s > 0.0) {
+            return bad("max_flight_s", self.max_flight_s, "finite, > 0");
+        }
+        Ok(())
+    }
+}
+
+/// One arc actually flown (from the simulator's events).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlownArc {
+    /// Burn or coast.
+    pub kind: ArcKind,
+    /// Burning stage (`None` for coasts).
+    pub stage: Option<usize>,
+    /// Start, s since lift-off.
+    pub start_time_s: f64,
+    /// Duration, s.
+    pub duration_s: f64,
+}
+
+/// The closed-loop flight of a mission.
+#[derive(Debug, Clone)]
+pub struct FlyReport {
+    /// Mission name.
+    pub mission_name: String,
+    /// Mission file.
+    pub mission_file: PathBuf,
+    /// Target description.
+    pub target_mode: &'static str,
+    /// Why the flight ended.
+    pub outcome: FlightOutcome,
+    /// The guidance cut the last stage off (orbit insertion).
+    pub inserted: bool,
+    /// Inserted, and the last guidance cycle that solved (before the terminal hold) converged.
+    pub converged: bool,
+    /// Final state (insertion state if inserted).
+    pub final_state: FinalState,
+    /// Insertion state and orbit (of the final state).
+    pub insertion: Insertion,
+    /// Insertion errors against the target.
+    pub insertion_error: InsertionErrors,
+    /// Mass at insertion, kg.
+    pub final_mass_kg: f64,
+    /// Arcs flown, in order.
+    pub arcs: Vec<FlownArc>,
+    /// Guidance counters.
+    pub guidance: GuidanceStats,
+    /// Every guidance cycle.
+    pub cycles: Vec<CycleRecord>,
+    /// Simulator counters.
+    pub counters: FlightCounters,
+    /// Simulator events.
+    pub events: Vec<FlightEvent>,
+    /// Recorded trajectory.
+    pub trajectory: Trajectory,
+    /// Wall-clock time of the whole flight, s.
+    pub wall_time_s: f64,
+}
+
+/// The closed-loop flight of an exo-atmospheric mission (module doc of [`crate::run`]).
+///
+/// # Errors
+/// [`RunError::Setup`] for a mission the exo guidance cannot fly, [`RunError::Flight`] when the
+/// simulation cannot start (including a failed first guidance cycle) or diverges,
+/// [`RunError::InvalidOption`] for bad options.
+pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, RunError> {
+    options.validate()?;
+    let wall = Instant::now();
+    let setup = exo_setup(mission)?;
+    let file = mission.file.clone();
+    let flight_err = |source| RunError::Flight { file: file.clone(), source };
+    let mut environment = Environment::vacuum();
+    if options.j2 {
+        let g = J2Gravity::new(
+            ascent_models::earth::MU_M3_S2,
+            ascent_models::earth::J2_EGM96,
+            ascent_models::earth::EQUATORIAL_RADIUS_M,
+            Vector3::z(),
+        )
+        .map_err(|_| RunError::InvalidOption {
+            quantity: "J2 gravity (EGM96 J2)",
+            value: ascent_models::earth::J2_EGM96,
+            allowed: "a valid J2 field",
+        })?;
+        environment.gravity = GravityModel::J2(g);
+    }
+    let seconds = |quantity, s: f64| {
+        SimTime::from_seconds(s).filter(|t| *t > SimTime::ZERO).ok_or(RunError::InvalidOption {
+            quantity,
+            value: s,
+            allowed: "> 0 and representable in ns ticks",
+        })
+    };
+    let step = seconds("integration step (s)", 1.0 / mission.guidance.integration_rate_hz)?;
+    let period_s = 1.0 / mission.guidance.guidance_rate_hz;
+    let guidance_period = seconds("guidance period (s)", period_s)?;
+    let start = SimTime::from_seconds(setup.start_time_s).unwrap_or(SimTime::ZERO);
+    let sim = SimOptions {
+        step,
+        guidance_period,
+        sample_period: Some(seconds("sample period (s)", options.sample_period_s)?),
+        time_limit: start.saturating_add(seconds("max flight (s)", options.max_flight_s)?),
+        impact_altitude_m: 0.0,
+        max_consecutive_failures: None,
+        min_airspeed_m_s: 0.1,
+    };
+    let spec = FlightSpec {
+        vehicle: &mission.model,
+        environment: &environment,
+        initial: InitialState {
+            time: start,
+            r_eci_m: setup.r_eci_m,
+            v_eci_m_s: setup.v_eci_m_s,
+            stage_index: 0,
+        },
+        options: sim,
+        frames: launch_frames(mission),
+        initial_command: None,
+    };
+    let guidance_options = ExoGuidanceOptions {
+        terminal_hold_s: options.terminal_hold_s,
+        period_s,
+        ..ExoGuidanceOptions::standard()
+    };
+    let vehicle = setup.vehicle.clone();
+    let mut guidance = ExoGuidance::new(setup.vehicle, setup.terminal, guidance_options);
+    let result = simulate(&spec, &mut guidance).map_err(flight_err)?;
+    let inserted = result.outcome == FlightOutcome::Inserted;
+    let cycles = guidance.cycles().to_vec();
+    let last_solve_ok = cycles
+        .iter()
+        .rev()
+        .find(|c| c.kind != CycleKind::Hold)
+        .is_some_and(|c| c.kind != CycleKind::Failed);
+    let fs = result.final_state;
+    let insertion = Insertion::from_state(fs.r_eci_m, fs.v_eci_m_s);
+    let has_coast: Vec<bool> =
+        vehicle.stages.iter().map(|s| matches!(s.coast_after, CoastAfter::Free { .. })).collect();
+    Ok(FlyReport {
+        mission_name: mission.name.clone(),
+        mission_file: mission.file.clone(),
+        target_mode: mission.target.mode_name(),
+        outcome: result.outcome,
+        inserted,
+        converged: inserted && last_solve_ok,
+        final_state: fs,
+        insertion_error: insertion_errors(&mission.target, &insertion),
+        insertion,
+        final_mass_kg: fs.mass_kg,
+        arcs: flown_arcs(&result.events, &has_coast),
+        guidance: *guidance.stats(),
+        cycles,
+        counters: result.counters,
+        events: result.events,
+        trajectory: result.trajectory,
+        wall_time_s: wall.elapsed().as_secs_f64(),
+    })
+}
+
+/// Burns (ignition → cut-off) and coasts (cut-off → next ignition, for stages followed by a
+/// free coast, including zero-length ones) from the event list.
+fn flown_arcs(events: &[FlightEvent], has_coast: &[bool]) -> Vec<FlownArc> {
+    let mut arcs = Vec::new();
+    let mut ignition: Option<(usize, f64)> = None;
+    let mut cutoff: Option<(usize, f64)> = None;
+    for e in events {
+        match e.kind {
+            EventKind::Ignition { stage } => {
+                if let Some((k, t)) = cutoff.take()
+                    && has_coast.get(k).copied().unwrap_or(false)
+                {
+                    arcs.push(FlownArc {
+                        kind: ArcKind::Coast,
+                        stage: None,
+                        start_time_s: t,
+                        duration_s: e.t_s - t,
+                    });
+                }
+                ignition = Some((stage, e.t_s));
+            }
+            EventKind::Cutoff { stage, .. } => {
+                if let Some((k, t)) = ignition.take() {
+                    arcs.push(FlownArc {
+                        kind: ArcKind::Burn,
+                        stage: Some(k),
+                        start_time_s: t,
+                        duration_s: e.t_s - t,
+                    });
+                }
+                cutoff = Some((stage, e.t_s));
+            }
+            _ => {}
+        }
+    }
+    // A burn still going at the end (time limit, impact).
+    if let (Some((k, t)), Some(end)) = (ignition, events.last()) {
+        arcs.push(FlownArc {
+            kind: ArcKind::Burn,
+            stage: Some(k),
+            start_time_s: t,
+            duration_s: end.t_s - t,
+        });
+    }
+    arcs
+}

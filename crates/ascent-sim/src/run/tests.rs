@@ -1,0 +1,129 @@
+//! Tests of `plan` on the exo V&V fixtures and of the output conversion.
+
+use super::*;
+use crate::config::load_mission_file;
+use std::path::PathBuf;
+
+fn mission(name: &str) -> crate::config::MissionConfig {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/missions").join(name);
+    load_mission_file(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// Second-burn duration of case 9: ascent-exo measured 334.417 s from the same state (report
+/// Table 8: AMS 334.398 s, OTIS 334.721 s). Tolerance: the plan is the same solve, so only
+/// round-off of the mission-file conversion (ṁ from T, I_sp and g₀) separates them.
+const CASE9_BURN2_S: f64 = 334.417;
+const SAME_SOLVE_TOL_S: f64 = 0.01;
+
+/// Case 9 coast from this state (ascent-exo ≈ 42.95 s); the optimum is flat in the coast
+/// (§11.2–11.3), so a loose bound.
+const CASE9_COAST_S: f64 = 43.0;
+const COAST_TOL_S: f64 = 1.0;
+/// Report Table 8, AMS second burn of case 9 (our state is fitted to OTIS, exo-test-state.md).
+const CASE9_BURN2_AMS_S: f64 = 334.398;
+const VS_AMS_TOL_S: f64 = 0.05;
+
+#[test]
+fn plan_case9_matches_the_exo_solver() {
+    let r = plan(&mission("exo/case-09.ron")).unwrap();
+    assert_eq!(r.arcs.len(), 3);
+    let burn2 = r.arcs[2].duration_s;
+    assert!((burn2 - CASE9_BURN2_S).abs() < SAME_SOLVE_TOL_S, "burn 2 = {burn2}");
+    assert!((burn2 - CASE9_BURN2_AMS_S).abs() < VS_AMS_TOL_S, "burn 2 = {burn2}");
+    let coast = r.arcs[1].duration_s;
+    assert!((coast - CASE9_COAST_S).abs() < COAST_TOL_S, "coast = {coast}");
+    assert!(r.kappa0 > 0.0, "kappa0 = {}", r.kappa0);
+    assert_eq!(r.arcs[0].stage, Some(0));
+    assert_eq!(r.arcs[1].stage, None);
+    assert_eq!(r.arcs[2].stage, Some(1));
+    let s = r.summary();
+    assert!(s.converged);
+    assert_eq!(s.arcs.len(), 3);
+    let t = r.table().unwrap();
+    assert_eq!(t.n_rows(), r.trajectory.len());
+    assert!(r.trajectory.len() > 400);
+}
+
+/// Closed-loop insertion accuracy bounds for case 9 (brief: |Δa| < 1 km, |Δe| < 1e-4,
+/// |Δi| < 1e-3°; the exo crate's own 1 Hz harness measured 0.3 m, 0.001 m/s, 0.0004°).
+const DA_TOL_M: f64 = 1000.0;
+const DE_TOL: f64 = 1e-4;
+const DI_TOL_DEG: f64 = 1e-3;
+
+#[test]
+fn fly_case9_inserts_on_target() {
+    let r = fly(&mission("exo/case-09.ron"), &FlyOptions::standard()).unwrap();
+    let e = r.insertion_error;
+    eprintln!(
+        "fly case 9: {:?}, {} cycles ({} warm, {} cold, {} hold, {} failed), {} iterations (max {}), \
+         guidance wall {:.2} s (max {:.3} s), total {:.2} s; arcs {:?}; mass {:.3} kg; \
+         da {:?} m, de {:?}, di {:?} rad, dr {:?} m, dv {:?} m/s, dfpa {:?} rad",
+        r.outcome,
+        r.guidance.n_cycles,
+        r.guidance.n_warm,
+        r.guidance.n_cold,
+        r.guidance.n_hold,
+        r.guidance.n_failures,
+        r.guidance.n_iterations,
+        r.guidance.max_iterations,
+        r.guidance.wall_total_s,
+        r.guidance.wall_max_s,
+        r.wall_time_s,
+        r.arcs.iter().map(|a| (a.kind, a.duration_s)).collect::<Vec<_>>(),
+        r.final_mass_kg,
+        e.da_m,
+        e.de,
+        e.di_rad,
+        e.dr_m,
+        e.dv_m_s,
+        e.dfpa_rad
+    );
+    assert!(r.inserted && r.converged);
+    assert_eq!(r.guidance.n_failures, 0);
+    assert!(e.da_m.unwrap().abs() < DA_TOL_M);
+    assert!(e.de.unwrap().abs() < DE_TOL);
+    assert!(e.di_rad.unwrap().to_degrees().abs() < DI_TOL_DEG);
+}
+
+/// Δr, ΔV, Δγ bounds of the Mode 46 closed loop (case 39: inserted at −1° off the apse, the
+/// hardest of the measured cases; measured 6 cm, 5e-5 m/s, 1e-5°).
+const DR_TOL_M: f64 = 1.0;
+const DV_TOL_M_S: f64 = 0.01;
+const DFPA_TOL_DEG: f64 = 1e-3;
+
+#[test]
+fn fly_case39_mode46_inserts_without_failed_cycles() {
+    let r = fly(&mission("exo/case-39.ron"), &FlyOptions::standard()).unwrap();
+    let e = r.insertion_error;
+    assert!(r.inserted && r.converged, "{:?}", r.outcome);
+    assert_eq!(r.guidance.n_failures, 0);
+    assert!(e.dr_m.unwrap().abs() < DR_TOL_M, "{e:?}");
+    assert!(e.dv_m_s.unwrap().abs() < DV_TOL_M_S, "{e:?}");
+    assert!(e.dfpa_rad.unwrap().to_degrees().abs() < DFPA_TOL_DEG, "{e:?}");
+    assert!(e.di_rad.unwrap().to_degrees().abs() < DI_TOL_DEG, "{e:?}");
+    // Zero optimal coast: the second stage ignites at staging.
+    assert_eq!(r.arcs.len(), 3);
+    assert!(r.arcs[1].duration_s.abs() < 1e-6, "{:?}", r.arcs);
+}
+
+#[test]
+fn fly_rejects_bad_options_and_endo_missions() {
+    let m = mission("exo/case-09.ron");
+    let bad = FlyOptions { sample_period_s: 0.0, ..FlyOptions::standard() };
+    assert!(matches!(fly(&m, &bad), Err(RunError::InvalidOption { .. })));
+    assert!(matches!(plan(&mission("ares-i-iss.ron")), Err(RunError::Setup(_))));
+}
+
+#[test]
+fn fly_case40_enters_the_terminal_phase_when_convergence_is_lost() {
+    // Case 40 (Mode 46, γ* = −2°): the warm solve stops converging at t_go ≈ 11 s, inside the
+    // terminal window; the guidance then holds the last solution instead of failing.
+    let r = fly(&mission("exo/case-40.ron"), &FlyOptions::standard()).unwrap();
+    assert!(r.inserted && r.converged, "{:?}", r.outcome);
+    assert_eq!(r.guidance.n_failures, 0);
+    assert_eq!(r.guidance.n_early_hold, 1);
+    let e = r.insertion_error;
+    assert!(e.dr_m.unwrap().abs() < DR_TOL_M, "{e:?}");
+    assert!(e.dv_m_s.unwrap().abs() < DV_TOL_M_S, "{e:?}");
+    assert!(e.dfpa_rad.unwrap().to_degrees().abs() < DFPA_TOL_DEG, "{e:?}");
+}
