@@ -1,4 +1,29 @@
-//! # ascent-sim — simulation, mission files and the `ascent` tool (being filled in)
+//! # ascent-sim — closed-loop simulation, mission files and the `ascent` tool
+//!
+//! The top of the numerical stack: it turns RON mission files into validated models, flies the
+//! vehicle in a 3-DOF closed loop with the optimal guidance of the lower crates in the loop, and
+//! writes what a user looks at (summaries, CSV, SVG, JSON).
+//!
+//! | module | owns |
+//! |---|---|
+//! | [`config`] | the RON file formats (sites, vehicles, aero tables, missions) as serde DTOs with `deny_unknown_fields` and a schema version, converted once into the validated domain types of `ascent-frames` / `ascent-models`; errors name the file, line, field and allowed range |
+//! | [`wind_library`] | the committed library of guidance/actual wind-profile pairs (`fixtures/winds/`) |
+//! | [`flight`] | the 100 Hz point-mass simulator (report §6.3, §11, §12): integer time, RK4 with exact event stepping (cut-off, staging, depletion, guidance cycles), gravity, thrust with back pressure, aerodynamics in the zero-sideslip frame, winds; the [`flight::Guidance`] seam; the trajectory recorder |
+//! | [`setup`] | mission → solver problem: arcs, masses and terminal conditions for `ascent-exo` |
+//! | [`guidance`] | the exo-atmospheric closed-loop guidance: warm-started 1 Hz cycles, primer-vector steering between cycles, exact ignition and cut-off scheduling, terminal hold, last-good-solution fallback |
+//! | [`run`] | `plan` (open loop) and `fly` (closed loop) as library calls shared by the CLI and `xtask` |
+//! | [`output`] | CSV tables, self-contained SVG figures (no font dependency), JSON summaries |
+//! | [`cli`] | the `ascent` command line: `check`, `plan`, `fly` |
+//!
+//! ## Assumptions
+//! Point-mass vehicle, perfect navigation, no actuator dynamics unless an
+//! [`flight::ActuatorModel`] is given, ECI frozen at lift-off with X through Greenwich (report
+//! §3.1), Earth rotation through the Earth-relative velocity. Everything is deterministic: one
+//! flight runs on one thread, and Monte-Carlo sample k seeds its draws from (master seed, k).
+//!
+//! ## What it never touches
+//! Solver internals: it calls `ascent-exo` / `ascent-endo` through their public problem and
+//! solution types only.
 
 pub mod cli;
 pub mod config;

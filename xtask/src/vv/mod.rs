@@ -1,0 +1,54 @@
+//! `cargo xtask vv …` — verification & validation tables — and `cargo xtask bench`.
+//!
+//! ```text
+//! cargo xtask vv exo [--check] [--cases 1,9,17] [--closed-loop|--no-closed-loop] [--local-loop]
+//! cargo xtask vv exo-robustness [--trials 1000] [--seed S]
+//! cargo xtask bench [NAME]
+//! ```
+
+pub mod bench;
+mod cases;
+mod closed_loop;
+mod crosscheck;
+mod discussion;
+mod drift;
+mod exo;
+mod insertion;
+mod markdown;
+mod open_loop;
+mod record;
+mod robustness;
+mod sim_loop;
+mod summary;
+
+use std::path::PathBuf;
+
+/// The workspace root (parent of the xtask crate).
+pub fn workspace_root() -> PathBuf {
+    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    here.parent().map(PathBuf::from).unwrap_or(here)
+}
+
+const USAGE: &str = "usage: cargo xtask vv <table>
+
+tables:
+  exo [--check] [--cases 1,9,17] [--closed-loop|--no-closed-loop] [--local-loop]
+                  41 exo V&V cases vs the report (docs/vv/exo.md, docs/vv/exo.json)
+  exo-robustness [--trials 1000] [--seed S]
+                  convergence from far-off guesses (docs/vv/exo-robustness.md)";
+
+/// Dispatches `cargo xtask vv <table> …`.
+pub fn run(args: &[String]) -> anyhow::Result<()> {
+    match args.first().map(String::as_str) {
+        Some("exo") => exo::run(&args[1..]),
+        Some("exo-robustness") => robustness::run(&args[1..]),
+        Some("-h" | "--help" | "help") => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        _ => {
+            eprintln!("{USAGE}");
+            std::process::exit(2)
+        }
+    }
+}
