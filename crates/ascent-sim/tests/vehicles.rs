@@ -66,3 +66,45 @@ fn x33_surrogate_first_estimate() {
     assert!(s.stages[0].sea_level_thrust_to_weight > 1.0);
     assert!(v.stage_aero[0].is_some(), "X-33 surrogate flies the lifting-body table");
 }
+
+/// The `boosters` and `jettisons` fields reach the model: lift-off mass, booster summary, and
+/// field-named errors (test vehicle `tests/data/strap-on-core.ron`).
+#[test]
+fn strap_on_boosters_and_jettisons_are_read() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/strap-on-core.ron");
+    let src = Source::read(&path).unwrap_or_else(|e| panic!("{e}"));
+    let v = load_vehicle(&src).unwrap_or_else(|e| panic!("{e}"));
+    // core 220 t + 2 × (3 t + 24.7564 t) strap-ons + 1.5 t fairing (carried until released)
+    // + upper 23 t + payload 5 t.
+    let expected_kg = 220_000.0 + 2.0 * (3000.0 + 24_756.4) + 1500.0 + 23_000.0 + 5000.0;
+    assert!(
+        (v.model.liftoff_mass_kg() - expected_kg).abs() < MASS_TOL_KG,
+        "{}",
+        v.model.liftoff_mass_kg()
+    );
+    let stage = &v.model.stages()[0];
+    assert_eq!(stage.boosters().len(), 1);
+    assert_eq!(stage.boosters()[0].count, 2);
+    assert_eq!(stage.jettisons().len(), 1);
+    let s = v.model.summary();
+    assert_eq!(s.stages[0].boosters.len(), 1, "booster summary missing");
+    assert!(
+        v.defaults.iter().any(|d| d.contains("boosters[0].drop = AtBurnout")),
+        "{:?}",
+        v.defaults
+    );
+
+    // A negative inert mass is rejected with the field path.
+    let text = std::fs::read_to_string(&path).expect("read");
+    let bad = text.replace("inert_mass_kg: 3000.0", "inert_mass_kg: -3000.0");
+    let dir = std::env::temp_dir().join(format!("ascent-strap-on-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("tmp dir");
+    let bad_path = dir.join("bad.ron");
+    std::fs::write(&bad_path, bad).expect("write");
+    let err = Source::read(&bad_path).and_then(|s| load_vehicle(&s)).expect_err("must fail");
+    let msg = err.to_string();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(msg.contains("stages[0].boosters[0].inert_mass_kg"), "{msg}");
+    assert!(msg.contains("bad.ron"), "{msg}");
+}

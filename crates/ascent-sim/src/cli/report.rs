@@ -235,6 +235,25 @@ fn vehicle_sections(v: &VehicleConfig, model: &Vehicle) -> Vec<Section> {
         for g in st.engines() {
             sec.row("engines", engine_line(g.count, &g.name, &g.propulsion));
         }
+        for (b, bs) in st.boosters().iter().zip(&ss.boosters) {
+            sec.row(
+                "boosters",
+                format!(
+                    "{}; inert {:.1} kg and propellant {:.1} kg each; burnout {:.3} s, dropped {:.3} s",
+                    engine_line(b.count, &b.name, &b.propulsion),
+                    b.inert_mass_kg,
+                    b.propellant_mass_kg,
+                    bs.burnout_s,
+                    bs.drop_s
+                ),
+            );
+        }
+        for j in st.jettisons() {
+            sec.row(
+                "jettison",
+                format!("{} {:.1} kg at {:.3} s", j.name, j.mass_kg, j.time_since_stage_ignition_s),
+            );
+        }
         let aero = v
             .stage_aero
             .get(k)

@@ -11,7 +11,8 @@ use ascent_models::propulsion::{
     ThrustCurveParams,
 };
 use ascent_models::vehicle::{
-    Coast, EngineGroup, Stage, StageParams, StagingEvent, Vehicle, VehicleParams,
+    BoosterDrop, BoosterGroup, Coast, EngineGroup, Jettison, Stage, StageParams, StagingEvent,
+    Vehicle, VehicleParams,
 };
 use serde::Deserialize;
 
@@ -90,6 +91,64 @@ pub struct StageDto {
     /// Coast before the next stage ignites (default none).
     #[serde(default)]
     pub coast_after: Option<CoastDto>,
+    /// Strap-on booster groups that ignite with this stage, burn in parallel with its engines and
+    /// are dropped at their own burnout or at a given time (default none).
+    #[serde(default)]
+    pub boosters: Vec<BoosterDto>,
+    /// Masses released at given times during this stage's burn: fairing, escape tower (default
+    /// none).
+    #[serde(default)]
+    pub jettisons: Vec<JettisonDto>,
+}
+
+/// A group of identical strap-on boosters as written.
+///
+/// ```text
+/// engine: a Liquid or Solid engine entry (its `count` is the number of boosters)
+/// inert_mass_kg >= 0 (of one booster, dropped with it); propellant_mass_kg > 0 (of one booster)
+/// drop: AtBurnout (default) or AtTime(time_since_stage_ignition_s: > 0, within the stage burn)
+/// ```
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename = "Booster", deny_unknown_fields)]
+pub struct BoosterDto {
+    /// Engine or motor of one booster, with the number of boosters as its `count`.
+    pub engine: EngineDto,
+    /// Inert mass of one booster, kg.
+    pub inert_mass_kg: f64,
+    /// Propellant of one booster, kg.
+    pub propellant_mass_kg: f64,
+    /// When the group is dropped (default at its burnout).
+    #[serde(default)]
+    pub drop: Option<BoosterDropDto>,
+}
+
+/// When a booster group is dropped.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum BoosterDropDto {
+    /// At the group's own burnout.
+    AtBurnout,
+    /// At a time since stage ignition, s; boosters still burning then are shut down.
+    AtTime {
+        /// Drop time since stage ignition, s (> 0).
+        time_since_stage_ignition_s: f64,
+    },
+}
+
+/// A mass released at a given time during the stage's burn.
+///
+/// ```text
+/// mass_kg > 0; time_since_stage_ignition_s > 0 and within the stage burn
+/// ```
+#[derive(Debug, Clone, Deserialize)]
+#[serde(rename = "Jettison", deny_unknown_fields)]
+pub struct JettisonDto {
+    /// Name shown in summaries (e.g. `"fairing"`).
+    pub name: String,
+    /// Released mass, kg.
+    pub mass_kg: f64,
+    /// Release time since stage ignition, s.
+    pub time_since_stage_ignition_s: f64,
 }
 
 /// An engine (or a group of identical engines) as written.
@@ -352,6 +411,46 @@ fn stage(
             Coast::Free { min_duration_s: min, max_duration_s: max }
         }
     };
+    let mut boosters = Vec::with_capacity(s.boosters.len());
+    for (j, b) in s.boosters.into_iter().enumerate() {
+        let ba = format!("{at}.boosters[{j}]");
+        let inert = src.non_negative(&join(&ba, "inert_mass_kg"), b.inert_mass_kg)?;
+        let b_prop = src.positive(&join(&ba, "propellant_mass_kg"), b.propellant_mass_kg)?;
+        let group = engine(src, &join(&ba, "engine"), b.engine, b_prop, g0, defaults)?;
+        let drop = match b.drop {
+            None => {
+                defaults.push(format!("{ba}.drop = AtBurnout"));
+                BoosterDrop::AtBurnout
+            }
+            Some(BoosterDropDto::AtBurnout) => BoosterDrop::AtBurnout,
+            Some(BoosterDropDto::AtTime { time_since_stage_ignition_s }) => BoosterDrop::AtTime {
+                time_since_stage_ignition_s: src.positive(
+                    &join(&ba, "drop.time_since_stage_ignition_s"),
+                    time_since_stage_ignition_s,
+                )?,
+            },
+        };
+        boosters.push(BoosterGroup {
+            name: group.name,
+            count: group.count,
+            propulsion: group.propulsion,
+            inert_mass_kg: inert,
+            propellant_mass_kg: b_prop,
+            drop,
+        });
+    }
+    let mut jettisons = Vec::with_capacity(s.jettisons.len());
+    for (j, x) in s.jettisons.into_iter().enumerate() {
+        let ja = format!("{at}.jettisons[{j}]");
+        jettisons.push(Jettison {
+            name: x.name,
+            mass_kg: src.positive(&join(&ja, "mass_kg"), x.mass_kg)?,
+            time_since_stage_ignition_s: src.positive(
+                &join(&ja, "time_since_stage_ignition_s"),
+                x.time_since_stage_ignition_s,
+            )?,
+        });
+    }
     let stage_aero = aero.as_ref().map(|a| a.model.clone());
     let st = src.model(
         at,
@@ -361,8 +460,8 @@ fn stage(
             propellant_mass_kg: prop,
             propellant_limit_enforced: true,
             engines,
-            boosters: Vec::new(),
-            jettisons: Vec::new(),
+            boosters,
+            jettisons,
             aero: stage_aero,
             staging,
             coast_after,
