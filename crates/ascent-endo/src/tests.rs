@@ -42,6 +42,9 @@ const AD_FD_REL_TOL: f64 = 1e-6;
 /// Relative step of the central differences of H: truncation (δ/H_ρ)²/6 ≈ 1e-9 relative for a
 /// 7 km density scale height (δ ≈ 0.6 m), round-off ≈ 1e-16·|H|/δ ≈ 1e-9 relative.
 const COSTATE_FD_STEP: f64 = 1e-7;
+/// The central difference is repeated with the step divided by this ratio; at smooth points the
+/// two agree to O(δ²) (far inside `AD_FD_REL_TOL`).
+const FD_CONSISTENCY_RATIO: f64 = 4.0;
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
@@ -69,16 +72,30 @@ proptest! {
         let (_, ad) = costate_rate(&model, t, &x, &p, &ctrl);
         let mut scale: f64 = 1e-3;
         let mut fd = [0.0; 6];
-        for i in 0..6 {
-            let d = COSTATE_FD_STEP * (1.0 + x[i].abs());
+        let mut fd_fine = [0.0; 6];
+        let central = |i: usize, d: f64| {
             let (mut xp, mut xm) = (x, x);
             xp[i] += d;
             xm[i] -= d;
             let hp = hamiltonian(&model, t, &xp, &p, &ctrl.one_b, ctrl.lambda_q_alpha, is_c).0;
             let hm = hamiltonian(&model, t, &xm, &p, &ctrl.one_b, ctrl.lambda_q_alpha, is_c).0;
-            fd[i] = -(hp - hm) / (2.0 * d);
+            -(hp - hm) / (2.0 * d)
+        };
+        for i in 0..6 {
+            let d = COSTATE_FD_STEP * (1.0 + x[i].abs());
+            fd[i] = central(i, d);
+            fd_fine[i] = central(i, d / FD_CONSISTENCY_RATIO);
             scale = scale.max(fd[i].abs());
         }
+        // The central difference is an oracle only where H is smooth on the scale of the step.
+        // US-76 has kinks in dρ/dh and da/dh at its layer bases (documented physics of the
+        // standard); a sample within one step (~0.6 m) of a base gives a central difference that
+        // mixes both sides and changes with the step, while AD returns the one-sided derivative.
+        // Such samples are rejected (proptest fails if too many are, so a systematic AD error
+        // cannot hide here).
+        let oracle_consistent = (0..6)
+            .all(|i| (fd[i] - fd_fine[i]).abs() <= AD_FD_REL_TOL * scale);
+        prop_assume!(oracle_consistent, "FD oracle not converged: sample within a step of a kink");
         for i in 0..6 {
             prop_assert!((ad[i] - fd[i]).abs() <= AD_FD_REL_TOL * scale,
                 "component {i}: AD {} vs FD {} (scale {scale}), status {:?}", ad[i], fd[i], ctrl.status);
