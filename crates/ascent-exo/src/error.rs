@@ -37,6 +37,46 @@ impl core::fmt::Display for ArcSequenceError {
     }
 }
 
+/// Why an [`crate::ExoGuess`] does not fit its problem (see [`crate::solve_from_guess`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum GuessError {
+    /// `coast_durations_s` must have one entry per coast arc of the problem.
+    CoastCount {
+        /// Coast arcs of the problem.
+        expected: usize,
+        /// Entries in the guess.
+        got: usize,
+    },
+    /// A field (component `index` of a vector field) is non-finite or outside its allowed
+    /// range `min ..= max` (the bound is exclusive where the field's doc says so).
+    OutOfRange {
+        /// Field name with its unit suffix, e.g. `"coast_durations_s"`.
+        field: &'static str,
+        /// Component or entry index (0 for a scalar).
+        index: usize,
+        /// The rejected value.
+        value: f64,
+        /// Lower end of the allowed range.
+        min: f64,
+        /// Upper end of the allowed range.
+        max: f64,
+    },
+}
+
+impl core::fmt::Display for GuessError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::CoastCount { expected, got } => {
+                write!(f, "coast_durations_s has {got} entries, the problem has {expected} coasts")
+            }
+            Self::OutOfRange { field, index, value, min, max } => {
+                write!(f, "{field}[{index}] = {value} is outside the allowed range [{min}, {max}]")
+            }
+        }
+    }
+}
+
 /// Errors of the exo-atmospheric solver.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
@@ -85,6 +125,20 @@ pub enum ExoError {
         n_iterations: usize,
         /// Final residual 2-norm of the best attempt.
         residual_norm: f64,
+    },
+    /// A guess passed to [`crate::solve_from_guess`] does not fit the problem.
+    #[error("invalid guess: {0}")]
+    InvalidGuess(GuessError),
+    /// The solution converged but fails a necessary condition of the maximum principle
+    /// ([`crate::Optimality`]), and no fallback produced one that passes.
+    #[error("solution fails the optimality check: {condition} on arc {arc} (violation {violation:e})")]
+    NotOptimal {
+        /// The condition violated (see [`crate::Optimality::violations`]).
+        condition: &'static str,
+        /// Arc where it is violated.
+        arc: usize,
+        /// Size of the violation (normalised switching function, or −κ₀).
+        violation: f64,
     },
     /// A warm start does not fit the problem (arc counts differ).
     #[error("warm start has {warm_arcs} arcs remaining, the problem has {problem_arcs}")]

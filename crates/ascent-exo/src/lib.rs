@@ -108,17 +108,25 @@ mod burn;
 mod coast;
 pub mod dogleg;
 mod error;
+mod from_guess;
 mod guess;
 pub mod kepler;
 mod node;
+mod optimality;
 mod problem;
+mod safeguard;
 mod shooting;
 mod solution;
 mod solver;
 mod units;
 
 pub use dogleg::{DoglegOptions, DoglegReport, NonlinearSystem, Termination};
-pub use error::{ArcSequenceError, ExoError};
+pub use error::{ArcSequenceError, ExoError, GuessError};
+pub use from_guess::{ExoGuess, solve_from_guess, validate_guess};
+pub use optimality::{
+    ArcOptimality, CoastBound, CoastSwitch, LawdenSign, Optimality, SWITCHING_ABS_TOL, Violation,
+};
 pub use problem::{ArcSpec, BurnDuration, ExoProblem};
+pub use safeguard::{GuardedSolution, GuessRejection, SolvePath, solve_guarded};
 pub use solution::{ArcKind, ArcSolution, ExoSolution, SolveStats, TrajectoryPoint};
 pub use solver::{SolverOptions, solve, solve_warm};

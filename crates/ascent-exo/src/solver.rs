@@ -128,7 +128,7 @@ pub(crate) fn omegas_at(sys: &Shooting<'_>, z: &DVector<f64>) -> Result<Vec<f64>
         .collect())
 }
 
-fn validate(options: &SolverOptions) -> Result<(), ExoError> {
+pub(crate) fn validate(options: &SolverOptions) -> Result<(), ExoError> {
     if options.max_passes < 1 {
         return Err(ExoError::InvalidInput {
             quantity: "max_passes",
@@ -152,7 +152,7 @@ fn validate(options: &SolverOptions) -> Result<(), ExoError> {
 
 /// Outcome of the ω-update passes: the converged (z, ω) or the error, the counters either way,
 /// and the last iterate (z, ω) of an unconverged dog-leg pass (to continue from).
-type PassOutcome =
+pub(crate) type PassOutcome =
     (Result<(DVector<f64>, Vec<f64>), ExoError>, SolveStats, Option<(DVector<f64>, Vec<f64>)>);
 
 /// An unconverged cold-start attempt: ‖s‖, seed, last iterate (z, ω), error.
@@ -162,7 +162,7 @@ type Attempt = (f64, usize, DVector<f64>, Vec<f64>, ExoError);
 const EXPLORE_ITERATIONS: usize = 60;
 
 /// Runs the ω-update passes from (z, ω) with the given dog-leg options.
-fn passes(
+pub(crate) fn passes(
     setup: &Setup<'_>,
     mode: &dyn TerminalConditions,
     mut z: DVector<f64>,
@@ -244,7 +244,7 @@ fn n_sub_of(a: &NdArc) -> usize {
 }
 
 /// Assembles the public solution from a converged z (re-solved ω included in `omegas`).
-fn assemble(
+pub(crate) fn assemble(
     setup: &Setup<'_>,
     mode: &dyn TerminalConditions,
     z: DVector<f64>,

@@ -1,44 +1,57 @@
 //! `cargo xtask vv exo-robustness [--trials 1000] [--seed S]`: convergence of the exo solver
-//! from far-off guesses, written to `docs/vv/exo-robustness.md`.
+//! from prescribed perturbations of each case's optimum, written to
+//! `docs/vv/exo-robustness.md` (issue #3: "convergence from perturbed guesses … success rate
+//! over ≥ 1000 seeded trials, target ≥ 99 %").
 //!
-//! # What is perturbed, and why this way
-//! `ascent-exo` has no public "solve from this guess" entry point: an [`ExoSolution`]'s fields
-//! are crate-private and [`solve_warm`] builds its guess only from a previous *solution*. The
-//! closest public entry point is therefore used: every trial solves case j with
-//! `solve_warm(problem_j, mode_j, donor, δ)`, where the donor is a converged solution and
-//! δ ∈ [0, 81.79 s] a time shift inside the donor's first burn. The warm guess is then the
-//! donor's costate propagated δ forward (eq. 15: the primer rotated by its pitch rate × δ and
-//! rescaled), the donor's coast and final burn (first burn shortened by δ — it is fixed in the
-//! problem, so only the costate moves), the donor's MECO/OMS nodes and ω per arc. Two kinds:
-//! - *self, shifted* (30 % of trials): donor = case j's own solution, δ ~ U(1, 81.79) s;
-//! - *cross-case* (70 %): donor = another case i ≠ j drawn uniformly from the 41 (other modes,
-//!   targets and, for 11 of the 41, another orbit plane), δ = 0 or U(0, 81.79) s with equal
-//!   probability.
+//! # What each trial does
+//! The 41 cases are cold-solved once ([`ascent_exo::solve`]): these are the references. Trial k
+//! takes case k mod 41 (round-robin), its optimal guess ([`ExoSolution::to_guess`]) and
+//! perturbs it with a seeded `Pcg64Mcg`:
+//! - the initial primer p_V rotated by θ_V ~ U(0°, 60°) about a uniformly random axis ⟂ to it;
+//! - the initial p_r rotated by θ_r ~ U(0°, 60°) likewise (independent axis);
+//! - ‖p_V‖ and ‖p_r‖ each × a log-uniform factor in [0.5, 2] (the guess is scale-free, so this
+//!   moves the ratio ‖p_r‖/‖p_V‖, i.e. the primer's turn rate, by a factor in [0.25, 4]);
+//! - the coast t_c → t_c + U(−1, 1)·a, a = max(t_c, 60 s) (± 100 % of the optimal coast; for
+//!   optimal coasts under 60 s = 10 % of the 600 s bound, ± 60 s), clamped to [0, 600 s];
+//! - the final burn × U(0.8, 1.2) (± 20 %), capped at 99 % of burn-out.
 //!
-//! The perturbation is *measured* for every trial rather than prescribed: the angle between the
-//! guess's initial primer p_V and the converged one, the ratio of their magnitudes after the
-//! §8 eq. (13) normalisation, the angle between the p_r, the coast difference (s and fraction of
-//! the 600 s bound) and the final-burn ratio. A trial succeeds when the solve converges
-//! (‖s‖∞ ≤ 1e-11) to the case's cold-start optimum (second burn within
-//! [`SAME_OPTIMUM_TOL_S`]); converging elsewhere is counted separately.
+//! It then solves with [`solve_from_guess`] (*raw*: the guess only, with its one internal
+//! restart) and with [`solve_guarded`] (*safeguarded*: cold-start fallback when the raw result
+//! does not converge or fails the maximum-principle check, `optimality.rs`). A trial
+//! *succeeds* when the returned solution is the case's cold-start optimum: final burn within
+//! [`SAME_OPTIMUM_TOL_S`] and coast within [`SAME_OPTIMUM_TOL_S`] × 10.
 //!
-//! The API that would allow the study the issue describes (costate direction rotated by a
-//! prescribed angle, magnitudes × [0.5, 2], coast ± 100 %, burn ± 20 %) is listed in the page.
+//! The earlier donor-based study (warm starts from other cases' solutions) is kept as a second
+//! table (`robustness/donor.rs`).
 
-use super::cases::{self, BURN1, Case, MAX_COAST_S};
-use ascent_exo::{ExoError, ExoSolution, SolverOptions, solve, solve_warm};
+mod donor;
+
+use super::cases::{self, Case, MAX_COAST_S};
+use ascent_exo::{
+    ExoError, ExoGuess, ExoSolution, SolvePath, SolverOptions, solve, solve_from_guess,
+    solve_guarded,
+};
+use nalgebra::{Rotation3, Unit, Vector3};
 use rand::{RngExt, SeedableRng};
 use std::fmt::Write;
 
-/// Second-burn tolerance for "converged to the same optimum", s.
+/// Final-burn tolerance for "converged to the same optimum", s (coast: 10× this).
 pub const SAME_OPTIMUM_TOL_S: f64 = 1e-3;
 /// Success-rate target of the issue.
 pub const TARGET_SUCCESS: f64 = 0.99;
+/// Largest rotation of p_V and p_r, degrees.
+pub const MAX_ANGLE_DEG: f64 = 60.0;
+/// Magnitude factors are log-uniform in [1/MAG, MAG].
+pub const MAG: f64 = 2.0;
+/// Coast perturbation amplitude floor, s (10 % of the bound).
+pub const COAST_AMPLITUDE_FLOOR_S: f64 = 0.1 * MAX_COAST_S;
+/// Relative final-burn perturbation.
+pub const BURN_REL: f64 = 0.2;
 
 /// Options of the command.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Options {
-    /// Number of trials.
+    /// Number of trials (prescribed study; the donor study runs as many).
     pub trials: usize,
     /// Seed of the Pcg64Mcg generator.
     pub seed: u64,
@@ -60,70 +73,75 @@ pub fn parse(args: &[String]) -> anyhow::Result<Options> {
     Ok(o)
 }
 
-/// How the guess of a trial was made.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Kind {
-    /// The case's own solution shifted by δ.
-    SelfShifted,
-    /// Another case's solution (shifted by δ ≥ 0).
-    CrossCase,
+/// The prescribed perturbation of one trial.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Perturbation {
+    /// Rotation of p_V, deg.
+    pub angle_v_deg: f64,
+    /// Rotation of p_r, deg.
+    pub angle_r_deg: f64,
+    /// ‖p_V‖ factor.
+    pub factor_v: f64,
+    /// ‖p_r‖ factor.
+    pub factor_r: f64,
+    /// Optimal coast, s.
+    pub coast_opt_s: f64,
+    /// Guess coast, s.
+    pub coast_guess_s: f64,
+    /// Coast perturbation / its amplitude, in [−1, 1] before clamping.
+    pub coast_rel: f64,
+    /// Guess final burn / optimal.
+    pub burn_factor: f64,
 }
 
-/// One trial and its outcome.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Trial {
-    /// Case solved.
-    pub case: u32,
-    /// Mode of the case.
-    pub mode: u32,
-    /// Donor case.
-    pub donor: u32,
-    /// Kind of guess.
-    pub kind: Kind,
-    /// Whether the donor starts in the same orbit plane (same initial-state family).
-    pub same_plane: bool,
-    /// Time shift δ, s.
-    pub shift_s: f64,
-    /// Angle between guess and converged initial primer, deg.
-    pub primer_angle_deg: f64,
-    /// ‖p_V guess‖ / ‖p_V converged‖.
-    pub primer_ratio: f64,
-    /// Angle between guess and converged p_r, deg.
-    pub p_r_angle_deg: f64,
-    /// Guess coast − converged coast, s.
-    pub coast_diff_s: f64,
-    /// Guess final burn / converged final burn.
-    pub burn_ratio: f64,
-    /// Outcome.
-    pub outcome: Outcome,
-}
-
-/// Outcome of a trial.
+/// How a solve ended, compared with the reference.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
-    /// Converged to the cold-start optimum in `iterations`.
+    /// The case's optimum, in `iterations`.
     Success {
         /// Dog-leg iterations.
         iterations: usize,
     },
-    /// Converged, but to another extremal (second burn differs by `burn_diff_s`).
-    OtherExtremal {
+    /// Converged to another root.
+    OtherRoot {
         /// Iterations.
         iterations: usize,
-        /// Burn − reference burn, s.
+        /// Final burn − reference, s.
         burn_diff_s: f64,
-        /// κ₀ of §8 Property 1 of that solution (≤ 0: not a true extremal with H(τ_f) = 0).
+        /// κ₀ of §8 Property 1.
         kappa0: f64,
+        /// First violated condition of the optimality check (None: passes).
+        violation: Option<&'static str>,
+        /// Largest wrong-sign excursion of the switching function (see [`lawden_defect`]).
+        lawden: f64,
     },
-    /// Did not converge.
+    /// No solution.
     Failed {
-        /// Termination reason or error.
+        /// Termination or error.
         reason: String,
     },
 }
 
-fn angle_deg(a: &nalgebra::Vector3<f64>, b: &nalgebra::Vector3<f64>) -> f64 {
-    (a.dot(b) / (a.norm() * b.norm())).clamp(-1.0, 1.0).acos().to_degrees()
+/// One trial.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trial {
+    /// Case solved.
+    pub case: u32,
+    /// Its mode.
+    pub mode: u32,
+    /// The perturbation.
+    pub pert: Perturbation,
+    /// Guess only.
+    pub raw: Outcome,
+    /// With the cold-start fallback.
+    pub guarded: Outcome,
+    /// Whether the safeguarded solve fell back to the cold start.
+    pub fell_back: bool,
+}
+
+/// Lawden's interior excursion of a solution ([`ascent_exo::Optimality::lawden_excursion`]).
+pub fn lawden_defect(s: &ExoSolution) -> f64 {
+    s.optimality().lawden_excursion()
 }
 
 fn reason(e: &ExoError) -> String {
@@ -132,60 +150,129 @@ fn reason(e: &ExoError) -> String {
         ExoError::MassDepleted { .. } => "MassDepleted".into(),
         ExoError::KeplerNoConvergence { .. } => "KeplerNoConvergence".into(),
         ExoError::NonFinite { context } => format!("NonFinite({context})"),
-        ExoError::WarmStartMismatch { .. } => "WarmStartMismatch".into(),
+        ExoError::NotOptimal { condition, .. } => format!("NotOptimal({condition})"),
         other => format!("{other}"),
     }
 }
 
-/// Runs one trial: case `c` (reference solution `reference`) from donor `donor` shifted by δ.
-pub fn trial(
-    c: &Case,
-    reference: &ExoSolution,
-    donor_case: &Case,
-    donor: &ExoSolution,
-    kind: Kind,
-    shift_s: f64,
-) -> anyhow::Result<Trial> {
-    let guess = donor.state_at(shift_s);
-    let (pr_ref, pv_ref) = reference.initial_costate_nd();
-    let coast = |s: &ExoSolution| s.coast_durations_s().first().copied().unwrap_or(0.0);
-    let p = c.problem()?;
-    let m = c.target.mode()?;
-    let outcome = match solve_warm(&p, m.as_ref(), donor, shift_s, &SolverOptions::standard()) {
+fn coast(s: &ExoSolution) -> f64 {
+    s.coast_durations_s().first().copied().unwrap_or(0.0)
+}
+
+/// Classifies a solve against the reference.
+pub fn classify(r: &Result<ExoSolution, ExoError>, reference: &ExoSolution) -> Outcome {
+    match r {
         Ok(s) => {
             let d = s.final_burn_duration_s() - reference.final_burn_duration_s();
             let iterations = s.stats().n_iterations;
-            if d.abs() <= SAME_OPTIMUM_TOL_S {
+            if d.abs() <= SAME_OPTIMUM_TOL_S
+                && (coast(s) - coast(reference)).abs() <= 10.0 * SAME_OPTIMUM_TOL_S
+            {
                 Outcome::Success { iterations }
             } else {
-                Outcome::OtherExtremal { iterations, burn_diff_s: d, kappa0: s.kappa0() }
+                if std::env::var("ROBUST_DUMP").is_ok() {
+                    let o = s.optimality();
+                    let a: Vec<String> = o.arcs.iter().map(|a| format!("[{:+.3e} {:+.3e} min {:+.3e} max {:+.3e}]", a.switching_start, a.switching_end, a.switching_min, a.switching_max)).collect();
+                    eprintln!("OTHER burn {:.2} (ref {:.2}) coast {:.1} (ref {:.1}) k0 {:.3} mf {:.1} (ref {:.1}) {}", s.final_burn_duration_s(), reference.final_burn_duration_s(), coast(s), coast(reference), o.kappa0, s.final_mass_kg(), reference.final_mass_kg(), a.join(" "));
+                    let o = reference.optimality();
+                    let a: Vec<String> = o.arcs.iter().map(|a| format!("[{:+.3e} {:+.3e} min {:+.3e} max {:+.3e}]", a.switching_start, a.switching_end, a.switching_min, a.switching_max)).collect();
+                    eprintln!("  REF {}", a.join(" "));
+                }
+                Outcome::OtherRoot {
+                    iterations,
+                    burn_diff_s: d,
+                    kappa0: s.kappa0(),
+                    violation: s.optimality().violations().first().map(|v| v.condition),
+                    lawden: lawden_defect(s),
+                }
             }
         }
-        Err(e) => Outcome::Failed { reason: reason(&e) },
+        Err(e) => Outcome::Failed { reason: reason(e) },
+    }
+}
+
+/// A unit vector ⟂ to `v` at a uniformly random azimuth.
+fn random_perp(v: &Vector3<f64>, rng: &mut rand_pcg::Pcg64Mcg) -> Vector3<f64> {
+    let n = v.normalize();
+    let helper = if n.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+    let a = n.cross(&helper).normalize();
+    let b = n.cross(&a);
+    let phi = rng.random_range(0.0..std::f64::consts::TAU);
+    phi.cos() * a + phi.sin() * b
+}
+
+fn rotate(v: &Vector3<f64>, angle_deg: f64, rng: &mut rand_pcg::Pcg64Mcg) -> Vector3<f64> {
+    let axis = Unit::new_normalize(random_perp(v, rng));
+    Rotation3::from_axis_angle(&axis, angle_deg.to_radians()) * v
+}
+
+/// Draws the perturbed guess of `reference` (module doc).
+pub fn perturb(
+    reference: &ExoSolution,
+    burn_out_s: f64,
+    rng: &mut rand_pcg::Pcg64Mcg,
+) -> (ExoGuess, Perturbation) {
+    let g = reference.to_guess();
+    // Work on (p_V, −p_r) in the guess's scale-free form: p_V with ‖p_V‖ = 1, p_r ∝ −rate.
+    let pv = g.primer_eci.normalize();
+    let pr = -g.primer_rate_eci_per_s;
+    let angle_v_deg = rng.random_range(0.0..=MAX_ANGLE_DEG);
+    let angle_r_deg = rng.random_range(0.0..=MAX_ANGLE_DEG);
+    let factor_v = rng.random_range(-MAG.ln()..=MAG.ln()).exp();
+    let factor_r = rng.random_range(-MAG.ln()..=MAG.ln()).exp();
+    let pv_new = rotate(&pv, angle_v_deg, rng) * factor_v;
+    let pr_new = if pr.norm() > 0.0 { rotate(&pr, angle_r_deg, rng) * factor_r } else { pr };
+    let coast_opt_s = g.coast_durations_s.first().copied().unwrap_or(0.0);
+    let amplitude = coast_opt_s.max(COAST_AMPLITUDE_FLOOR_S);
+    let coast_rel = rng.random_range(-1.0..=1.0);
+    let coast_guess_s = (coast_opt_s + coast_rel * amplitude).clamp(0.0, MAX_COAST_S);
+    let burn_factor = rng.random_range(1.0 - BURN_REL..=1.0 + BURN_REL);
+    let final_burn_s = (g.final_burn_s * burn_factor).min(0.99 * burn_out_s);
+    let guess = ExoGuess {
+        primer_eci: pv_new,
+        primer_rate_eci_per_s: -pr_new / pv_new.norm(),
+        coast_durations_s: if g.coast_durations_s.is_empty() { vec![] } else { vec![coast_guess_s] },
+        final_burn_s,
     };
-    Ok(Trial {
-        case: c.id,
-        mode: c.target.mode_number(),
-        donor: donor_case.id,
-        kind,
-        same_plane: donor_case.family == c.family,
-        shift_s,
-        primer_angle_deg: angle_deg(&guess.primer_nd, &pv_ref),
-        primer_ratio: guess.primer_nd.norm() / pv_ref.norm(),
-        p_r_angle_deg: angle_deg(&guess.p_r_nd, &pr_ref),
-        coast_diff_s: coast(donor) - coast(reference),
-        burn_ratio: donor.final_burn_duration_s() / reference.final_burn_duration_s(),
-        outcome,
+    let pert = Perturbation {
+        angle_v_deg,
+        angle_r_deg,
+        factor_v,
+        factor_r,
+        coast_opt_s,
+        coast_guess_s,
+        coast_rel,
+        burn_factor: final_burn_s / g.final_burn_s,
+    };
+    (guess, pert)
+}
+
+/// Burn-out time of the final burn of case `c`, s.
+fn burn_out_s(reference: &ExoSolution) -> f64 {
+    let last = reference.arcs().last();
+    last.map_or(0.0, |a| {
+        let flow = (a.start_mass_kg - a.end_mass_kg) / a.duration_s;
+        a.start_mass_kg / flow
     })
 }
 
-/// Runs the study: reference cold solves of all cases, then the seeded trials spread
-/// round-robin over the cases.
-pub fn study(o: &Options) -> anyhow::Result<(Vec<Trial>, Vec<u32>)> {
-    let all = cases::all_cases();
+/// Everything the page shows.
+pub struct Study {
+    /// The references (case, cold solution).
+    pub refs: Vec<(Case, ExoSolution)>,
+    /// Cases whose cold solve failed.
+    pub unsolved: Vec<u32>,
+    /// Prescribed trials.
+    pub trials: Vec<Trial>,
+    /// Donor trials.
+    pub donor: Vec<donor::Trial>,
+}
+
+/// Runs the study.
+pub fn study(o: &Options) -> anyhow::Result<Study> {
     let mut refs: Vec<(Case, ExoSolution)> = Vec::new();
     let mut unsolved = Vec::new();
-    for c in all {
+    for c in cases::all_cases() {
         let p = c.problem()?;
         let m = c.target.mode()?;
         match solve(&p, m.as_ref(), &SolverOptions::standard()) {
@@ -196,25 +283,20 @@ pub fn study(o: &Options) -> anyhow::Result<(Vec<Trial>, Vec<u32>)> {
     anyhow::ensure!(refs.len() >= 2, "fewer than two reference solutions");
     let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(o.seed);
     let mut trials = Vec::with_capacity(o.trials);
+    let opts = SolverOptions::standard();
     for k in 0..o.trials {
-        let j = k % refs.len();
-        let (c, reference) = &refs[j];
-        let self_shift = rng.random::<f64>() < 0.3;
-        let (donor_idx, kind, shift_s) = if self_shift {
-            (j, Kind::SelfShifted, rng.random_range(1.0..BURN1.2))
-        } else {
-            let mut i = rng.random_range(0..refs.len() - 1);
-            if i >= j {
-                i += 1;
-            }
-            let shift =
-                if rng.random::<f64>() < 0.5 { 0.0 } else { rng.random_range(0.0..BURN1.2) };
-            (i, Kind::CrossCase, shift)
-        };
-        let (dc, donor) = &refs[donor_idx];
-        trials.push(trial(c, reference, dc, donor, kind, shift_s)?);
+        let (c, reference) = &refs[k % refs.len()];
+        let (guess, pert) = perturb(reference, burn_out_s(reference), &mut rng);
+        let p = c.problem()?;
+        let m = c.target.mode()?;
+        let raw = classify(&solve_from_guess(&p, m.as_ref(), &guess, &opts), reference);
+        let g = solve_guarded(&p, m.as_ref(), &guess, &opts);
+        let fell_back = matches!(&g, Ok(s) if matches!(s.path, SolvePath::ColdStart { .. }));
+        let guarded = classify(&g.map(|s| s.solution), reference);
+        trials.push(Trial { case: c.id, mode: c.target.mode_number(), pert, raw, guarded, fell_back });
     }
-    Ok((trials, unsolved))
+    let donor = donor::study(&refs, o.trials, o.seed)?;
+    Ok(Study { refs, unsolved, trials, donor })
 }
 
 fn quantiles(mut xs: Vec<f64>) -> String {
@@ -223,30 +305,42 @@ fn quantiles(mut xs: Vec<f64>) -> String {
     }
     xs.sort_by(f64::total_cmp);
     let q = |p: f64| xs[((xs.len() - 1) as f64 * p).round() as usize];
-    format!("{:.2} / {:.2} / {:.2} / {:.2} / {:.2}", q(0.0), q(0.1), q(0.5), q(0.9), q(1.0))
+    format!("{:.0} / {:.0} / {:.0} / {:.0} / {:.0}", q(0.0), q(0.1), q(0.5), q(0.9), q(1.0))
 }
 
-fn is_success(t: &Trial) -> bool {
-    matches!(t.outcome, Outcome::Success { .. })
+fn ok(o: &Outcome) -> bool {
+    matches!(o, Outcome::Success { .. })
 }
 
-fn rate(ts: &[&Trial]) -> String {
+fn pct(ts: &[&Trial], f: fn(&Trial) -> bool) -> String {
     let n = ts.len();
-    let s = ts.iter().filter(|t| is_success(t)).count();
+    let s = ts.iter().filter(|t| f(t)).count();
     if n == 0 { "—".into() } else { format!("{s}/{n} ({:.1} %)", 100.0 * s as f64 / n as f64) }
 }
 
+fn row(w: &mut String, name: &str, ts: &[&Trial]) {
+    let _ = writeln!(
+        w,
+        "| {name} | {} | {} | {} |",
+        pct(ts, |t| ok(&t.raw)),
+        pct(ts, |t| ok(&t.guarded)),
+        pct(ts, |t| t.fell_back)
+    );
+}
+
 /// Renders the page.
-pub fn render(o: &Options, trials: &[Trial], unsolved: &[u32], runtime_s: f64) -> String {
+pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
     let mut s = String::new();
     let w = &mut s;
+    let trials = &st.trials;
     let all: Vec<&Trial> = trials.iter().collect();
     let n = trials.len();
-    let n_ok = trials.iter().filter(|t| is_success(t)).count();
-    let n_other =
-        trials.iter().filter(|t| matches!(t.outcome, Outcome::OtherExtremal { .. })).count();
-    let success = n_ok as f64 / n as f64;
-    let _ = writeln!(w, "# Exo solver robustness: convergence from far-off guesses\n");
+    let n_raw = trials.iter().filter(|t| ok(&t.raw)).count();
+    let n_guarded = trials.iter().filter(|t| ok(&t.guarded)).count();
+    let verdict = |x: usize| {
+        if x as f64 >= TARGET_SUCCESS * n as f64 { "**pass**" } else { "**FAIL**" }
+    };
+    let _ = writeln!(w, "# Exo solver robustness: convergence from perturbed guesses\n");
     let _ = writeln!(
         w,
         "Generated by `cargo xtask vv exo-robustness --trials {} --seed {}` in {runtime_s:.0} s (do not \
@@ -255,193 +349,219 @@ pub fn render(o: &Options, trials: &[Trial], unsolved: &[u32], runtime_s: f64) -
     );
     let _ = writeln!(
         w,
-        "**Result: {n_ok}/{n} trials converged to the case's optimum ({:.2} %; target ≥ {:.0} %: {}).** \
-         {n_other} converged to another extremal, {} did not converge. Reference cold solves that \
-         failed (excluded): {}.\n",
-        100.0 * success,
+        "**Raw (guess only, `solve_from_guess`): {n_raw}/{n} trials converged to the case's optimum \
+         ({:.2} %; target ≥ {:.0} %: {}). Safeguarded (`solve_guarded`, cold-start fallback when the \
+         guess fails or its root fails the optimality check): {n_guarded}/{n} ({:.2} %: {}).** \
+         Reference cold solves that failed (excluded): {}.\n",
+        100.0 * n_raw as f64 / n as f64,
         100.0 * TARGET_SUCCESS,
-        if success >= TARGET_SUCCESS { "**pass**" } else { "**FAIL**" },
-        n - n_ok - n_other,
-        if unsolved.is_empty() { "none".to_string() } else { format!("{unsolved:?}") }
+        verdict(n_raw),
+        100.0 * n_guarded as f64 / n as f64,
+        verdict(n_guarded),
+        if st.unsolved.is_empty() { "none".to_string() } else { format!("{:?}", st.unsolved) }
     );
     let _ = writeln!(
         w,
         "## What each trial does\n\n\
-         `ascent-exo` has no public entry point that solves from an arbitrary guess (the fields of \
-         `ExoSolution` are crate-private; `solve_warm` takes a previous solution). Each trial therefore \
-         solves case j with `solve_warm(problem_j, mode_j, donor, δ)` from a *donor* solution:\n\n\
-         - *self, shifted* (30 %): the donor is case j's own solution and δ ~ U(1 s, 81.79 s) — the guess \
-         costate is the optimal one propagated δ along the first burn (eq. 15), the coast, burn and \
-         nodes are the optimal ones;\n\
-         - *cross-case* (70 %): the donor is another of the 41 cases, uniformly (other mode, target, \
-         and for 11 cases another orbit plane), with δ = 0 or U(0, 81.79 s) (equal odds) — costate, coast, \
-         final burn and MECO/OMS nodes all come from a different problem.\n\n\
-         Trials are spread round-robin over the cases ({} per case), seeded Pcg64Mcg. A trial \
-         *succeeds* when the solve converges (‖s‖∞ ≤ 1e-11) to the case's cold-start optimum (second burn \
-         within {SAME_OPTIMUM_TOL_S} s).\n",
-        n / trials.iter().map(|t| t.case).collect::<std::collections::BTreeSet<_>>().len().max(1)
+         Case k mod {} (round-robin, seeded `Pcg64Mcg`), its cold-start optimum as an `ExoGuess` \
+         (`ExoSolution::to_guess`), perturbed: initial primer p_V rotated by θ_V ~ U(0°, {MAX_ANGLE_DEG:.0}°) \
+         about a random axis ⟂ to it; p_r rotated by θ_r ~ U(0°, {MAX_ANGLE_DEG:.0}°) likewise; ‖p_V‖ and ‖p_r‖ each × \
+         log-uniform [1/{MAG}, {MAG}] (the guess is scale-free: this changes ‖p_r‖/‖p_V‖ by 1/4 … 4); \
+         coast t_c + U(−1, 1)·max(t_c, {COAST_AMPLITUDE_FLOOR_S:.0} s) clamped to [0, {MAX_COAST_S:.0} s]; \
+         final burn × U({:.1}, {:.1}) (capped at 99 % of burn-out). *Success*: the returned \
+         solution has the reference's final burn within {SAME_OPTIMUM_TOL_S} s and coast within {} s.\n",
+        st.refs.len(),
+        1.0 - BURN_REL,
+        1.0 + BURN_REL,
+        10.0 * SAME_OPTIMUM_TOL_S
     );
     let _ = writeln!(
         w,
-        "## Measured size of the perturbations\n\nQuantiles min / 10 % / median / 90 % / max over all trials.\n\n\
-         | quantity | self, shifted | cross-case |\n|---|---|---|"
+        "## Success rate by perturbation size\n\n| subset | raw | safeguarded | fell back to cold |\n|---|---|---|---|"
     );
-    let by = |k: Kind| trials.iter().filter(move |t| t.kind == k);
-    type Quantity = (&'static str, fn(&Trial) -> f64);
-    let rows: [Quantity; 5] = [
-        ("angle between guess and optimal initial primer p_V (°)", |t| t.primer_angle_deg),
-        ("‖p_V guess‖ / ‖p_V optimal‖ (eq. 13 normalisation)", |t| t.primer_ratio),
-        ("angle between guess and optimal p_r (°)", |t| t.p_r_angle_deg),
-        ("coast guess − optimal (s; bound 600 s)", |t| t.coast_diff_s),
-        ("final burn guess / optimal", |t| t.burn_ratio),
-    ];
-    for (name, f) in rows {
+    row(w, "all", &all);
+    let bins = [(0.0, 15.0), (15.0, 30.0), (30.0, 45.0), (45.0, 60.01)];
+    for (lo, hi) in bins {
+        let sub: Vec<&Trial> =
+            all.iter().copied().filter(|t| t.pert.angle_v_deg >= lo && t.pert.angle_v_deg < hi).collect();
+        row(w, &format!("θ_V {lo:.0}–{:.0}°", hi.min(60.0)), &sub);
+    }
+    for (lo, hi) in bins {
+        let sub: Vec<&Trial> =
+            all.iter().copied().filter(|t| t.pert.angle_r_deg >= lo && t.pert.angle_r_deg < hi).collect();
+        row(w, &format!("θ_r {lo:.0}–{:.0}°", hi.min(60.0)), &sub);
+    }
+    for (lo, hi) in bins {
+        let sub: Vec<&Trial> = all
+            .iter()
+            .copied()
+            .filter(|t| {
+                let a = t.pert.angle_v_deg.max(t.pert.angle_r_deg);
+                a >= lo && a < hi
+            })
+            .collect();
+        row(w, &format!("max(θ_V, θ_r) {lo:.0}–{:.0}°", hi.min(60.0)), &sub);
+    }
+    let ratio = |t: &Trial| t.pert.factor_r / t.pert.factor_v;
+    for (name, lo, hi) in [
+        ("‖p_r‖/‖p_V‖ × 0.25–0.5", 0.0, 0.5),
+        ("‖p_r‖/‖p_V‖ × 0.5–2", 0.5, 2.0),
+        ("‖p_r‖/‖p_V‖ × 2–4", 2.0, 4.1),
+    ] {
+        let sub: Vec<&Trial> =
+            all.iter().copied().filter(|t| ratio(t) >= lo && ratio(t) < hi).collect();
+        row(w, name, &sub);
+    }
+    for (name, lo, hi) in [("|coast perturbation| < 50 %", 0.0, 0.5), ("|coast perturbation| 50–100 %", 0.5, 1.01)] {
+        let sub: Vec<&Trial> =
+            all.iter().copied().filter(|t| t.pert.coast_rel.abs() >= lo && t.pert.coast_rel.abs() < hi).collect();
+        row(w, name, &sub);
+    }
+    for (name, lo, hi) in [("|burn perturbation| < 10 %", 0.0, 0.1), ("|burn perturbation| 10–20 %", 0.1, 0.21)] {
+        let sub: Vec<&Trial> = all
+            .iter()
+            .copied()
+            .filter(|t| (t.pert.burn_factor - 1.0).abs() >= lo && (t.pert.burn_factor - 1.0).abs() < hi)
+            .collect();
+        row(w, name, &sub);
+    }
+    let _ = writeln!(w, "\n## By mode\n\n| mode | raw | safeguarded | fell back to cold |\n|---|---|---|---|");
+    for mode in [31, 43, 41, 51, 46] {
+        let sub: Vec<&Trial> = all.iter().copied().filter(|t| t.mode == mode).collect();
+        row(w, &mode.to_string(), &sub);
+    }
+    let its = |f: fn(&Trial) -> Option<usize>| -> Vec<f64> {
+        trials.iter().filter_map(f).map(|x| x as f64).collect()
+    };
+    let _ = writeln!(
+        w,
+        "\n## Iterations\n\nDog-leg iterations summed over the ω passes (min / 10 % / median / 90 % / max): \
+         raw successes {}; safeguarded trials that fell back (guess + cold) {}. A cold solve \
+         alone takes 14–27 (79–194 for cases 4, 20, 40, 41), a 1 Hz warm cycle ≈ 5.\n",
+        quantiles(its(|t| match t.raw {
+            Outcome::Success { iterations } => Some(iterations),
+            _ => None,
+        })),
+        quantiles(its(|t| match (&t.guarded, t.fell_back) {
+            (Outcome::Success { iterations }, true) => Some(*iterations),
+            _ => None,
+        })),
+    );
+    let _ = writeln!(
+        w,
+        "## Where the raw solve ends when it misses the optimum\n\n| outcome | trials |\n|---|---|"
+    );
+    let mut reasons: std::collections::BTreeMap<String, usize> = Default::default();
+    for t in trials {
+        let r = match &t.raw {
+            Outcome::Success { .. } => continue,
+            Outcome::Failed { reason } => format!("no convergence: {reason}"),
+            Outcome::OtherRoot { violation: Some(v), .. } => format!("other root, flagged: {v}"),
+            Outcome::OtherRoot { kappa0, .. } if *kappa0 > 0.0 => {
+                "other root, passes the check (a genuine local extremal)".into()
+            }
+            Outcome::OtherRoot { .. } => "other root, κ₀ ≤ 0".into(),
+        };
+        *reasons.entry(r).or_default() += 1;
+    }
+    for (r, k) in &reasons {
+        let _ = writeln!(w, "| {r} | {k} |");
+    }
+    let _ = writeln!(
+        w,
+        "\n| case | θ_V (°) | θ_r (°) | ‖p_r‖/‖p_V‖ factor | coast guess / opt (s) | burn factor | raw outcome | safeguarded |\n|---|---|---|---|---|---|---|---|"
+    );
+    let misses: Vec<&Trial> = trials.iter().filter(|t| !ok(&t.raw)).collect();
+    for t in misses.iter().take(40) {
+        let out = |o: &Outcome| match o {
+            Outcome::Success { iterations } => format!("optimum ({iterations} it)"),
+            Outcome::Failed { reason } => reason.clone(),
+            Outcome::OtherRoot { iterations, burn_diff_s, kappa0, violation, lawden } => format!(
+                "other root Δt_f {burn_diff_s:+.4} s, κ₀ {kappa0:.3}, S̃ defect {lawden:.1e}{} ({iterations} it)",
+                violation.map_or(String::new(), |v| format!(", flagged: {v}"))
+            ),
+        };
         let _ = writeln!(
             w,
-            "| {name} | {} | {} |",
-            quantiles(by(Kind::SelfShifted).map(f).collect()),
-            quantiles(by(Kind::CrossCase).map(f).collect())
+            "| {} | {:.1} | {:.1} | {:.2} | {:.0} / {:.0} | {:.3} | {} | {} |",
+            t.case,
+            t.pert.angle_v_deg,
+            t.pert.angle_r_deg,
+            ratio(t),
+            t.pert.coast_guess_s,
+            t.pert.coast_opt_s,
+            t.pert.burn_factor,
+            out(&t.raw),
+            out(&t.guarded)
         );
     }
-    let _ = writeln!(
-        w,
-        "\n## Success rate by guess kind and by primer error\n\n| subset | success |\n|---|---|"
-    );
-    let _ = writeln!(w, "| all | {} |", rate(&all));
-    for (name, k) in [("self, shifted", Kind::SelfShifted), ("cross-case", Kind::CrossCase)] {
-        let _ = writeln!(w, "| {name} | {} |", rate(&by(k).collect::<Vec<_>>()));
-    }
-    for (name, same) in [
-        ("cross-case, donor in the same plane", true),
-        ("cross-case, donor in another plane", false),
-    ] {
-        let sub: Vec<&Trial> = by(Kind::CrossCase).filter(|t| t.same_plane == same).collect();
-        let _ = writeln!(w, "| {name} | {} |", rate(&sub));
-    }
-    for (lo, hi) in [(0.0, 10.0), (10.0, 30.0), (30.0, 60.0), (60.0, 90.0), (90.0, 180.1)] {
-        let sub: Vec<&Trial> =
-            trials.iter().filter(|t| t.primer_angle_deg >= lo && t.primer_angle_deg < hi).collect();
-        let _ = writeln!(w, "| primer angle {lo:.0}–{:.0}° | {} |", hi.min(180.0), rate(&sub));
-    }
-    let big_coast: Vec<&Trial> =
-        trials.iter().filter(|t| t.coast_diff_s.abs() > 0.25 * MAX_COAST_S).collect();
-    let _ = writeln!(w, "| coast error > 150 s | {} |", rate(&big_coast));
-    let _ = writeln!(w, "\n## By mode\n\n| mode | success |\n|---|---|");
-    for mode in [31, 43, 41, 51, 46] {
-        let sub: Vec<&Trial> = trials.iter().filter(|t| t.mode == mode).collect();
-        let _ = writeln!(w, "| {mode} | {} |", rate(&sub));
+    if misses.len() > 40 {
+        let _ = writeln!(w, "\n({} more not listed.)", misses.len() - 40);
     }
     let _ = writeln!(
         w,
-        "\n## By case\n\n| case | mode | success | median iterations |\n|---|---|---|---|"
+        "\n## By case\n\n| case | mode | raw | safeguarded | fell back | median raw iterations |\n|---|---|---|---|---|---|"
     );
-    let mut ids: Vec<u32> = trials.iter().map(|t| t.case).collect();
-    ids.dedup();
-    ids.sort_unstable();
-    ids.dedup();
-    for id in ids {
-        let sub: Vec<&Trial> = trials.iter().filter(|t| t.case == id).collect();
+    for (c, _) in &st.refs {
+        let sub: Vec<&Trial> = all.iter().copied().filter(|t| t.case == c.id).collect();
         let mut it: Vec<usize> = sub
             .iter()
-            .filter_map(|t| match t.outcome {
+            .filter_map(|t| match t.raw {
                 Outcome::Success { iterations } => Some(iterations),
                 _ => None,
             })
             .collect();
         it.sort_unstable();
         let med = it.get(it.len() / 2).map_or("—".into(), |x| x.to_string());
-        let _ = writeln!(w, "| {id} | {} | {} | {med} |", sub[0].mode, rate(&sub));
-    }
-    let its: Vec<f64> = trials
-        .iter()
-        .filter_map(|t| match t.outcome {
-            Outcome::Success { iterations } => Some(iterations as f64),
-            _ => None,
-        })
-        .collect();
-    let _ = writeln!(
-        w,
-        "\n## Iterations of the successful trials\n\nmin / 10 % / median / 90 % / max: {} (dog-leg \
-         iterations summed over the ω passes; a cold solve takes 14–28, a 1 Hz warm cycle ≈ 5).\n",
-        quantiles(its)
-    );
-    for kind in [Kind::SelfShifted, Kind::CrossCase] {
-        let v: Vec<f64> = trials
-            .iter()
-            .filter(|t| t.kind == kind)
-            .filter_map(|t| match t.outcome {
-                Outcome::Success { iterations } => Some(iterations as f64),
-                _ => None,
-            })
-            .collect();
-        let _ = writeln!(w, "- {kind:?}: {}", quantiles(v));
-    }
-    let _ = writeln!(w, "\n## Failures\n");
-    let fails: Vec<&Trial> = trials.iter().filter(|t| !is_success(t)).collect();
-    if fails.is_empty() {
-        let _ = writeln!(w, "None.");
-    } else {
-        let mut reasons: std::collections::BTreeMap<String, usize> = Default::default();
-        for t in &fails {
-            let r = match &t.outcome {
-                Outcome::Failed { reason } => reason.clone(),
-                Outcome::OtherExtremal { kappa0, .. } if *kappa0 > 0.0 => {
-                    "converged to another extremal (κ₀ > 0)".into()
-                }
-                Outcome::OtherExtremal { .. } => "converged to a non-extremal root (κ₀ ≤ 0)".into(),
-                Outcome::Success { .. } => continue,
-            };
-            *reasons.entry(r).or_default() += 1;
-        }
-        let _ = writeln!(w, "| termination | trials |\n|---|---|");
-        for (r, k) in &reasons {
-            let _ = writeln!(w, "| {r} | {k} |");
-        }
         let _ = writeln!(
             w,
-            "\n| case | donor | kind | same plane | δ (s) | primer angle (°) | coast diff (s) | burn ratio | outcome |\n|---|---|---|---|---|---|---|---|---|"
+            "| {} | {} | {} | {} | {} | {med} |",
+            c.id,
+            c.target.mode_number(),
+            pct(&sub, |t| ok(&t.raw)),
+            pct(&sub, |t| ok(&t.guarded)),
+            pct(&sub, |t| t.fell_back)
         );
-        for t in fails.iter().take(60) {
-            let out = match &t.outcome {
-                Outcome::Failed { reason } => reason.clone(),
-                Outcome::OtherExtremal { iterations, burn_diff_s, kappa0 } => {
-                    format!("other root, Δt {burn_diff_s:+.2} s, κ₀ {kappa0:.3} ({iterations} it)")
-                }
-                Outcome::Success { .. } => String::new(),
-            };
-            let _ = writeln!(
-                w,
-                "| {} | {} | {:?} | {} | {:.1} | {:.1} | {:.1} | {:.3} | {out} |",
-                t.case,
-                t.donor,
-                t.kind,
-                t.same_plane,
-                t.shift_s,
-                t.primer_angle_deg,
-                t.coast_diff_s,
-                t.burn_ratio
-            );
-        }
-        if fails.len() > 60 {
-            let _ = writeln!(w, "\n({} more not listed.)", fails.len() - 60);
-        }
     }
     let _ = writeln!(
         w,
-        "\n## The API the prescribed-perturbation study needs\n\n\
-         The issue's study (initial primer rotated by a prescribed 30–60°, costate magnitudes × U(0.5, 2), \
-         coast ± 100 % of its bound, final burn ± 20 %) needs, in `ascent-exo`, a public guess type and \
-         entry point, e.g.\n\n\
-         ```rust\n\
-         pub struct ExoGuess {{ pub p_r0_nd: Vector3<f64>, pub p_v0_nd: Vector3<f64>,\n\
-         \x20                     pub coast_durations_s: Vec<f64>, pub final_burn_s: f64 }}\n\
-         pub fn solve_from_guess(problem: &ExoProblem, mode: &dyn TerminalConditions,\n\
-         \x20                       guess: &ExoGuess, options: &SolverOptions) -> Result<ExoSolution, ExoError>;\n\
-         ```\n\n\
-         filling the nodes by forward propagation (as `guess::forward_fill` does for cold seeds) and ω \
-         from the initial radius, so that a perturbed guess is exactly the perturbed costate and \
-         durations. With it this command would draw those perturbations instead of donors.\n"
+        "\n## The optimality check on the 41 references\n\nκ₀ (§8 Property 1), the model defect \
+         S̃(τ_f) = −H₀(τ_f)/κ₀ (Property 2 under linear gravity), and the largest wrong-sign excursion of \
+         the switching function beyond it (final burn: −min S̃; coast: max S̃; `optimality.rs`).\n\n\
+         | case | κ₀ | S̃(τ_f) | final burn min S̃ | coast max S̃ | coast max ‖p_V‖/‖p_V(ignition)‖ | coast (s) | passes |\n|---|---|---|---|---|---|---|---|"
     );
+    for (c, r) in &st.refs {
+        let o = r.optimality();
+        let coast_ratio = o
+            .arcs
+            .iter()
+            .find(|a| a.lawden == ascent_exo::LawdenSign::NonPositive)
+            .map_or("—".into(), |a| format!("{:.5}", a.primer_ratio_max));
+        let coast_max = o
+            .arcs
+            .iter()
+            .find(|a| a.lawden == ascent_exo::LawdenSign::NonPositive)
+            .map_or("—".into(), |a| format!("{:+.2e}", a.switching_max));
+        let burn_min = o.arcs.last().map_or(f64::NAN, |a| a.switching_min);
+        let _ = writeln!(
+            w,
+            "| {} | {:.4} | {:+.2e} | {burn_min:+.2e} | {coast_max} | {coast_ratio} | {:.1} | {} |",
+            c.id,
+            o.kappa0,
+            o.final_switching,
+            coast(r),
+            if o.is_satisfied() { "yes" } else { "**no**" }
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\n## Second table: the earlier donor-based trials\n\nEach of {} trials solves case j with \
+         `solve_warm` from a *donor*: case j's own solution shifted by δ ~ U(1, 81.79 s) (30 %), or \
+         another case's solution (70 %; other mode, target and for 11 cases another plane). Method: \
+         `xtask/src/vv/robustness/donor.rs`.\n",
+        st.donor.len()
+    );
+    donor::render(w, &st.donor);
     s
 }
 
@@ -449,19 +569,16 @@ pub fn render(o: &Options, trials: &[Trial], unsolved: &[u32], runtime_s: f64) -
 pub fn run(args: &[String]) -> anyhow::Result<()> {
     let o = parse(args)?;
     let clock = std::time::Instant::now();
-    let (trials, unsolved) = study(&o)?;
+    let st = study(&o)?;
     let runtime = clock.elapsed().as_secs_f64();
     let root = super::workspace_root();
     std::fs::create_dir_all(root.join("docs/vv"))?;
-    std::fs::write(
-        root.join("docs/vv/exo-robustness.md"),
-        render(&o, &trials, &unsolved, runtime),
-    )?;
-    let ok = trials.iter().filter(|t| is_success(t)).count();
+    std::fs::write(root.join("docs/vv/exo-robustness.md"), render(&o, &st, runtime))?;
+    let raw = st.trials.iter().filter(|t| ok(&t.raw)).count();
+    let guarded = st.trials.iter().filter(|t| ok(&t.guarded)).count();
     println!(
-        "vv exo-robustness: {ok}/{} trials converged to the optimum ({:.2} %) in {runtime:.1} s; wrote docs/vv/exo-robustness.md",
-        trials.len(),
-        100.0 * ok as f64 / trials.len() as f64
+        "vv exo-robustness: raw {raw}/{n}, safeguarded {guarded}/{n} trials converged to the optimum in {runtime:.1} s; wrote docs/vv/exo-robustness.md",
+        n = st.trials.len()
     );
     Ok(())
 }
@@ -471,18 +588,32 @@ mod tests {
     use super::*;
 
     #[test]
-    fn self_donor_without_shift_converges_at_once_and_measures_zero_perturbation() {
+    fn unperturbed_guess_converges_at_once_and_perturbations_stay_in_their_ranges() {
         let c = cases::select(&[9]).unwrap()[0];
         let p = c.problem().unwrap();
         let m = c.target.mode().unwrap();
         let s = solve(&p, m.as_ref(), &SolverOptions::standard()).unwrap();
-        let t = trial(&c, &s, &c, &s, Kind::SelfShifted, 0.0).unwrap();
-        assert!(t.primer_angle_deg < 1e-6 && (t.primer_ratio - 1.0).abs() < 1e-12);
-        assert_eq!(t.coast_diff_s, 0.0);
-        assert!(matches!(t.outcome, Outcome::Success { iterations } if iterations <= 3), "{t:?}");
-        // Shifted by 40 s, the guess primer is rotated by a measurable angle.
-        let t = trial(&c, &s, &c, &s, Kind::SelfShifted, 40.0).unwrap();
-        assert!(t.primer_angle_deg > 1.0, "{t:?}");
+        let r = solve_from_guess(&p, m.as_ref(), &s.to_guess(), &SolverOptions::standard());
+        assert!(matches!(classify(&r, &s), Outcome::Success { iterations } if iterations <= 2));
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(1);
+        let (pr0, pv0) = s.initial_costate_nd();
+        for _ in 0..200 {
+            let (g, pert) = perturb(&s, burn_out_s(&s), &mut rng);
+            let angle = |a: &Vector3<f64>, b: &Vector3<f64>| {
+                (a.dot(b) / (a.norm() * b.norm())).clamp(-1.0, 1.0).acos().to_degrees()
+            };
+            assert!((angle(&g.primer_eci, &pv0) - pert.angle_v_deg).abs() < 1e-6);
+            assert!((angle(&-g.primer_rate_eci_per_s, &pr0) - pert.angle_r_deg).abs() < 1e-6);
+            assert!(pert.angle_v_deg <= MAX_ANGLE_DEG && pert.angle_r_deg <= MAX_ANGLE_DEG);
+            assert!((0.5..=2.0).contains(&pert.factor_v) && (0.5..=2.0).contains(&pert.factor_r));
+            assert!((0.8 - 1e-12..=1.2 + 1e-12).contains(&pert.burn_factor));
+            assert!((0.0..=MAX_COAST_S).contains(&g.coast_durations_s[0]));
+            assert_eq!(ascent_exo::validate_guess(&p, &g), Ok(()));
+        }
+        // Same seed, same draws.
+        let a = perturb(&s, 600.0, &mut rand_pcg::Pcg64Mcg::seed_from_u64(5));
+        let b = perturb(&s, 600.0, &mut rand_pcg::Pcg64Mcg::seed_from_u64(5));
+        assert_eq!(a, b);
     }
 
     #[test]

@@ -1,0 +1,175 @@
+//! Tests of the guess entry point: validation errors naming the field and range, a solution's
+//! own guess converging back at once, small perturbations of case 9's optimum converging back
+//! (property test), and the safeguard's path record.
+
+use super::*;
+use crate::safeguard::{SolvePath, solve_guarded};
+use crate::shooting::tests::{exo_problem, x33, x37};
+use crate::solver::solve;
+use proptest::prelude::*;
+
+/// Report case 9 (Table 6): Mode 43, perigee 300 km, e = 0.1, i = 51.6°, burn–coast–burn.
+pub(crate) fn case9() -> (ExoProblem, ascent_modes::Mode43) {
+    let rp = (6_378_137.0 + 300_000.0) / 6_378_137.0;
+    let mode =
+        ascent_modes::Mode43::new(rp / 0.9, 0.1, 51.6_f64.to_radians(), Vector3::z()).unwrap();
+    (exo_problem(vec![x33(), ArcSpec::Coast { max_duration_s: 600.0 }, x37()]), mode)
+}
+
+fn case9_solution() -> (ExoProblem, ascent_modes::Mode43, ExoSolution) {
+    let (p, m) = case9();
+    let s = crate::solver::solve(&p, &m, &SolverOptions::standard()).unwrap();
+    (p, m, s)
+}
+
+/// Rotates `v` by `angle` (rad) about the unit axis ⟂ to v at azimuth `phi` (rad).
+fn rotate(v: &Vector3<f64>, angle: f64, phi: f64) -> Vector3<f64> {
+    let n = v.normalize();
+    let a = n.cross(&Vector3::z()).normalize();
+    let b = n.cross(&a);
+    let axis = phi.cos() * a + phi.sin() * b;
+    nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle) * v
+}
+
+#[test]
+fn invalid_guesses_are_typed_errors_naming_field_and_range() {
+    let (p, _m, s) = case9_solution();
+    let good = s.to_guess();
+    assert_eq!(validate_guess(&p, &good), Ok(()));
+    let check = |f: &dyn Fn(&mut ExoGuess)| {
+        let mut g = good.clone();
+        f(&mut g);
+        validate_guess(&p, &g).unwrap_err()
+    };
+    assert_eq!(
+        check(&|g| g.coast_durations_s.clear()),
+        ExoError::InvalidGuess(GuessError::CoastCount { expected: 1, got: 0 })
+    );
+    let range = |e: ExoError| match e {
+        ExoError::InvalidGuess(GuessError::OutOfRange { field, index, min, max, .. }) => {
+            (field, index, min, max)
+        }
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(range(check(&|g| g.coast_durations_s[0] = -1.0)), ("coast_durations_s", 0, 0.0, 600.0));
+    assert_eq!(range(check(&|g| g.coast_durations_s[0] = 601.0)), ("coast_durations_s", 0, 0.0, 600.0));
+    // Burn-out of the X-37 stage: 5,443 kg / 9.044265 kg/s = 601.8 s.
+    let (f, i, lo, hi) = range(check(&|g| g.final_burn_s = 0.0));
+    assert_eq!((f, i, lo), ("final_burn_s", 0, 0.0));
+    assert!((hi - 5_443.0 / 9.044265).abs() < 1e-3, "{hi}");
+    assert_eq!(range(check(&|g| g.final_burn_s = 700.0)).0, "final_burn_s");
+    assert_eq!(range(check(&|g| g.final_burn_s = f64::NAN)).0, "final_burn_s");
+    assert_eq!(range(check(&|g| g.primer_eci = Vector3::zeros())).0, "|primer_eci|");
+    assert_eq!(range(check(&|g| g.primer_eci.y = f64::INFINITY)), ("primer_eci", 1, -f64::INFINITY, f64::INFINITY));
+    assert_eq!(range(check(&|g| g.primer_rate_eci_per_s.z = f64::NAN)).0, "primer_rate_eci_per_s");
+    // solve_from_guess and the guarded solve reject the same way, without a fallback.
+    let (p, m) = case9();
+    let mut bad = good.clone();
+    bad.final_burn_s = -5.0;
+    let opts = SolverOptions::standard();
+    assert!(matches!(solve_from_guess(&p, &m, &bad, &opts), Err(ExoError::InvalidGuess(_))));
+    assert!(matches!(solve_guarded(&p, &m, &bad, &opts), Err(ExoError::InvalidGuess(_))));
+}
+
+#[test]
+fn own_guess_reproduces_the_solution_in_at_most_two_iterations() {
+    let (p, m, s) = case9_solution();
+    let g = s.to_guess();
+    // The guess is scale-free: any positive length of primer_eci gives the same solve.
+    let mut g2 = g.clone();
+    g2.primer_eci *= 37.0;
+    for guess in [g, g2] {
+        let r = solve_from_guess(&p, &m, &guess, &SolverOptions::standard()).unwrap();
+        assert!(r.stats().n_iterations <= 2, "{:?}", r.stats());
+        assert!((r.final_burn_duration_s() - s.final_burn_duration_s()).abs() < 1e-6);
+        // The coast is the least determined unknown (≈ 1e-4 s from the ω fixed point).
+        assert!((r.coast_durations_s()[0] - s.coast_durations_s()[0]).abs() < 1e-3);
+        assert!((r.final_r_m() - s.final_r_m()).norm() < 2.0, "{}", (r.final_r_m() - s.final_r_m()).norm());
+        let (pr_a, pv_a) = r.initial_costate_nd();
+        let (pr_b, pv_b) = s.initial_costate_nd();
+        assert!((pr_a - pr_b).norm() + (pv_a - pv_b).norm() < 1e-5, "{}", (pr_a - pr_b).norm() + (pv_a - pv_b).norm());
+    }
+}
+
+#[test]
+fn guarded_solve_takes_the_guess_path_from_a_good_guess_and_falls_back_when_it_fails() {
+    let (p, m, s) = case9_solution();
+    let opts = SolverOptions::standard();
+    let r = solve_guarded(&p, &m, &s.to_guess(), &opts).unwrap();
+    assert_eq!(r.path, SolvePath::Guess);
+    assert_eq!(r.solution, solve_from_guess(&p, &m, &s.to_guess(), &opts).unwrap());
+    // A guess the dog-leg cannot solve in a 5-iteration budget (primer pointing down, 30 s
+    // final burn); the cold start, with the same budget per seed, is continued to 200.
+    let r_hat = p.r_m().normalize();
+    let bad = ExoGuess {
+        primer_eci: -r_hat,
+        primer_rate_eci_per_s: Vector3::zeros(),
+        coast_durations_s: vec![500.0],
+        final_burn_s: 30.0,
+    };
+    let short = SolverOptions { dogleg: crate::DoglegOptions { max_iterations: 5, ..opts.dogleg }, ..opts };
+    assert!(solve_from_guess(&p, &m, &bad, &short).is_err());
+    let cold = solve(&p, &m, &short);
+    match (solve_guarded(&p, &m, &bad, &short), cold) {
+        (Ok(g), Ok(cold)) => {
+            assert!(matches!(g.path, SolvePath::ColdStart { rejection: crate::GuessRejection::Failed(_) }));
+            assert_eq!(g.solution, cold);
+        }
+        // Same budget for the cold start: if it fails too, the error is returned.
+        (Err(_), Err(_)) => {}
+        (g, c) => panic!("{g:?} vs {c:?}"),
+    }
+}
+
+#[test]
+fn a_falsely_collapsed_coast_is_flagged_and_reopened() {
+    // Case 9's optimal costate and burn with the coast guessed at zero: the first dog-leg run
+    // lands on z_c = −π/2 (t_c = 0) with S̃(ignition) < 0 — a root of eq. (37) that is not a
+    // KKT point (a longer coast saves propellant). The check flags it; solve_from_guess
+    // reopens the coast and returns the optimum.
+    let (p, m, s) = case9_solution();
+    let setup = Setup::new(&p);
+    let (pr, pv) = s.initial_costate_nd();
+    let t_f = s.final_burn_duration_s() / setup.units.time_s;
+    let opts = SolverOptions::standard();
+    let mut total = Totals::default();
+    let collapsed = solve_filled(&setup, &m, (&pr, &pv), &[0.0], t_f, &opts, &mut total).unwrap();
+    let o = collapsed.optimality();
+    assert_eq!(o.coasts[0].bound, crate::CoastBound::Lower, "{o:?}");
+    let v = o.violations();
+    assert_eq!(v.len(), 1, "{v:?}");
+    assert_eq!(v[0].condition, "switching >= 0 at ignition after a collapsed coast");
+    assert!(collapsed.final_mass_kg() < s.final_mass_kg());
+    let mut g = s.to_guess();
+    g.coast_durations_s = vec![0.0];
+    let r = solve_from_guess(&p, &m, &g, &opts).unwrap();
+    assert!((r.final_burn_duration_s() - s.final_burn_duration_s()).abs() < 1e-3);
+    assert!(r.optimality().is_satisfied());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, .. ProptestConfig::default() })]
+    #[test]
+    fn small_perturbations_of_case9_converge_back(
+        a_v in 0.0..5.0f64, phi_v in 0.0..6.283f64,
+        a_r in 0.0..5.0f64, phi_r in 0.0..6.283f64,
+        log_v in -0.2..0.2f64, log_r in -0.2..0.2f64,
+        coast in -0.2..0.2f64, burn in -0.05..0.05f64,
+    ) {
+        let (p, m) = case9();
+        let s = crate::solver::solve(&p, &m, &SolverOptions::standard()).unwrap();
+        let g0 = s.to_guess();
+        let (pr, pv) = s.initial_costate_nd();
+        let pv = rotate(&pv, a_v.to_radians(), phi_v) * log_v.exp();
+        let pr = rotate(&pr, a_r.to_radians(), phi_r) * log_r.exp();
+        let g = ExoGuess {
+            primer_eci: pv,
+            primer_rate_eci_per_s: -pr / (pv.norm() * s.units.time_s),
+            coast_durations_s: vec![g0.coast_durations_s[0] * (1.0 + coast)],
+            final_burn_s: g0.final_burn_s * (1.0 + burn),
+        };
+        let r = solve_from_guess(&p, &m, &g, &SolverOptions::standard()).unwrap();
+        prop_assert!((r.final_burn_duration_s() - s.final_burn_duration_s()).abs() < 1e-3);
+        prop_assert!(r.optimality().is_satisfied());
+    }
+}
