@@ -131,7 +131,9 @@ pub enum ExoError {
     InvalidGuess(GuessError),
     /// The solution converged but fails a necessary condition of the maximum principle
     /// ([`crate::Optimality`]), and no fallback produced one that passes.
-    #[error("solution fails the optimality check: {condition} on arc {arc} (violation {violation:e})")]
+    #[error(
+        "solution fails the optimality check: {condition} on arc {arc} (violation {violation:e})"
+    )]
     NotOptimal {
         /// The condition violated (see [`crate::Optimality::violations`]).
         condition: &'static str,

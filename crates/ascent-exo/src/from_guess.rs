@@ -34,10 +34,14 @@
 //!   coast saves propellant (`optimality.rs`, coast KKT condition). Such a root is not a KKT
 //!   point of the problem, so the coast is reopened — at the guess's coast (at least 5 % of
 //!   the bound), then 25 % and 50 % of the bound, from the root's costate and from the guess's
-//!   — and the first root that is not falsely collapsed is returned (else the collapsed one).
+//!   — and the first root that is not falsely collapsed is returned (else the collapsed one);
+//! - *homotopy*, when the restart fails too: h(z, λ) = s(z) − (1 − λ)s(z₀), z₀ the filled
+//!   guess (a root at λ = 0), followed in 4 stages λ = ¼ … 1 (≤ 100 dog-leg iterations each, ω
+//!   fixed), then the ω passes from the λ = 1 root.
 //!
 //! Falling back to the cold start is a policy, not done here: [`crate::solve_guarded`].
 
+use crate::dogleg::{self, DoglegOptions, NonlinearSystem, Termination};
 use crate::error::{ExoError, GuessError};
 use crate::guess::forward_fill;
 use crate::node::block;
@@ -46,7 +50,7 @@ use crate::shooting::{NdArc, Shooting};
 use crate::solution::{ExoSolution, SolveStats};
 use crate::solver::{Setup, SolverOptions, assemble, omegas_at, passes, validate};
 use ascent_modes::TerminalConditions;
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DMatrix, DVector, Vector3};
 
 /// Smallest coast parameter offset above −π/2 (t_c = (t_max/2)(1 + sin z) is stationary at
 /// −π/2, so a coast guessed at exactly zero could never open): 1e-3 rad, t_c ≈ 2.5e-7 t_max.
@@ -274,7 +278,8 @@ impl ExoSolution {
 fn collapsed_wrongly(s: &ExoSolution) -> bool {
     s.optimality().coasts.iter().any(|c| {
         c.bound == crate::optimality::CoastBound::Lower
-            && !(c.switching_at_ignition >= -crate::optimality::SWITCHING_ABS_TOL)
+            && (c.switching_at_ignition.is_nan()
+                || c.switching_at_ignition < -crate::optimality::SWITCHING_ABS_TOL)
     })
 }
 
@@ -290,8 +295,9 @@ fn solve_filled(
     total: &mut Totals,
 ) -> Result<ExoSolution, ExoError> {
     let tol = options.omega_rel_tol;
-    let (z, omegas) = filled_z(setup, mode, p_r, p_v, coasts_nd, t_final_nd, tol)?;
-    let (outcome, stats, last) = passes(setup, mode, z, omegas, options, &options.dogleg, 0);
+    let (z0, omegas0) = filled_z(setup, mode, p_r, p_v, coasts_nd, t_final_nd, tol)?;
+    let (outcome, stats, last) =
+        passes(setup, mode, z0.clone(), omegas0.clone(), options, &options.dogleg, 0);
     total.add(&stats);
     let error = match outcome {
         Ok((z, omegas)) => return assemble(setup, mode, z, &omegas, total.stats(&stats)),
@@ -302,13 +308,75 @@ fn solve_filled(
     let Ok((z, omegas)) = refill(setup, mode, &z_last, &w_last, tol) else { return Err(error) };
     let (outcome, stats, _) = passes(setup, mode, z, omegas, options, &options.dogleg, 1);
     total.add(&stats);
+    let error = match outcome {
+        Ok((z, omegas)) => return assemble(setup, mode, z, &omegas, total.stats(&stats)),
+        Err(ExoError::NotConverged { termination, residual_norm, .. }) => {
+            ExoError::NotConverged { termination, n_iterations: total.iterations, residual_norm }
+        }
+        Err(e) => e,
+    };
+    // Last: a homotopy from the filled guess, then the ω passes from its end point.
+    let Some(z) = homotopy(setup, mode, &z0, &omegas0, options, total) else { return Err(error) };
+    let (outcome, stats, _) = passes(setup, mode, z, omegas0, options, &options.dogleg, 2);
+    total.add(&stats);
     match outcome {
         Ok((z, omegas)) => assemble(setup, mode, z, &omegas, total.stats(&stats)),
-        Err(ExoError::NotConverged { termination, residual_norm, .. }) => {
-            Err(ExoError::NotConverged { termination, n_iterations: total.iterations, residual_norm })
-        }
-        Err(e) => Err(e),
+        Err(_) => Err(error),
     }
+}
+
+/// Stages of the homotopy λ = 1/N, 2/N, … 1.
+const HOMOTOPY_STAGES: usize = 4;
+/// Dog-leg iteration budget of each homotopy stage.
+const HOMOTOPY_STAGE_ITERATIONS: usize = 100;
+
+/// h(z, λ) = s(z) − (1 − λ) s(z₀): the guess's own residual removed in stages, z₀ solving
+/// λ = 0 exactly.
+struct Homotopy<'a> {
+    sys: &'a Shooting<'a>,
+    offset: DVector<f64>,
+}
+
+impl NonlinearSystem for Homotopy<'_> {
+    fn dim(&self) -> usize {
+        self.sys.layout.n
+    }
+    fn residual(&self, z: &DVector<f64>) -> Option<DVector<f64>> {
+        self.sys.residual_checked(z).ok().map(|s| s - &self.offset)
+    }
+    fn jacobian(&self, z: &DVector<f64>) -> Option<DMatrix<f64>> {
+        self.sys.jacobian_checked(z).ok()
+    }
+}
+
+/// Follows h(z, λ) = 0 from z₀ (λ = 0) to λ = 1 with ω fixed, each stage started from the
+/// previous root; `None` if a stage fails.
+fn homotopy(
+    setup: &Setup<'_>,
+    mode: &dyn TerminalConditions,
+    z0: &DVector<f64>,
+    omegas: &[f64],
+    options: &SolverOptions,
+    total: &mut Totals,
+) -> Option<DVector<f64>> {
+    let n = z0.len();
+    let sys = Shooting::new(setup.r0, setup.v0, setup.arcs(omegas, z0[n - 1]), mode);
+    let s0 = sys.residual_checked(z0).ok()?;
+    let stage = DoglegOptions { max_iterations: HOMOTOPY_STAGE_ITERATIONS, ..options.dogleg };
+    let mut z = z0.clone();
+    for k in 1..=HOMOTOPY_STAGES {
+        let lambda = k as f64 / HOMOTOPY_STAGES as f64;
+        let h = Homotopy { sys: &sys, offset: &s0 * (1.0 - lambda) };
+        let rep = dogleg::solve(&h, &z, &stage).ok()?;
+        total.iterations += rep.n_iterations;
+        total.residual_evals += rep.n_residual_evals;
+        total.jacobian_evals += rep.n_jacobian_evals;
+        if rep.termination != Termination::Converged {
+            return None;
+        }
+        z = rep.z;
+    }
+    Some(z)
 }
 
 /// The costate and durations of iterate `z` (ω `omegas`), nodes forward-filled again.

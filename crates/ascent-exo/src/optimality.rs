@@ -143,19 +143,19 @@ impl Optimality {
     pub fn violations(&self) -> Vec<Violation> {
         let mut out = Vec::new();
         let last = self.arcs.len().saturating_sub(1);
-        if !(self.kappa0 > 0.0) {
+        if self.kappa0.is_nan() || self.kappa0 <= 0.0 {
             let amount = if self.kappa0.is_nan() { f64::INFINITY } else { -self.kappa0 };
             out.push(Violation { condition: "kappa0 > 0", arc: last, amount: amount.max(0.0) });
         }
         for c in &self.coasts {
             let s = c.switching_at_ignition;
             match c.bound {
-                CoastBound::Lower if !(s >= -SWITCHING_ABS_TOL) => out.push(Violation {
+                CoastBound::Lower if s.is_nan() || s < -SWITCHING_ABS_TOL => out.push(Violation {
                     condition: "switching >= 0 at ignition after a collapsed coast",
                     arc: c.arc,
                     amount: -s - SWITCHING_ABS_TOL,
                 }),
-                CoastBound::Upper if !(s <= SWITCHING_ABS_TOL) => out.push(Violation {
+                CoastBound::Upper if s.is_nan() || s > SWITCHING_ABS_TOL => out.push(Violation {
                     condition: "switching <= 0 at ignition after a coast at its upper bound",
                     arc: c.arc,
                     amount: s - SWITCHING_ABS_TOL,
@@ -216,9 +216,8 @@ impl ExoSolution {
             let (pr0, pv0) = (block(y0, 2), block(y0, 3));
             let t = self.durations_nd[k];
             let h = t / INTERVALS as f64;
-            let primer: Vec<f64> = (0..=INTERVALS)
-                .map(|i| costate_at(w, &pr0, &pv0, i as f64 * h).1.norm())
-                .collect();
+            let primer: Vec<f64> =
+                (0..=INTERVALS).map(|i| costate_at(w, &pr0, &pv0, i as f64 * h).1.norm()).collect();
             let (s, lawden) = match &self.arcs_nd[k] {
                 NdArc::Burn { model, fixed } => {
                     // p_m backward from the arc end by Simpson pairs; S̃ at the even samples.
@@ -242,11 +241,8 @@ impl ExoSolution {
                             k_scale * model.thrust_kg / mass * primer[i] / model.q_kg - 1.0 - p_m[i]
                         })
                         .collect();
-                    let req = if fixed.is_none() {
-                        LawdenSign::NonNegative
-                    } else {
-                        LawdenSign::None
-                    };
+                    let req =
+                        if fixed.is_none() { LawdenSign::NonNegative } else { LawdenSign::None };
                     (s, req)
                 }
                 NdArc::Coast(_) => {
@@ -265,11 +261,8 @@ impl ExoSolution {
                                         - p_m_end
                                 })
                                 .collect();
-                            let req = if free_next {
-                                LawdenSign::NonPositive
-                            } else {
-                                LawdenSign::None
-                            };
+                            let req =
+                                if free_next { LawdenSign::NonPositive } else { LawdenSign::None };
                             (s, req)
                         }
                         None => (vec![f64::NAN], LawdenSign::None),

@@ -85,7 +85,11 @@ pub fn solve_guarded(
     };
     let cold = solve(problem, mode, options)?;
     if let Some(v) = cold.optimality().violations().first() {
-        return Err(ExoError::NotOptimal { condition: v.condition, arc: v.arc, violation: v.amount });
+        return Err(ExoError::NotOptimal {
+            condition: v.condition,
+            arc: v.arc,
+            violation: v.amount,
+        });
     }
     Ok(GuardedSolution { solution: cold, path: SolvePath::ColdStart { rejection } })
 }

@@ -170,14 +170,6 @@ pub fn classify(r: &Result<ExoSolution, ExoError>, reference: &ExoSolution) -> O
             {
                 Outcome::Success { iterations }
             } else {
-                if std::env::var("ROBUST_DUMP").is_ok() {
-                    let o = s.optimality();
-                    let a: Vec<String> = o.arcs.iter().map(|a| format!("[{:+.3e} {:+.3e} min {:+.3e} max {:+.3e}]", a.switching_start, a.switching_end, a.switching_min, a.switching_max)).collect();
-                    eprintln!("OTHER burn {:.2} (ref {:.2}) coast {:.1} (ref {:.1}) k0 {:.3} mf {:.1} (ref {:.1}) {}", s.final_burn_duration_s(), reference.final_burn_duration_s(), coast(s), coast(reference), o.kappa0, s.final_mass_kg(), reference.final_mass_kg(), a.join(" "));
-                    let o = reference.optimality();
-                    let a: Vec<String> = o.arcs.iter().map(|a| format!("[{:+.3e} {:+.3e} min {:+.3e} max {:+.3e}]", a.switching_start, a.switching_end, a.switching_min, a.switching_max)).collect();
-                    eprintln!("  REF {}", a.join(" "));
-                }
                 Outcome::OtherRoot {
                     iterations,
                     burn_diff_s: d,
@@ -231,7 +223,11 @@ pub fn perturb(
     let guess = ExoGuess {
         primer_eci: pv_new,
         primer_rate_eci_per_s: -pr_new / pv_new.norm(),
-        coast_durations_s: if g.coast_durations_s.is_empty() { vec![] } else { vec![coast_guess_s] },
+        coast_durations_s: if g.coast_durations_s.is_empty() {
+            vec![]
+        } else {
+            vec![coast_guess_s]
+        },
         final_burn_s,
     };
     let pert = Perturbation {
@@ -293,7 +289,14 @@ pub fn study(o: &Options) -> anyhow::Result<Study> {
         let g = solve_guarded(&p, m.as_ref(), &guess, &opts);
         let fell_back = matches!(&g, Ok(s) if matches!(s.path, SolvePath::ColdStart { .. }));
         let guarded = classify(&g.map(|s| s.solution), reference);
-        trials.push(Trial { case: c.id, mode: c.target.mode_number(), pert, raw, guarded, fell_back });
+        trials.push(Trial {
+            case: c.id,
+            mode: c.target.mode_number(),
+            pert,
+            raw,
+            guarded,
+            fell_back,
+        });
     }
     let donor = donor::study(&refs, o.trials, o.seed)?;
     Ok(Study { refs, unsolved, trials, donor })
@@ -369,7 +372,15 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
          log-uniform [1/{MAG}, {MAG}] (the guess is scale-free: this changes ‖p_r‖/‖p_V‖ by 1/4 … 4); \
          coast t_c + U(−1, 1)·max(t_c, {COAST_AMPLITUDE_FLOOR_S:.0} s) clamped to [0, {MAX_COAST_S:.0} s]; \
          final burn × U({:.1}, {:.1}) (capped at 99 % of burn-out). *Success*: the returned \
-         solution has the reference's final burn within {SAME_OPTIMUM_TOL_S} s and coast within {} s.\n",
+         solution has the reference's final burn within {SAME_OPTIMUM_TOL_S} s and coast within {} s.\n\n\
+         *Raw* is `solve_from_guess` alone: the guess, normalised by §8 eq. (13), nodes \
+         forward-filled, dog-leg with ω passes, plus its three local repairs (restart from the last \
+         iterate; reopening a coast that collapsed onto z_c = −π/2 with S̃(ignition) < 0; a homotopy \
+         s(z) − (1 − λ)s(z₀)), all from the guess alone. *Safeguarded* is `solve_guarded`: the raw \
+         result is accepted only if it converged and passes `ExoSolution::optimality` (κ₀ > 0 and \
+         the sign of the switching function at a coast on its bound); otherwise the cold start \
+         (`solve`) is returned. A raw root that passes the check but is another extremal than the \
+         cold start's is *not* caught: it counts as a safeguarded failure.\n",
         st.refs.len(),
         1.0 - BURN_REL,
         1.0 + BURN_REL,
@@ -382,13 +393,19 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
     row(w, "all", &all);
     let bins = [(0.0, 15.0), (15.0, 30.0), (30.0, 45.0), (45.0, 60.01)];
     for (lo, hi) in bins {
-        let sub: Vec<&Trial> =
-            all.iter().copied().filter(|t| t.pert.angle_v_deg >= lo && t.pert.angle_v_deg < hi).collect();
+        let sub: Vec<&Trial> = all
+            .iter()
+            .copied()
+            .filter(|t| t.pert.angle_v_deg >= lo && t.pert.angle_v_deg < hi)
+            .collect();
         row(w, &format!("θ_V {lo:.0}–{:.0}°", hi.min(60.0)), &sub);
     }
     for (lo, hi) in bins {
-        let sub: Vec<&Trial> =
-            all.iter().copied().filter(|t| t.pert.angle_r_deg >= lo && t.pert.angle_r_deg < hi).collect();
+        let sub: Vec<&Trial> = all
+            .iter()
+            .copied()
+            .filter(|t| t.pert.angle_r_deg >= lo && t.pert.angle_r_deg < hi)
+            .collect();
         row(w, &format!("θ_r {lo:.0}–{:.0}°", hi.min(60.0)), &sub);
     }
     for (lo, hi) in bins {
@@ -412,20 +429,32 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
             all.iter().copied().filter(|t| ratio(t) >= lo && ratio(t) < hi).collect();
         row(w, name, &sub);
     }
-    for (name, lo, hi) in [("|coast perturbation| < 50 %", 0.0, 0.5), ("|coast perturbation| 50–100 %", 0.5, 1.01)] {
-        let sub: Vec<&Trial> =
-            all.iter().copied().filter(|t| t.pert.coast_rel.abs() >= lo && t.pert.coast_rel.abs() < hi).collect();
-        row(w, name, &sub);
-    }
-    for (name, lo, hi) in [("|burn perturbation| < 10 %", 0.0, 0.1), ("|burn perturbation| 10–20 %", 0.1, 0.21)] {
+    for (name, lo, hi) in
+        [("|coast perturbation| < 50 %", 0.0, 0.5), ("|coast perturbation| 50–100 %", 0.5, 1.01)]
+    {
         let sub: Vec<&Trial> = all
             .iter()
             .copied()
-            .filter(|t| (t.pert.burn_factor - 1.0).abs() >= lo && (t.pert.burn_factor - 1.0).abs() < hi)
+            .filter(|t| t.pert.coast_rel.abs() >= lo && t.pert.coast_rel.abs() < hi)
             .collect();
         row(w, name, &sub);
     }
-    let _ = writeln!(w, "\n## By mode\n\n| mode | raw | safeguarded | fell back to cold |\n|---|---|---|---|");
+    for (name, lo, hi) in
+        [("|burn perturbation| < 10 %", 0.0, 0.1), ("|burn perturbation| 10–20 %", 0.1, 0.21)]
+    {
+        let sub: Vec<&Trial> = all
+            .iter()
+            .copied()
+            .filter(|t| {
+                (t.pert.burn_factor - 1.0).abs() >= lo && (t.pert.burn_factor - 1.0).abs() < hi
+            })
+            .collect();
+        row(w, name, &sub);
+    }
+    let _ = writeln!(
+        w,
+        "\n## By mode\n\n| mode | raw | safeguarded | fell back to cold |\n|---|---|---|---|"
+    );
     for mode in [31, 43, 41, 51, 46] {
         let sub: Vec<&Trial> = all.iter().copied().filter(|t| t.mode == mode).collect();
         row(w, &mode.to_string(), &sub);
@@ -614,6 +643,19 @@ mod tests {
         let a = perturb(&s, 600.0, &mut rand_pcg::Pcg64Mcg::seed_from_u64(5));
         let b = perturb(&s, 600.0, &mut rand_pcg::Pcg64Mcg::seed_from_u64(5));
         assert_eq!(a, b);
+    }
+
+    #[test]
+    fn every_cold_optimum_passes_the_optimality_check() {
+        // The safeguard falls back to the cold start: its roots must pass the check, or the
+        // guarded solve would reject the optimum itself.
+        for c in cases::all_cases() {
+            let p = c.problem().unwrap();
+            let m = c.target.mode().unwrap();
+            let s = solve(&p, m.as_ref(), &SolverOptions::standard()).unwrap();
+            let o = s.optimality();
+            assert!(o.is_satisfied(), "case {}: {:?}", c.id, o.violations());
+        }
     }
 
     #[test]

@@ -51,8 +51,14 @@ fn invalid_guesses_are_typed_errors_naming_field_and_range() {
         }
         other => panic!("{other:?}"),
     };
-    assert_eq!(range(check(&|g| g.coast_durations_s[0] = -1.0)), ("coast_durations_s", 0, 0.0, 600.0));
-    assert_eq!(range(check(&|g| g.coast_durations_s[0] = 601.0)), ("coast_durations_s", 0, 0.0, 600.0));
+    assert_eq!(
+        range(check(&|g| g.coast_durations_s[0] = -1.0)),
+        ("coast_durations_s", 0, 0.0, 600.0)
+    );
+    assert_eq!(
+        range(check(&|g| g.coast_durations_s[0] = 601.0)),
+        ("coast_durations_s", 0, 0.0, 600.0)
+    );
     // Burn-out of the X-37 stage: 5,443 kg / 9.044265 kg/s = 601.8 s.
     let (f, i, lo, hi) = range(check(&|g| g.final_burn_s = 0.0));
     assert_eq!((f, i, lo), ("final_burn_s", 0, 0.0));
@@ -60,7 +66,10 @@ fn invalid_guesses_are_typed_errors_naming_field_and_range() {
     assert_eq!(range(check(&|g| g.final_burn_s = 700.0)).0, "final_burn_s");
     assert_eq!(range(check(&|g| g.final_burn_s = f64::NAN)).0, "final_burn_s");
     assert_eq!(range(check(&|g| g.primer_eci = Vector3::zeros())).0, "|primer_eci|");
-    assert_eq!(range(check(&|g| g.primer_eci.y = f64::INFINITY)), ("primer_eci", 1, -f64::INFINITY, f64::INFINITY));
+    assert_eq!(
+        range(check(&|g| g.primer_eci.y = f64::INFINITY)),
+        ("primer_eci", 1, -f64::INFINITY, f64::INFINITY)
+    );
     assert_eq!(range(check(&|g| g.primer_rate_eci_per_s.z = f64::NAN)).0, "primer_rate_eci_per_s");
     // solve_from_guess and the guarded solve reject the same way, without a fallback.
     let (p, m) = case9();
@@ -84,10 +93,18 @@ fn own_guess_reproduces_the_solution_in_at_most_two_iterations() {
         assert!((r.final_burn_duration_s() - s.final_burn_duration_s()).abs() < 1e-6);
         // The coast is the least determined unknown (≈ 1e-4 s from the ω fixed point).
         assert!((r.coast_durations_s()[0] - s.coast_durations_s()[0]).abs() < 1e-3);
-        assert!((r.final_r_m() - s.final_r_m()).norm() < 2.0, "{}", (r.final_r_m() - s.final_r_m()).norm());
+        assert!(
+            (r.final_r_m() - s.final_r_m()).norm() < 2.0,
+            "{}",
+            (r.final_r_m() - s.final_r_m()).norm()
+        );
         let (pr_a, pv_a) = r.initial_costate_nd();
         let (pr_b, pv_b) = s.initial_costate_nd();
-        assert!((pr_a - pr_b).norm() + (pv_a - pv_b).norm() < 1e-5, "{}", (pr_a - pr_b).norm() + (pv_a - pv_b).norm());
+        assert!(
+            (pr_a - pr_b).norm() + (pv_a - pv_b).norm() < 1e-5,
+            "{}",
+            (pr_a - pr_b).norm() + (pv_a - pv_b).norm()
+        );
     }
 }
 
@@ -107,12 +124,16 @@ fn guarded_solve_takes_the_guess_path_from_a_good_guess_and_falls_back_when_it_f
         coast_durations_s: vec![500.0],
         final_burn_s: 30.0,
     };
-    let short = SolverOptions { dogleg: crate::DoglegOptions { max_iterations: 5, ..opts.dogleg }, ..opts };
+    let short =
+        SolverOptions { dogleg: crate::DoglegOptions { max_iterations: 5, ..opts.dogleg }, ..opts };
     assert!(solve_from_guess(&p, &m, &bad, &short).is_err());
     let cold = solve(&p, &m, &short);
     match (solve_guarded(&p, &m, &bad, &short), cold) {
         (Ok(g), Ok(cold)) => {
-            assert!(matches!(g.path, SolvePath::ColdStart { rejection: crate::GuessRejection::Failed(_) }));
+            assert!(matches!(
+                g.path,
+                SolvePath::ColdStart { rejection: crate::GuessRejection::Failed(_) }
+            ));
             assert_eq!(g.solution, cold);
         }
         // Same budget for the cold start: if it fails too, the error is returned.
@@ -151,8 +172,8 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 16, .. ProptestConfig::default() })]
     #[test]
     fn small_perturbations_of_case9_converge_back(
-        a_v in 0.0..5.0f64, phi_v in 0.0..6.283f64,
-        a_r in 0.0..5.0f64, phi_r in 0.0..6.283f64,
+        a_v in 0.0..5.0f64, phi_v in 0.0..std::f64::consts::TAU,
+        a_r in 0.0..5.0f64, phi_r in 0.0..std::f64::consts::TAU,
         log_v in -0.2..0.2f64, log_r in -0.2..0.2f64,
         coast in -0.2..0.2f64, burn in -0.05..0.05f64,
     ) {

@@ -31,5 +31,10 @@ fn case9_optimum_satisfies_every_condition_and_switches_at_ignition() {
     let y = s.final_node;
     let w = s.arcs_nd[2].omega();
     let h0 = block(&y, 2).dot(&block(&y, 1)) - w * w * block(&y, 3).dot(&block(&y, 0));
-    assert!((o.final_switching + h0 / o.kappa0).abs() < 1e-8, "{} vs {}", o.final_switching, -h0 / o.kappa0);
+    assert!(
+        (o.final_switching + h0 / o.kappa0).abs() < 1e-8,
+        "{} vs {}",
+        o.final_switching,
+        -h0 / o.kappa0
+    );
 }

@@ -69,6 +69,10 @@ pub enum Outcome {
         burn_diff_s: f64,
         /// κ₀ of §8 Property 1 of that solution (≤ 0: not a true extremal with H(τ_f) = 0).
         kappa0: f64,
+        /// Coast of that solution, s.
+        coast_s: f64,
+        /// First violated condition of `ExoSolution::optimality` (None: passes).
+        violation: Option<&'static str>,
     },
     /// Did not converge.
     Failed {
@@ -113,7 +117,13 @@ pub fn trial(
             if d.abs() <= SAME_OPTIMUM_TOL_S {
                 Outcome::Success { iterations }
             } else {
-                Outcome::OtherExtremal { iterations, burn_diff_s: d, kappa0: s.kappa0() }
+                Outcome::OtherExtremal {
+                    iterations,
+                    burn_diff_s: d,
+                    kappa0: s.kappa0(),
+                    coast_s: s.coast_durations_s().first().copied().unwrap_or(0.0),
+                    violation: s.optimality().violations().first().map(|v| v.condition),
+                }
             }
         }
         Err(e) => Outcome::Failed { reason: reason(&e) },
@@ -193,4 +203,25 @@ pub fn render(w: &mut String, trials: &[Trial]) {
     sub("self, shifted", by(Kind::SelfShifted).collect(), w);
     sub("cross-case, same plane", by(Kind::CrossCase).filter(|t| t.same_plane).collect(), w);
     sub("cross-case, other plane", by(Kind::CrossCase).filter(|t| !t.same_plane).collect(), w);
+    let others: Vec<(f64, Option<&'static str>, f64)> = trials
+        .iter()
+        .filter_map(|t| match t.outcome {
+            Outcome::OtherExtremal { coast_s, violation, kappa0, .. } => {
+                Some((coast_s, violation, kappa0))
+            }
+            _ => None,
+        })
+        .collect();
+    let collapsed = others.iter().filter(|o| o.0 < 1e-3).count();
+    let flagged = others.iter().filter(|o| o.1.is_some()).count();
+    let _ = writeln!(
+        w,
+        "\nThe {} \"other roots\" of this table (κ₀ > 0 in {}): {collapsed} have the coast collapsed to \
+         zero length (z_c = −π/2, where eq. (37) holds whatever H₀); {flagged} fail the optimality check \
+         (a collapsed coast with S̃(ignition) < 0: a longer coast would save propellant, not a KKT \
+         point); the {} others pass it: genuine local extremals of the report's model.",
+        others.len(),
+        others.iter().filter(|o| o.2 > 0.0).count(),
+        others.len() - flagged
+    );
 }
