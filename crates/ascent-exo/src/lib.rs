@@ -21,6 +21,15 @@
 //! `closed_loop_case9_reaches_the_target_orbit`) case 9 is inserted within 0.3 m, 0.001 m/s
 //! and 0.0004°.
 //!
+//! From a caller's guess ([`solve_from_guess`], [`ExoGuess`]): over 1000 seeded trials on the
+//! 41 cases with the initial primer and p_r each rotated by up to 60°, their magnitudes × [½, 2],
+//! the coast ± 100 % and the final burn ± 20 %, 89.6 % converge to the cold-start optimum from
+//! the guess alone and 98.2 % with the cold-start safeguard [`solve_guarded`] (target 99 %;
+//! `cargo xtask vv exo-robustness`, `docs/vv/exo-robustness.md`). The misses: 7.1 % do not
+//! converge (the dog-leg stalls), 1.8 % land on another extremal that passes every checked
+//! first-order condition (not detectable without a cold solve), 1.5 % on a falsely collapsed
+//! coast that the check flags.
+//!
 //! ## Formulation (burn–coast–burn, M = 3 arcs, 32 unknowns)
 //! | block | unknowns z | size | residual s | equation |
 //! |---|---|---|---|---|
@@ -56,13 +65,26 @@
 //!   in the costate (one near-flat direction) and need hundreds of iterations.
 //! - The coast costate is the linear-gravity one (report's choice), not Lawden's.
 //! - H(τ_f) = 0 is never enforced: [`ExoSolution::kappa0`] reports κ₀ of §8 Property 1, which
-//!   must be positive (checked in the tests) for the solution to be a true extremal.
+//!   must be positive for the solution to be a true extremal; [`ExoSolution::optimality`]
+//!   checks it together with the sign of the switching function at a coast on its bound (a
+//!   coast collapsed to zero by eq. 37's sin parameterisation although a longer coast would save
+//!   propellant is a root of s(z) = 0 but not a KKT point).
+//! - Lawden's interior conditions (primer magnitude below its ignition value in a coast,
+//!   switching function ≥ 0 through the final burn) fail even at the cold optima, by up to 38 %
+//!   of the primer over a 330 s coast: the report's linear-gravity coast costate (eq. 15 with an
+//!   isotropic gravity gradient) is not Lawden's. They are reported, not required
+//!   (`optimality.rs`).
 //!
 //! ## Interfaces
 //! - Input: [`ExoProblem`] (SI) and `&dyn TerminalConditions`; options [`SolverOptions`].
+//! - Entry points: [`solve`] (cold start), [`solve_warm`] (previous solution shifted in
+//!   time), [`solve_from_guess`] (an SI [`ExoGuess`]: initial primer, primer rate, coasts, final
+//!   burn; validated, [`GuessError`]), [`solve_guarded`] (guess first, cold start when the guess
+//!   fails or its root fails the optimality check; [`SolvePath`] records which).
 //! - Output: [`ExoSolution`] — arcs and durations, [`ExoSolution::thrust_direction`] at any
 //!   time, [`ExoSolution::state_at`], insertion state and mass, the costate at the initial time
-//!   for the endo/exo link ([`ExoSolution::initial_costate_nd`]), [`SolveStats`].
+//!   for the endo/exo link ([`ExoSolution::initial_costate_nd`]), [`SolveStats`],
+//!   [`ExoSolution::to_guess`], and the maximum-principle check [`ExoSolution::optimality`].
 //! - Errors: [`ExoError`] (data-carrying, `#[non_exhaustive]`); no panics on bad input.
 //! - Building blocks, public for reuse and testing: [`kepler`] (universal-variable Kepler with
 //!   STM) and [`dogleg`] (Powell's hybrid method on any [`NonlinearSystem`]).

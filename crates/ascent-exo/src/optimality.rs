@@ -34,8 +34,8 @@
 //! m and p_m are constant there). Under the report's formulation these do **not** hold even at
 //! the cold-start optima: with the linear-gravity costate of eq. (15) in the coast (§7.5, an
 //! isotropic gravity gradient −ω²I instead of the inverse-square (μ/r³)(3r̂r̂ᵀ − I)), the
-//! primer magnitude decreases through every ignition of the 41 V&V cases, by up to 38 % over
-//! a 330 s coast (table in `docs/vv/exo-robustness.md`). The excursions are reported
+//! primer magnitude decreases through the ignition of all 38 V&V cases with an interior
+//! coast (it should increase), exceeding its ignition value by up to 38 % over a 330 s coast (table in `docs/vv/exo-robustness.md`). The excursions are reported
 //! ([`ArcOptimality`]) so that a model with Lawden's coast costate can later require them.
 //! Second-order (Jacobi, conjugate point) conditions are not checked: a root that passes is
 //! an extremal satisfying the first-order conditions above, not necessarily the global

@@ -4,7 +4,8 @@
 //!
 //! # Policy, and why
 //! A guidance cycle has a good guess almost always (the previous cycle, a pre-flight plan), and
-//! solving from it is ≈ 10× cheaper than a cold start, so it is tried first. What the guess can
+//! solving from it is far cheaper than a cold start (a warm 1 Hz cycle: 76 µs against 14 ms,
+//! `docs/benchmarks.md`), so it is tried first. What the guess can
 //! produce that is *worse than no answer* is a converged root that is not a minimum-propellant
 //! extremal (κ₀ ≤ 0, or a switching function of the wrong sign: `optimality.rs`); flying it
 //! would steer confidently along a wrong primer. So:
