@@ -114,6 +114,10 @@ pub enum Outcome {
         violation: Option<&'static str>,
         /// Largest wrong-sign excursion of the switching function (see [`lawden_defect`]).
         lawden: f64,
+        /// Coast of that root, s.
+        coast_s: f64,
+        /// S̃ at the final burn's ignition.
+        switching_at_ignition: f64,
     },
     /// No solution.
     Failed {
@@ -176,6 +180,12 @@ pub fn classify(r: &Result<ExoSolution, ExoError>, reference: &ExoSolution) -> O
                     kappa0: s.kappa0(),
                     violation: s.optimality().violations().first().map(|v| v.condition),
                     lawden: lawden_defect(s),
+                    coast_s: coast(s),
+                    switching_at_ignition: s
+                        .optimality()
+                        .arcs
+                        .last()
+                        .map_or(f64::NAN, |a| a.switching_start),
                 }
             }
         }
@@ -505,10 +515,12 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
         let out = |o: &Outcome| match o {
             Outcome::Success { iterations } => format!("optimum ({iterations} it)"),
             Outcome::Failed { reason } => reason.clone(),
-            Outcome::OtherRoot { iterations, burn_diff_s, kappa0, violation, lawden } => format!(
-                "other root Δt_f {burn_diff_s:+.4} s, κ₀ {kappa0:.3}, S̃ defect {lawden:.1e}{} ({iterations} it)",
-                violation.map_or(String::new(), |v| format!(", flagged: {v}"))
-            ),
+            Outcome::OtherRoot { iterations, burn_diff_s, kappa0, violation, lawden, .. } => {
+                format!(
+                    "other root Δt_f {burn_diff_s:+.4} s, κ₀ {kappa0:.3}, S̃ defect {lawden:.1e}{} ({iterations} it)",
+                    violation.map_or(String::new(), |v| format!(", flagged: {v}"))
+                )
+            }
         };
         let _ = writeln!(
             w,
@@ -526,6 +538,31 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
     }
     if misses.len() > 40 {
         let _ = writeln!(w, "\n({} more not listed.)", misses.len() - 40);
+    }
+    let _ = writeln!(
+        w,
+        "\n### Every other root of the raw solve\n\n| case | mode | Δ final burn (s) | coast: root / optimum (s) | κ₀ | S̃ at ignition | Lawden excursion | check |\n|---|---|---|---|---|---|---|---|"
+    );
+    for t in trials {
+        if let Outcome::OtherRoot {
+            burn_diff_s,
+            kappa0,
+            violation,
+            lawden,
+            coast_s,
+            switching_at_ignition,
+            ..
+        } = &t.raw
+        {
+            let _ = writeln!(
+                w,
+                "| {} | {} | {burn_diff_s:+.3} | {coast_s:.1} / {:.1} | {kappa0:.3} | {switching_at_ignition:+.2e} | {lawden:+.2e} | {} |",
+                t.case,
+                t.mode,
+                t.pert.coast_opt_s,
+                violation.unwrap_or("passes")
+            );
+        }
     }
     let _ = writeln!(
         w,
