@@ -40,6 +40,18 @@
 //!   fixed), then the ω passes from the λ = 1 root.
 //!
 //! Falling back to the cold start is a policy, not done here: [`crate::solve_guarded`].
+//!
+//! # Measured effect (`cargo xtask vv exo-robustness`, prescribed perturbations ≤ 60°)
+//! Without the coast reopening a 205-trial pilot (`--trials 205 --seed 1`) converged to the
+//! optimum in 54 % of the trials, most misses being falsely collapsed coasts; with it the 1000
+//! trials of `docs/vv/exo-robustness.md` reach 89.2 %, and the homotopy adds 0.4 points (89.6 %).
+//! Tried on `--trials 205 --seed 3` (182/205 with the above) and dropped for no gain: an initial
+//! trust radius of 1 or 0.1 instead of 100 (184, 181), a 5× iteration budget on the restart
+//! (182: the iterations that ran out stall instead), re-seeding the coast at ¼ and ½ of its bound
+//! after a failure (183), solving with the coast frozen before freeing it (183). The remaining
+//! misses are dog-leg runs that crawl to a stall at ‖s‖ ≈ 1e-3–1e-2 with a well-conditioned
+//! Jacobian (condition 1e4–1e5), i.e. strongly curved valleys of ‖s‖², and roots that are other
+//! extremals.
 
 use crate::dogleg::{self, DoglegOptions, NonlinearSystem, Termination};
 use crate::error::{ExoError, GuessError};
