@@ -149,3 +149,22 @@ pub fn rhs<D: DualNum<Primitive = f64> + Copy>(
     dy[6..12].copy_from_slice(&pdot);
     RhsEval { dy, hamiltonian: h, control: ctrl }
 }
+
+/// The state acceleration V' of eq. (10) in SI at mission time `t_s`, position `r_m`,
+/// velocity `v_m_s` (plumbline frame) and body axis `one_b` (unit), with the model's ε: for
+/// cross-checks of the dynamics by independent codes. m/s².
+pub fn state_acceleration_m_s2(
+    model: &EndoModel,
+    t_s: f64,
+    r_m: &nalgebra::Vector3<f64>,
+    v_m_s: &nalgebra::Vector3<f64>,
+    one_b: &nalgebra::Vector3<f64>,
+) -> nalgebra::Vector3<f64> {
+    let sc = model.scales();
+    let r = r_m / sc.length_m();
+    let v = v_m_s / sc.speed_m_s();
+    let x = [r[0], r[1], r[2], v[0], v[1], v[2]];
+    let b = V3::constant(&one_b.normalize());
+    let (_, acc) = hamiltonian(model, sc.nd_time(t_s), &x, &[0.0; 6], &b, 0.0, false);
+    nalgebra::Vector3::new(acc.0[0], acc.0[1], acc.0[2]) * sc.accel_m_s2()
+}

@@ -26,6 +26,8 @@
 //! | sparse LU (faer, symbolic reuse) and banded elimination | §5.3 | [`linear`] |
 //! | density continuation, vacuum guess | §5.4 (19) | [`continuation`] |
 //! | four/five-constraint terminal sets (from `ascent-modes`), secant on t_f | §6.1 (1)–(15) | [`final_time`] |
+//! | the 5 s vertical rise from the pad before guidance | §6.2 | [`rise`] |
+//! | the X-33 surrogate of the §6.2 missions as a ready model (benches, tests, users) | §6.2 | [`example`] |
 //!
 //! ## Assumptions
 //! - Point mass, zero sideslip (§4.3: the symmetry plane contains V_r), thrust along 1_b.
@@ -47,11 +49,14 @@
 //! - Defaults ([`NewtonOptions::auto`]): forward-AD Jacobian (5.1 ms vs 8.8 ms for the FD
 //!   block Jacobian at M = 40; same Newton iteration counts, 90 vs 86 on a cold X-33 solve)
 //!   and the banded solver (3.1 ms vs 11.0 ms for faer sparse LU at M = 200).
-//! - X-33-class surrogate, §6.2 four-constraint mission (launch mass 137 t, US-76, no wind,
-//!   |qα| ≤ 626.74 N·rad/m², T ≤ 4 g): cold start, 10 ε steps, t_f = 336.7 s,
-//!   m_f = 33,545 kg at M = 100 (57 Newton iterations, 4 secant steps, ≈ 1 s at the dev
-//!   profile). The report's Table 1 (real X-33 aero and mass): 320.48 s, 38,627.5 kg.
-//!
+//! - X-33-class surrogate ([`example`], the numbers of the committed fixtures: launch mass
+//!   139,926 kg, LC-39B, US-76, no wind, |qα| ≤ 626.74 N·rad/m², T ≤ 4 g), §6.2 four-constraint
+//!   mission i = 51.6°: cold start, 11 ε steps, 4 secant steps, 62 Newton iterations,
+//!   t_f = 342.2 s, m_f = 34,188 kg at M = 100 (≈ 0.6 s at the dev profile); the independent
+//!   CasADi/IPOPT collocation optimum of the same model is within 0.01 % in m_f. The report's
+//!   Table 1 (real X-33 aero and mass): 320.48 s, 38,627.5 kg. All three missions, the
+//!   differences and their causes: `docs/vv/endo.md` (`cargo xtask vv endo`).
+
 //! ## Limitations
 //! - No q ≤ q_max arc inside the TPBVP (jump conditions of eq. 47 are not modelled).
 //! - The wind's second spatial derivatives are neglected in the AD Jacobian (first-order
@@ -64,6 +69,9 @@
 //!   and FD Jacobians alike; quadratic at M = 40). C² aero fits — the report fits analytic
 //!   curves, §4.4 — would restore quadratic convergence.
 //! - The App. C fixed-point formulation is not implemented (optional in the brief).
+//! - The secant on t_f is sensitive to its first guess on the five-constraint X-33 mission:
+//!   from t_f = 336 s it fails (M = 40: the last solve stalls at ‖E‖ = 8.3e-8 with a failed
+//!   line search; M = 100: the back-off loop runs out of iterations), from 330 s it converges.
 //!
 //! ## Interfaces
 //! Inputs: an [`EndoModel`] (scales, atmosphere, wind, Earth rate, phases, Q_α), an
@@ -89,9 +97,11 @@ pub mod costate;
 pub mod dual;
 pub mod dynamics;
 pub mod error;
+pub mod example;
 pub mod final_time;
 pub mod linear;
 pub mod newton;
+pub mod rise;
 pub mod solution;
 pub mod transcription;
 
@@ -107,6 +117,7 @@ pub use error::EndoError;
 pub use final_time::{FinalTimeOptions, Start, solve_free_final_time, target_energy_nd};
 pub use linear::{BandedSolver, BlockSolver, LinearError, LinearSolverKind, SparseLuSolver};
 pub use newton::{NewtonOptions, NewtonReport, Termination};
+pub use rise::vertical_rise;
 pub use solution::{GuidanceCommand, NodeSolution, Solution, SolveCounters};
 pub use transcription::{BlockJacobian, FdSystem, JacobianMethod, Mesh};
 

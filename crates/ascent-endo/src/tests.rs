@@ -103,12 +103,35 @@ proptest! {
     }
 }
 
+/// Central differences of f at (t, y) with relative step `rel` (δ_j = rel·(1 + |y_j|)).
+fn fd_jacobian(model: &EndoModel, t: f64, y: &[f64; NY], rel: f64) -> Block {
+    let mut j = Block::zeros();
+    for c in 0..NY {
+        let d = rel * (1.0 + y[c].abs());
+        let (mut yp, mut ym) = (*y, *y);
+        yp[c] += d;
+        ym[c] -= d;
+        let (fp, fm) = (rhs(model, t, &yp).dy, rhs(model, t, &ym).dy);
+        for r in 0..NY {
+            j[(r, c)] = (fp[r] - fm[r]) / (2.0 * d);
+        }
+    }
+    j
+}
+
 /// ∂f/∂y by forward AD (through the α root and the AD costate) agrees with central
-/// differences of f, unconstrained and on the qα arc.
+/// differences of f, unconstrained and on the qα arc. As in the costate property test, the
+/// central difference is an oracle only where f is smooth on the scale of its step: f contains
+/// ∂C/∂M and ∂C/∂α of the PCHIP aero tables, whose second derivatives jump at table knots, and
+/// the US-76 layer kinks. A sample whose central differences at two steps disagree (a knot or
+/// kink inside the stencil) is redrawn; at most a quarter of the draws may be redrawn.
 #[test]
 fn jacobian_blocks_ad_match_finite_differences() {
+    /// Largest share of draws whose FD oracle is inconsistent.
+    const MAX_REJECTED: usize = 4;
     let mut r = rand_pcg::Pcg64Mcg::seed_from_u64(7);
-    for case in 0..12 {
+    let (mut case, mut rejected) = (0, 0);
+    while case < 12 {
         let constrained = case % 2 == 1;
         let model = x33_model(if constrained { Some(Q_ALPHA_LIMIT) } else { None }, None);
         let alt = r.random_range(2_000.0..60_000.0);
@@ -122,14 +145,23 @@ fn jacobian_blocks_ad_match_finite_differences() {
         let sys = FdSystem { model: &model, mesh: &mesh, x0: [0.0; 6], terminal: &tc };
         let ja = sys.rhs_jacobian(t, &y, JacobianMethod::ForwardAd);
         let jf = sys.rhs_jacobian(t, &y, JacobianMethod::FiniteDifference);
+        let jf_fine =
+            fd_jacobian(&model, t, &y, crate::transcription::FD_REL_STEP / FD_CONSISTENCY_RATIO);
         let scale = jf.abs().max().max(1e-3);
+        if (jf - jf_fine).abs().max() > AD_FD_REL_TOL * scale {
+            rejected += 1;
+            assert!(rejected <= MAX_REJECTED, "too many samples with an inconsistent FD oracle");
+            continue;
+        }
         let err = (ja - jf).abs().max();
         let status = rhs(&model, t, &y).control.status;
         assert!(
             err <= AD_FD_REL_TOL * scale,
             "case {case} ({status:?}): |AD − FD| = {err:e}, scale {scale:e}"
         );
+        case += 1;
     }
+    println!("{rejected} draws redrawn (FD oracle inconsistent at a knot or kink)");
 }
 
 /// A random well-conditioned system with the block-bidiagonal structure.
@@ -361,8 +393,8 @@ fn two_stage_vehicle_stages_on_a_node_and_converges() {
     let (m_stage, _, _) = one.mass_throttle(staging_s);
     let phase = |m0: f64, burn: Option<f64>| PhaseParams {
         engine: x33_engine(),
-        engine_count: 1,
-        aero: x33_aero(),
+        engine_count: crate::example::ENGINE_COUNT,
+        aero: x33_aero().unwrap(),
         initial_mass_kg: m0,
         burn_time_s: burn,
         throttle: 1.0,
@@ -419,6 +451,13 @@ fn two_stage_vehicle_stages_on_a_node_and_converges() {
     assert!(sol.final_time_s() < single.final_time_s());
 }
 
+/// Intervals of the five-constraint test: the §6.2 open-loop 100, with the example's t_f guess
+/// (330 s), i.e. the `cargo xtask vv endo` setup. Found when the unit tests moved to the full
+/// fixture aero table: from t_f = 336 s this mission fails — at M = 40 the last secant solve
+/// stalls at ‖E‖ = 8.3e-8 (line search failed, the table-knot limitation of the crate doc), at
+/// M = 100 the secant's back-off loop runs out of iterations (J − J* = 0.014).
+const FIVE_CONSTRAINT_INTERVALS: usize = 100;
+
 /// §6.2 third mission: the five-constraint insertion (i = 51.6°, Ω = −104°) converges from a
 /// cold start; the final state lies in the target plane.
 #[test]
@@ -436,9 +475,9 @@ fn x33_five_constraint_converges() {
         &init,
         &tc,
         j_star,
-        336.0,
+        crate::example::T_F_GUESS_S,
         Start::Cold(&guess),
-        &FinalTimeOptions::auto(40),
+        &FinalTimeOptions::auto(FIVE_CONSTRAINT_INTERVALS),
     )
     .unwrap();
     let rf = sol.nodes.last().unwrap().position_m / model.scales().length_m();

@@ -3,6 +3,8 @@
 //! ```text
 //! cargo xtask vv exo [--check] [--cases 1,9,17] [--closed-loop|--no-closed-loop] [--local-loop]
 //! cargo xtask vv exo-robustness [--trials 1000] [--seed S]
+//! cargo xtask vv endo [--check]
+//! cargo xtask vv endo-export [--out FILE] [--no-fd]
 //! cargo xtask bench [NAME]
 //! ```
 
@@ -12,6 +14,13 @@ mod closed_loop;
 mod crosscheck;
 mod discussion;
 mod drift;
+mod endo;
+mod endo_discussion;
+mod endo_drift;
+mod endo_export;
+mod endo_markdown;
+pub mod endo_model;
+mod endo_record;
 mod exo;
 mod insertion;
 mod markdown;
@@ -35,13 +44,19 @@ tables:
   exo [--check] [--cases 1,9,17] [--closed-loop|--no-closed-loop] [--local-loop]
                   41 exo V&V cases vs the report (docs/vv/exo.md, docs/vv/exo.json)
   exo-robustness [--trials 1000] [--seed S]
-                  convergence from far-off guesses (docs/vv/exo-robustness.md)";
+                  convergence from far-off guesses (docs/vv/exo-robustness.md)
+  endo [--check]  the three X-33 open-loop missions of §6.2 vs Table 1 and the collocation
+                  optimum (docs/vv/endo.md, docs/vv/endo.json)
+  endo-export [--out FILE] [--no-fd]
+                  the endo problems as JSON for xtask/crosscheck/endo_x33.py";
 
 /// Dispatches `cargo xtask vv <table> …`.
 pub fn run(args: &[String]) -> anyhow::Result<()> {
     match args.first().map(String::as_str) {
         Some("exo") => exo::run(&args[1..]),
         Some("exo-robustness") => robustness::run(&args[1..]),
+        Some("endo") => endo::run(&args[1..]),
+        Some("endo-export") => endo_export::run(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())

@@ -1,0 +1,111 @@
+//! The endo guidance cycle on the X-33 §6.2 mission (i = 51.6°, `ascent_endo::example`):
+//! (a) one **warm closed-loop cycle** at 30 nodes (§6.3): the previous cycle's solution, the
+//! vehicle's state 1 s later, and the call the closed loop makes — `solve_free_final_time`
+//! warm-started from the previous solution (re-mesh, `solve_warm` at ε = 1, the §6.1 secant on
+//! t_f) — at two points of the flight (t = 5 s, the start of guidance, and t = 100 s);
+//! (b) the **cold solve** (§5.4 vacuum guess, density continuation, secant) at 30 and 100
+//! nodes. Target of issue #4: (a) ≤ 1 ms median on the 2-core dev machine.
+
+use ascent_endo::example::{
+    COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_initial_state,
+    x33_surrogate, x33_terminal,
+};
+use ascent_endo::{
+    EndoModel, FinalTimeOptions, InitialState, Solution, Start, solve_free_final_time,
+};
+use ascent_modes::TerminalConditions;
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use std::time::Duration;
+
+/// The state of `sol` at mission time `t_s` (linear interpolation between nodes).
+fn state_at(sol: &Solution, t_s: f64) -> InitialState {
+    let n = &sol.nodes;
+    let j = n.partition_point(|x| x.time_s <= t_s).clamp(1, n.len() - 1);
+    let (a, b) = (&n[j - 1], &n[j]);
+    let w = (t_s - a.time_s) / (b.time_s - a.time_s);
+    InitialState {
+        time_s: t_s,
+        position_m: a.position_m * (1.0 - w) + b.position_m * w,
+        velocity_m_s: a.velocity_m_s * (1.0 - w) + b.velocity_m_s * w,
+    }
+}
+
+fn solve(
+    model: &EndoModel,
+    tc: &(dyn TerminalConditions + Send + Sync),
+    init: &InitialState,
+    tf_guess: f64,
+    start: Start<'_>,
+    m: usize,
+) -> Solution {
+    solve_free_final_time(
+        model,
+        init,
+        tc,
+        target_energy_nd(),
+        tf_guess,
+        start,
+        &FinalTimeOptions::auto(m),
+    )
+    .expect("the X-33 example mission converges")
+}
+
+fn bench(c: &mut Criterion) {
+    let mission = X33Mission::I51_6;
+    let model = x33_surrogate(mission).expect("model");
+    let tc = x33_terminal(mission).expect("terminal");
+    let init = x33_initial_state(&model).expect("rise");
+    let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
+    let cold30 = solve(&model, tc.as_ref(), &init, T_F_GUESS_S, Start::Cold(&guess), 30);
+
+    let mut g = c.benchmark_group("endo_cycle");
+    g.warm_up_time(Duration::from_secs(2)).measurement_time(Duration::from_secs(8));
+    for t_prev in [init.time_s, 100.0] {
+        // The previous cycle's solution starts at t_prev (from the flight's state there).
+        let prev = if t_prev == init.time_s {
+            cold30.clone()
+        } else {
+            let s = state_at(&cold30, t_prev);
+            solve(&model, tc.as_ref(), &s, cold30.final_time_s(), Start::Warm(&cold30), 30)
+        };
+        let next = state_at(&prev, t_prev + 1.0);
+        let check = solve(&model, tc.as_ref(), &next, prev.final_time_s(), Start::Warm(&prev), 30);
+        eprintln!(
+            "warm cycle at t = {:.0} s: {} Newton iterations, {} secant steps, t_f {:.3} s",
+            next.time_s,
+            check.counters.newton_iterations,
+            check.counters.final_time_iterations,
+            check.final_time_s()
+        );
+        g.bench_function(format!("warm_cycle_M30/t{:.0}", t_prev), |b| {
+            b.iter(|| {
+                solve(
+                    &model,
+                    tc.as_ref(),
+                    black_box(&next),
+                    prev.final_time_s(),
+                    Start::Warm(&prev),
+                    30,
+                )
+            })
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("endo_cold");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(20));
+    for m in [30usize, 100] {
+        g.bench_function(format!("cold_solve/M{m}"), |b| {
+            b.iter(|| {
+                solve(&model, tc.as_ref(), black_box(&init), T_F_GUESS_S, Start::Cold(&guess), m)
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,87 @@
+//! Growth of the endo solver's cost with the number of intervals M = 30, 60, 100, 200 on the
+//! X-33 §6.2 mission (i = 51.6°): one **Newton iteration** (residual E, AD block Jacobian,
+//! banded solve of the §5.1 block-bidiagonal system) at the converged solution, and one
+//! **warm Newton solve** at fixed t_f from the state 1 s later (the inner solve of a guidance
+//! cycle). The block structure should make both linear in M (`docs/benchmarks.md` fits them).
+
+use ascent_endo::example::{
+    COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_initial_state,
+    x33_surrogate, x33_terminal,
+};
+use ascent_endo::linear::{BandedSolver, BlockSolver};
+use ascent_endo::transcription::{FdSystem, JacobianMethod, Mesh};
+use ascent_endo::{
+    FinalTimeOptions, InitialState, NewtonOptions, Start, solve_free_final_time, solve_warm,
+};
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use std::time::Duration;
+
+fn bench(c: &mut Criterion) {
+    let mission = X33Mission::I51_6;
+    let model = x33_surrogate(mission).expect("model");
+    let tc = x33_terminal(mission).expect("terminal");
+    let init = x33_initial_state(&model).expect("rise");
+    let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
+    let base = solve_free_final_time(
+        &model,
+        &init,
+        tc.as_ref(),
+        target_energy_nd(),
+        T_F_GUESS_S,
+        Start::Cold(&guess),
+        &FinalTimeOptions::auto(100),
+    )
+    .expect("cold solve");
+    let tf = base.final_time_s();
+    let mut g = c.benchmark_group("endo_scaling");
+    g.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(6));
+    for m in [30usize, 60, 100, 200] {
+        // The converged solution on this mesh (warm from the M = 100 solution, fixed t_f).
+        let (mesh, y0) = base.remesh(&model, init.time_s, tf, m).expect("remesh");
+        let sol =
+            solve_warm(&model, &init, tc.as_ref(), mesh, y0, &NewtonOptions::auto()).expect("M");
+        let mesh = Mesh::new(&model, init.time_s, tf, m).expect("mesh");
+        let y = sol.unknowns_nd().to_vec();
+        let sys =
+            FdSystem { model: &model, mesh: &mesh, x0: init.nd(&model), terminal: tc.as_ref() };
+        let mut e = vec![0.0; y.len()];
+        g.bench_function(format!("newton_iteration/M{m}"), |b| {
+            let mut solver = BandedSolver::new();
+            b.iter(|| {
+                sys.residual(black_box(&y), &mut e);
+                let jac = sys.jacobian(&y, JacobianMethod::ForwardAd);
+                let mut d: Vec<f64> = e.iter().map(|v| -v).collect();
+                solver.solve(&jac, &mut d).expect("solve");
+                d
+            })
+        });
+        // The inner solve of a cycle: from the state 1 s later, fixed t_f.
+        let n1 = &sol.nodes;
+        let j = n1.partition_point(|x| x.time_s <= init.time_s + 1.0).clamp(1, n1.len() - 1);
+        let w = (init.time_s + 1.0 - n1[j - 1].time_s) / (n1[j].time_s - n1[j - 1].time_s);
+        let next = InitialState {
+            time_s: init.time_s + 1.0,
+            position_m: n1[j - 1].position_m * (1.0 - w) + n1[j].position_m * w,
+            velocity_m_s: n1[j - 1].velocity_m_s * (1.0 - w) + n1[j].velocity_m_s * w,
+        };
+        let (mesh_n, y_n) = sol.remesh(&model, next.time_s, tf, m).expect("remesh");
+        g.bench_function(format!("warm_newton_solve/M{m}"), |b| {
+            b.iter(|| {
+                solve_warm(
+                    &model,
+                    black_box(&next),
+                    tc.as_ref(),
+                    mesh_n.clone(),
+                    y_n.clone(),
+                    &NewtonOptions::auto(),
+                )
+                .expect("warm solve")
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
