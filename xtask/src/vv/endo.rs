@@ -9,7 +9,7 @@
 
 use super::endo_drift;
 use super::endo_markdown;
-use super::endo_model::{EndoProblem, cold_guess, endo_problem, endo_problem_with_mass};
+use super::endo_model::{EndoProblem, Variant, cold_guess, endo_problem, endo_problem_variant};
 use super::endo_record::{
     Collocation, DvBudget, EndoVvRecord, Insertion, LaunchMassStudy, Mission, OpenLoop, SCHEMA,
     Start, TABLE1, TargetRow,
@@ -62,16 +62,34 @@ pub fn problem(root: &Path, name: &str) -> anyhow::Result<EndoProblem> {
 
 /// The cold open-loop solve of Table 1.
 pub fn solve_cold(p: &EndoProblem) -> Result<Solution, ascent_endo::EndoError> {
+    solve_cold_from(p, T_F_GUESS_S)
+}
+
+/// The cold solve from a first t_f guess `t_f_guess_s`.
+pub fn solve_cold_from(
+    p: &EndoProblem,
+    t_f_guess_s: f64,
+) -> Result<Solution, ascent_endo::EndoError> {
     let guess = cold_guess(p);
     solve_free_final_time(
         &p.model,
         &p.initial,
         p.terminal.as_ref(),
         p.target_energy_nd,
-        T_F_GUESS_S,
+        t_f_guess_s,
         ascent_endo::Start::Cold(&guess),
         &FinalTimeOptions::auto(p.plan_nodes),
     )
+}
+
+/// First t_f guesses of the sensitivity solves, offsets from the base t_f (s); the first that
+/// converges is kept (the secant is sensitive to its start, crate doc of `ascent-endo`).
+pub const STUDY_TF_OFFSETS_S: [f64; 4] = [0.0, -5.0, -10.0, 5.0];
+
+fn solve_variant(root: &Path, base: &Mission, v: &Variant) -> anyhow::Result<Option<Solution>> {
+    let m = load_mission_file(&root.join(mission_path(&base.name)))?;
+    let p = endo_problem_variant(&m, v)?;
+    Ok(STUDY_TF_OFFSETS_S.iter().find_map(|dt| solve_cold_from(&p, base.open_loop.t_f_s + dt).ok()))
 }
 
 fn deg(x: f64) -> f64 {
@@ -245,9 +263,13 @@ fn launch_mass_study(root: &Path, base: &Mission) -> anyhow::Result<Option<Launc
     if !base.open_loop.converged {
         return Ok(None);
     }
-    let m = load_mission_file(&root.join(mission_path(&base.name)))?;
-    let p = endo_problem_with_mass(&m, Some(base.launch_mass_kg + STUDY_DELTA_KG))?;
-    let Ok(s) = solve_cold(&p) else { return Ok(None) };
+    let v = Variant {
+        launch_mass_kg: Some(base.launch_mass_kg + STUDY_DELTA_KG),
+        ..Default::default()
+    };
+    let Some(s) = solve_variant(root, base, &v)? else { return Ok(None) };
+    let nbp = solve_variant(root, base, &Variant { no_back_pressure: true, ..Default::default() })?
+        .map(|s| super::endo_record::TfMf { t_f_s: s.final_time_s(), m_f_kg: s.final_mass_kg() });
     let dtf = (s.final_time_s() - base.open_loop.t_f_s) / STUDY_DELTA_KG;
     let dmf = (s.final_mass_kg() - base.open_loop.m_f_kg) / STUDY_DELTA_KG;
     let dm0 = (base.report.fd.t_f_s - base.open_loop.t_f_s) / dtf;
@@ -260,6 +282,7 @@ fn launch_mass_study(root: &Path, base: &Mission) -> anyhow::Result<Option<Launc
         dmf_dm0: dmf,
         m0_for_report_tf_kg: base.launch_mass_kg + dm0,
         m_f_at_report_tf_kg: base.open_loop.m_f_kg + dmf * dm0,
+        no_back_pressure: nbp,
     }))
 }
 
@@ -296,6 +319,8 @@ pub fn build() -> anyhow::Result<EndoVvRecord> {
             target: target_text(&p),
             launch_mass_kg: p.launch_mass_kg,
             dry_mass_kg: p.dry_mass_kg,
+            thrust_vac_newton: p.model.phases()[0].vacuum_thrust_newton(),
+            exit_area_m2: p.exit_area_m2,
             q_alpha_limit_pa_rad: p.q_alpha_limit_pa_rad.unwrap_or(f64::NAN),
             accel_limit_m_s2: p.accel_limit_m_s2.unwrap_or(f64::NAN),
             start: Start {

@@ -25,16 +25,35 @@ pub fn text(r: &EndoVvRecord) -> String {
         "**The vehicle is a surrogate, so Table 1's absolute numbers are not reproduced.** The \
          report gives no X-33 mass, aerodynamics or engine back-pressure data (report-notes.md). Our \
          t_f is {tl:+.1} to {th:+.1} s and our m_f {ml:+.0} to {mh:+.0} kg from the report's FD \
-         column. The causes, in the order of their size:\n\n"
+         column. The causes:\n\n"
     ));
     let b = &m0.open_loop.budget;
+    let nbp = r.launch_mass_study.as_ref().and_then(|l| l.no_back_pressure);
+    // US-76 sea-level pressure, Pa, and the lift-off weight with standard g₀.
+    let loss_sl = 101_325.0 * m0.exit_area_m2;
+    let weight = m0.launch_mass_kg * 9.80665;
     s.push_str(&format!(
         "1. **Back pressure of the surrogate engine.** T = T_vac − p A_e with A_e = 2 × 2.714 m² \
-         (the XRS-2200's sea-level/vacuum thrust difference, note §3.1) costs {:.0} m/s on the \
-         {} mission: 24 % of the vacuum thrust at lift-off. The report's X-33 model is not \
-         published; its \"Super X-33\" doubles the I_sp, and if its thrust loss is smaller, so are \
-         its losses.\n",
-        b.back_pressure_m_s, m0.name
+         (the XRS-2200's sea-level/vacuum thrust difference, note §3.1) is {:.0} % of the vacuum \
+         thrust at lift-off: it lowers the lift-off thrust-to-weight from {:.2} to {:.2}, costs \
+         {:.0} m/s directly on the {} mission and more through the slower climb (gravity loss). \
+         {} The report's X-33 engine model is not published (its \"Super X-33\" doubles the \
+         I_sp; the thrust loss it used is unknown).\n",
+        loss_sl / m0.thrust_vac_newton * 100.0,
+        m0.thrust_vac_newton / weight,
+        (m0.thrust_vac_newton - loss_sl) / weight,
+        b.back_pressure_m_s,
+        m0.name,
+        match nbp {
+            Some(n) => format!(
+                "Without it (A_e = 0, everything else equal) the same mission gives t_f = {:.2} s \
+                 and m_f = {:.0} kg ({:+.0} kg).",
+                n.t_f_s,
+                n.m_f_kg,
+                n.m_f_kg - m0.open_loop.m_f_kg
+            ),
+            None => "(The solve without back pressure did not converge in this run.)".into(),
+        }
     ));
     s.push_str(&format!(
         "2. **Surrogate aerodynamics** (`fixtures/aero/PROVENANCE.md`: C_D0 0.07 subsonic, 0.175 \

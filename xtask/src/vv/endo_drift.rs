@@ -152,6 +152,8 @@ mod tests {
                 target: String::new(),
                 launch_mass_kg: 1.0,
                 dry_mass_kg: 1.0,
+                thrust_vac_newton: 1.0,
+                exit_area_m2: 1.0,
                 q_alpha_limit_pa_rad: 626.74,
                 accel_limit_m_s2: 39.2,
                 start: Start { time_s: 5.0, altitude_m: 35.0, speed_rel_m_s: 14.0, mass_kg: 1.0 },

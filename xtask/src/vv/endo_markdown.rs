@@ -147,20 +147,22 @@ pub fn render(r: &EndoVvRecord) -> String {
         "\n## Δv budget of our solutions\n\nFrom the start of guidance (t = 5 s) to insertion, \
          integrals along the nodes (trapezoid rule): ideal c·ln(m₀/m_f) with c = g₀ I_sp; thrust \
          lost to back pressure ∫pA_e/m dt (eq. 13); axial aerodynamic force ∫A/m dt; gravity loss \
-         ∫g sin γ dt. All m/s.\n\n\
-         | mission | ideal | back pressure | axial aero | gravity | speed gained |\n|---|---|---|---|---|---|"
+         ∫g sin γ dt. All m/s. The remainder ideal − losses − speed gained is the steering loss \
+         (thrust and aerodynamic forces not along the inertial velocity).\n\n\
+         | mission | ideal | back pressure | axial aero | gravity | speed gained | remainder |\n|---|---|---|---|---|---|---|"
     );
     for m in &r.missions {
         let b = &m.open_loop.budget;
         let _ = writeln!(
             w,
-            "| {} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} |",
+            "| {} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} | {:.0} |",
             m.name,
             b.ideal_m_s,
             b.back_pressure_m_s,
             b.axial_aero_m_s,
             b.gravity_m_s,
-            b.speed_gain_m_s
+            b.speed_gain_m_s,
+            b.ideal_m_s - b.back_pressure_m_s - b.axial_aero_m_s - b.gravity_m_s - b.speed_gain_m_s
         );
     }
     let _ = writeln!(w, "\n{}", super::endo_discussion::text(r));

@@ -71,17 +71,23 @@ pub struct EndoProblem {
     pub plan_nodes: usize,
 }
 
-/// Builds the open-loop problem of an endo mission (module doc).
-pub fn endo_problem(m: &MissionConfig) -> anyhow::Result<EndoProblem> {
-    endo_problem_with_mass(m, None)
+/// A variant of the mission's vehicle for the sensitivity studies of `docs/vv/endo.md`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Variant {
+    /// Launch mass replacing the mission's, kg.
+    pub launch_mass_kg: Option<f64>,
+    /// Drop the back-pressure loss (nozzle exit area 0).
+    pub no_back_pressure: bool,
 }
 
-/// As [`endo_problem`], with the launch mass replaced by `launch_mass_kg` when given (the
-/// launch-mass sensitivity study of `docs/vv/endo.md`).
-pub fn endo_problem_with_mass(
-    m: &MissionConfig,
-    launch_mass_kg: Option<f64>,
-) -> anyhow::Result<EndoProblem> {
+/// Builds the open-loop problem of an endo mission (module doc).
+pub fn endo_problem(m: &MissionConfig) -> anyhow::Result<EndoProblem> {
+    endo_problem_variant(m, &Variant::default())
+}
+
+/// As [`endo_problem`], for a [`Variant`] of the vehicle.
+pub fn endo_problem_variant(m: &MissionConfig, variant: &Variant) -> anyhow::Result<EndoProblem> {
+    let launch_mass_kg = variant.launch_mass_kg;
     let file = m.file.display();
     anyhow::ensure!(
         matches!(m.atmosphere.model, AtmosphereModelDto::Us76),
@@ -103,7 +109,12 @@ pub fn endo_problem_with_mass(
         engine = Some(e.clone());
         count += g.count;
     }
-    let engine = engine.ok_or_else(|| anyhow::anyhow!("{file}: stage 0 has no engine"))?;
+    let mut engine = engine.ok_or_else(|| anyhow::anyhow!("{file}: stage 0 has no engine"))?;
+    if variant.no_back_pressure {
+        let mut params = engine.params().clone();
+        params.nozzle_exit_area_m2 = 0.0;
+        engine = ascent_models::propulsion::Engine::new(params)?;
+    }
     let aero =
         stage.aero().cloned().ok_or_else(|| anyhow::anyhow!("{file}: stage 0 has no aero"))?;
     let exit_area_m2 = engine.nozzle_exit_area_m2() * f64::from(count);

@@ -168,6 +168,10 @@ pub struct Mission {
     pub launch_mass_kg: f64,
     /// Dry mass, kg.
     pub dry_mass_kg: f64,
+    /// Total vacuum thrust, N.
+    pub thrust_vac_newton: f64,
+    /// Total nozzle exit (back-pressure) area, m².
+    pub exit_area_m2: f64,
     /// |qα| limit, Pa·rad.
     pub q_alpha_limit_pa_rad: f64,
     /// Thrust-acceleration limit, m/s².
@@ -202,6 +206,8 @@ pub struct LaunchMassStudy {
     pub m0_for_report_tf_kg: f64,
     /// m_f at that launch mass (linear), kg.
     pub m_f_at_report_tf_kg: f64,
+    /// The same mission without the back-pressure loss (nozzle exit area 0), if it converged.
+    pub no_back_pressure: Option<TfMf>,
 }
 
 /// A target of the issue as a pass/fail row.
