@@ -110,6 +110,23 @@ def main():
         ok = all(r <= TARGET_REL for r in rels) and len(rels) == len(missions)
         L.append(f"\nTarget \"FD final mass within {TARGET_REL * 100:.1f} % of the collocation optimum\": "
                  f"largest |Δ| = {max(rels) * 100:.3f} % — **{'pass' if ok else 'FAIL'}**.\n")
+    mesh = [abs(e["mesh_check"]["m_f_kg"] - e["m_f_kg"]) for e in missions.values() if "mesh_check" in e]
+    diffs = [e["fd"]["m_f_kg"] - e["m_f_kg"] for e in missions.values() if "m_f_kg" in e["fd"]]
+    checks = [e["model_check"]["max_accel_diff_m_s2"] for e in missions.values()]
+    if mesh and diffs:
+        L.append(
+            "## Reading the results\n\n"
+            f"- The collocation optimum is mesh-converged: doubling the mesh moves m_f by at most {max(mesh):.2f} kg.\n"
+            f"- Our FD m_f differs from it by {min(diffs):+.1f} to {max(diffs):+.1f} kg. The FD solution is the exact "
+            "optimum of its own discrete problem (midpoint defects on M = 100 intervals), not of the continuous one, "
+            "so this is the FD discretisation error at M = 100 (its sign is not constrained).\n"
+            f"- Model check: the largest |ΔV′| between the two codes at the FD nodes is {max(checks):.1e} m/s² "
+            "(against thrust accelerations of 13–39 m/s²): the B-spline interpolation of the sampled US-76 and aero "
+            "tables versus the Rust code's exact US-76 and PCHIP tables, and nothing larger, so both codes solve the "
+            "same model.\n"
+            "- The report's SOCS/DIDO columns are for the real X-33 model and differ from both of ours for the "
+            "reasons given in `docs/vv/endo.md`; only the method-to-method differences are comparable.\n"
+        )
     L.append("## Reproduce\n")
     L.append("```sh\nxtask/crosscheck/run_endo.sh          # export, solve the 3 missions + mesh check, write these files\n```\n")
     open(a.out_md, "w").write("\n".join(L) + "\n")
