@@ -1,0 +1,55 @@
+//! Load-independent cost of one Newton iteration of the endo solver vs the number of intervals
+//! M, for `valgrind --tool=callgrind` instruction counts (`docs/benchmarks.md`, "Endo").
+//!
+//! ```text
+//! endo_iteration_cost M K
+//! ```
+//! Builds the converged X-33 §6.2 (i = 51.6°) solution on M intervals (cold at M = 30, then a
+//! warm fixed-t_f solve on M), then runs K Newton iterations at it: residual E, forward-AD block
+//! Jacobian, banded solve. The setup is identical for every K, so
+//! (I(K = 10) − I(K = 0)) / 10 is the instruction count of one iteration.
+
+use ascent_endo::example::{
+    COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_initial_state,
+    x33_surrogate, x33_terminal,
+};
+use ascent_endo::linear::{BandedSolver, BlockSolver};
+use ascent_endo::transcription::{FdSystem, JacobianMethod, Mesh};
+use ascent_endo::{FinalTimeOptions, NewtonOptions, Start, solve_free_final_time, solve_warm};
+use std::hint::black_box;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let m: usize = args.first().ok_or("usage: endo_iteration_cost M K")?.parse()?;
+    let k: usize = args.get(1).ok_or("usage: endo_iteration_cost M K")?.parse()?;
+    let mission = X33Mission::I51_6;
+    let model = x33_surrogate(mission)?;
+    let tc = x33_terminal(mission)?;
+    let init = x33_initial_state(&model)?;
+    let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
+    let base = solve_free_final_time(
+        &model,
+        &init,
+        tc.as_ref(),
+        target_energy_nd(),
+        T_F_GUESS_S,
+        Start::Cold(&guess),
+        &FinalTimeOptions::auto(30),
+    )?;
+    let tf = base.final_time_s();
+    let (mesh, y0) = base.remesh(&model, init.time_s, tf, m)?;
+    let sol = solve_warm(&model, &init, tc.as_ref(), mesh, y0, &NewtonOptions::auto())?;
+    let mesh = Mesh::new(&model, init.time_s, tf, m)?;
+    let y = sol.unknowns_nd().to_vec();
+    let sys = FdSystem { model: &model, mesh: &mesh, x0: init.nd(&model), terminal: tc.as_ref() };
+    let mut e = vec![0.0; y.len()];
+    let mut solver = BandedSolver::new();
+    for _ in 0..k {
+        sys.residual(black_box(&y), &mut e);
+        let jac = sys.jacobian(&y, JacobianMethod::ForwardAd);
+        let mut d: Vec<f64> = e.iter().map(|v| -v).collect();
+        solver.solve(&jac, &mut d)?;
+        black_box(&d);
+    }
+    Ok(())
+}
