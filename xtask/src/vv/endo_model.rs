@@ -111,7 +111,7 @@ pub fn endo_problem_variant(m: &MissionConfig, variant: &Variant) -> anyhow::Res
     }
     let mut engine = engine.ok_or_else(|| anyhow::anyhow!("{file}: stage 0 has no engine"))?;
     if variant.no_back_pressure {
-        let mut params = engine.params().clone();
+        let mut params = *engine.params();
         params.nozzle_exit_area_m2 = 0.0;
         engine = ascent_models::propulsion::Engine::new(params)?;
     }
