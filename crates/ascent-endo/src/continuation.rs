@@ -6,7 +6,7 @@
 
 use crate::dynamics::EndoModel;
 use crate::error::EndoError;
-use crate::newton::{NewtonOptions, NewtonReport, Termination, solve};
+use crate::newton::{NewtonOptions, NewtonReport, NewtonState, Termination, solve_with_state};
 use crate::solution::{Solution, SolveCounters};
 use crate::transcription::{FdSystem, Mesh, NY};
 use ascent_modes::TerminalConditions;
@@ -97,6 +97,8 @@ impl ContinuationOptions {
 fn accumulate(c: &mut SolveCounters, r: &NewtonReport) {
     c.newton_iterations += r.iterations;
     c.residual_evals += r.residual_evals;
+    c.jacobian_evals += r.jacobian_evals;
+    c.halvings += r.halvings;
 }
 
 /// Solves at the model's current ε from `y` (in place); error unless converged.
@@ -107,9 +109,10 @@ pub(crate) fn newton_at<TC: TerminalConditions + ?Sized>(
     terminal: &TC,
     y: &mut [f64],
     opts: &NewtonOptions,
+    state: &mut NewtonState,
 ) -> Result<NewtonReport, (NewtonReport, EndoError)> {
     let sys = FdSystem { model, mesh, x0, terminal };
-    let rep = solve(&sys, y, opts);
+    let rep = solve_with_state(&sys, y, opts, state);
     if rep.termination == Termination::Converged {
         Ok(rep)
     } else {
@@ -145,7 +148,8 @@ pub fn solve_with_continuation<TC: TerminalConditions + ?Sized>(
     let mut m = model.clone();
     let mut counters = SolveCounters::default();
     m.set_epsilon(0.0)?;
-    let mut last = match newton_at(&m, &mesh, x0, terminal, &mut y, &opts.newton) {
+    let mut state = NewtonState::new(opts.newton.linear);
+    let mut last = match newton_at(&m, &mesh, x0, terminal, &mut y, &opts.newton, &mut state) {
         Ok(r) => r,
         Err((_, e)) => return Err(e),
     };
@@ -158,7 +162,7 @@ pub fn solve_with_continuation<TC: TerminalConditions + ?Sized>(
         m.set_epsilon(target)?;
         let mut trial = y.clone();
         counters.epsilon_steps += 1;
-        match newton_at(&m, &mesh, x0, terminal, &mut trial, &opts.newton) {
+        match newton_at(&m, &mesh, x0, terminal, &mut trial, &opts.newton, &mut state) {
             Ok(r) => {
                 accumulate(&mut counters, &r);
                 last = r;
@@ -187,14 +191,29 @@ pub fn solve_warm<TC: TerminalConditions + ?Sized>(
     initial: &InitialState,
     terminal: &TC,
     mesh: Mesh,
+    y: Vec<f64>,
+    opts: &NewtonOptions,
+) -> Result<Solution, EndoError> {
+    let mut state = NewtonState::new(opts.linear);
+    solve_warm_with_state(model, initial, terminal, mesh, y, opts, &mut state)
+}
+
+/// [`solve_warm`] starting from the LU factors kept in `state` (chord steps, [`crate::newton`]);
+/// `state` keeps the last factors for the next solve.
+pub fn solve_warm_with_state<TC: TerminalConditions + ?Sized>(
+    model: &EndoModel,
+    initial: &InitialState,
+    terminal: &TC,
+    mesh: Mesh,
     mut y: Vec<f64>,
     opts: &NewtonOptions,
+    state: &mut NewtonState,
 ) -> Result<Solution, EndoError> {
     check_len(&mesh, &y)?;
     let mut m = model.clone();
     m.set_epsilon(1.0)?;
     let x0 = initial.nd(model);
-    let rep = newton_at(&m, &mesh, x0, terminal, &mut y, opts).map_err(|(_, e)| e)?;
+    let rep = newton_at(&m, &mesh, x0, terminal, &mut y, opts, state).map_err(|(_, e)| e)?;
     let mut counters = SolveCounters::default();
     accumulate(&mut counters, &rep);
     Ok(Solution::from_y(&m, mesh, y, rep, counters))

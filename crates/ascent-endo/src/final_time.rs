@@ -14,9 +14,10 @@
 //! the previous solution re-meshed onto the new interval (ε = 1).
 
 use crate::continuation::{
-    ContinuationOptions, InitialState, VacuumGuess, linear_guess, solve_warm,
+    ContinuationOptions, InitialState, VacuumGuess, linear_guess, solve_warm_with_state,
     solve_with_continuation,
 };
+use crate::newton::NewtonState;
 use crate::dynamics::EndoModel;
 use crate::error::EndoError;
 use crate::solution::Solution;
@@ -77,11 +78,14 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
 ) -> Result<Solution, EndoError> {
     let sc = *model.scales();
     let t0 = initial.time_s;
-    let solve_at = |tf: f64, prev: Option<&Solution>| -> Result<Solution, EndoError> {
+    let nopts = &opts.continuation.newton;
+    // LU factors kept across the fixed-t_f solves (chord steps, `crate::newton`).
+    let mut state = NewtonState::new(nopts.linear);
+    let mut solve_at = |tf: f64, prev: Option<&Solution>| -> Result<Solution, EndoError> {
         match prev {
             Some(p) => {
                 let (mesh, y) = p.remesh(model, t0, tf, opts.n_intervals)?;
-                solve_warm(model, initial, terminal, mesh, y, &opts.continuation.newton)
+                solve_warm_with_state(model, initial, terminal, mesh, y, nopts, &mut state)
             }
             None => match start {
                 Start::Cold(g) => {
@@ -91,7 +95,7 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
                 }
                 Start::Warm(p) => {
                     let (mesh, y) = p.remesh(model, t0, tf, opts.n_intervals)?;
-                    solve_warm(model, initial, terminal, mesh, y, &opts.continuation.newton)
+                    solve_warm_with_state(model, initial, terminal, mesh, y, nopts, &mut state)
                 }
             },
         }
@@ -107,6 +111,8 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         counters_total.epsilon_halvings += c.epsilon_halvings;
         counters_total.newton_iterations += c.newton_iterations;
         counters_total.residual_evals += c.residual_evals;
+        counters_total.jacobian_evals += c.jacobian_evals;
+        counters_total.halvings += c.halvings;
     };
     let mut tf_a = t_f_guess_s;
     let mut sol_a = solve_at(tf_a, None)?;

@@ -107,7 +107,7 @@ pub mod transcription;
 
 pub use continuation::{
     ContinuationOptions, InitialState, VacuumGuess, linear_guess, solve_warm,
-    solve_with_continuation,
+    solve_warm_with_state, solve_with_continuation,
 };
 pub use control::{AlphaStatus, Control, QRate, max_q_throttle, q_rate};
 pub use dynamics::{
@@ -116,7 +116,7 @@ pub use dynamics::{
 pub use error::EndoError;
 pub use final_time::{FinalTimeOptions, Start, solve_free_final_time, target_energy_nd};
 pub use linear::{BandedSolver, BlockSolver, LinearError, LinearSolverKind, SparseLuSolver};
-pub use newton::{NewtonOptions, NewtonReport, Termination};
+pub use newton::{NewtonOptions, NewtonReport, NewtonState, Termination};
 pub use rise::vertical_rise;
 pub use solution::{GuidanceCommand, NodeSolution, Solution, SolveCounters};
 pub use transcription::{BlockJacobian, FdSystem, JacobianMethod, Mesh};

@@ -66,6 +66,32 @@ impl AnySolver {
     }
 }
 
+impl AnySolver {
+    /// Factorises `jac` and keeps the factors ([`BandedSolver::factorize`]).
+    pub fn factorize(&mut self, jac: &BlockJacobian) -> Result<(), LinearError> {
+        match self {
+            Self::Sparse(s) => s.factorize(jac),
+            Self::Banded(s) => s.factorize(jac),
+        }
+    }
+
+    /// Solves with the kept factors ([`BandedSolver::solve_factored`]).
+    pub fn solve_factored(&self, b: &mut [f64]) -> Result<(), LinearError> {
+        match self {
+            Self::Sparse(s) => s.solve_factored(b),
+            Self::Banded(s) => s.solve_factored(b),
+        }
+    }
+
+    /// The kind of this solver.
+    pub fn kind(&self) -> LinearSolverKind {
+        match self {
+            Self::Sparse(_) => LinearSolverKind::SparseLu,
+            Self::Banded(_) => LinearSolverKind::Banded,
+        }
+    }
+}
+
 impl BlockSolver for AnySolver {
     fn solve(&mut self, jac: &BlockJacobian, b: &mut [f64]) -> Result<(), LinearError> {
         match self {

@@ -1,8 +1,20 @@
 //! The modified Newton method of §5.2 (eqs. 10–12): d_j from J d_j = −E (eq. 10), then the
 //! halving line search σ_j = 2^−i, the largest with ‖E(Y + σd)‖² < ‖E(Y)‖² (eq. 11), and
 //! Y ← Y + σ_j d_j (eq. 12). Stops when ‖E‖₂ ≤ tolerance.
+//!
+//! # Chord (simplified Newton) steps
+//! §5.2's method is a *modified* Newton method; we also reuse the LU factors of J across
+//! iterations (and, through [`NewtonState`], across the fixed-t_f solves of the §6.1 secant):
+//! a step d = −J_old⁻¹E with σ = 1 is a **chord step**. It is accepted only if it contracts the
+//! residual, ‖E(Y + d)‖₂ ≤ θ_max ‖E(Y)‖₂ with θ_max = [`NewtonOptions::chord_contraction`];
+//! otherwise it is discarded and J is re-evaluated and re-factorised at the current Y, and a
+//! full Newton step with the halving line search follows (so every Y the run accepts has a
+//! smaller ‖E‖ than the previous one, as with eq. 11). θ_max = 0.5: a chord step costs a
+//! residual and a back-substitution, ≈ 1/10 of a Jacobian and factorisation at M = 30
+//! (`docs/benchmarks.md`), so a contraction rate 0.5 still reaches the tolerance sooner than
+//! fresh Jacobians. θ_max = 0 disables chord steps (every iteration is a full Newton step).
 
-use crate::linear::{AnySolver, BlockSolver, LinearSolverKind};
+use crate::linear::{AnySolver, LinearSolverKind};
 use crate::transcription::{FdSystem, JacobianMethod};
 use ascent_modes::TerminalConditions;
 
@@ -34,6 +46,9 @@ pub struct NewtonOptions {
     pub jacobian: JacobianMethod,
     /// Linear solver.
     pub linear: LinearSolverKind,
+    /// θ_max of the chord steps (module doc): a step with the kept factors is accepted if it
+    /// reduces ‖E‖₂ by at least this factor; `0` = a fresh Jacobian every iteration. `[0, 1)`.
+    pub chord_contraction: f64,
 }
 
 impl NewtonOptions {
@@ -49,6 +64,7 @@ impl NewtonOptions {
             max_halvings: 30,
             jacobian: JacobianMethod::ForwardAd,
             linear: LinearSolverKind::Banded,
+            chord_contraction: 0.5,
         }
     }
 }
@@ -62,7 +78,7 @@ pub struct NewtonReport {
     pub iterations: usize,
     /// Residual evaluations E(Y).
     pub residual_evals: usize,
-    /// Jacobian evaluations.
+    /// Jacobian evaluations (and factorisations).
     pub jacobian_evals: usize,
     /// Total halvings of σ.
     pub halvings: usize,
@@ -74,13 +90,42 @@ fn norm2(e: &[f64]) -> f64 {
     e.iter().map(|v| v * v).sum()
 }
 
+/// The LU factors kept between Newton iterations and between solves of systems of the same
+/// size (chord steps, module doc). A fresh state has no factors.
+#[derive(Debug)]
+pub struct NewtonState {
+    solver: AnySolver,
+    factored: bool,
+}
+
+impl NewtonState {
+    /// A state without factors for the given linear solver.
+    pub fn new(kind: LinearSolverKind) -> Self {
+        Self { solver: AnySolver::new(kind), factored: false }
+    }
+}
+
 /// Runs the modified Newton method on `sys` from `y` (updated in place).
 pub fn solve<TC: TerminalConditions + ?Sized>(
     sys: &FdSystem<'_, TC>,
     y: &mut [f64],
     opts: &NewtonOptions,
 ) -> NewtonReport {
+    solve_with_state(sys, y, opts, &mut NewtonState::new(opts.linear))
+}
+
+/// [`solve`] starting from (and leaving in `state`) the LU factors of an earlier Jacobian,
+/// e.g. of the previous t_f of the secant search: the first step is then a chord step.
+pub fn solve_with_state<TC: TerminalConditions + ?Sized>(
+    sys: &FdSystem<'_, TC>,
+    y: &mut [f64],
+    opts: &NewtonOptions,
+    state: &mut NewtonState,
+) -> NewtonReport {
     let n = sys.n_unknowns();
+    if state.solver.kind() != opts.linear {
+        *state = NewtonState::new(opts.linear);
+    }
     if y.len() != n {
         return NewtonReport {
             termination: Termination::NonFinite,
@@ -91,7 +136,6 @@ pub fn solve<TC: TerminalConditions + ?Sized>(
             residual_norm: f64::NAN,
         };
     }
-    let mut solver = AnySolver::new(opts.linear);
     let mut e = vec![0.0; n];
     sys.residual(y, &mut e);
     let mut rep = NewtonReport {
@@ -118,11 +162,44 @@ pub fn solve<TC: TerminalConditions + ?Sized>(
             rep.termination = Termination::MaxIterations;
             break;
         }
-        let jac = sys.jacobian(y, opts.jacobian);
-        rep.jacobian_evals += 1;
+        let chord = state.factored && opts.chord_contraction > 0.0;
+        if !chord {
+            state.factored = false;
+            let jac = sys.jacobian(y, opts.jacobian);
+            rep.jacobian_evals += 1;
+            if state.solver.factorize(&jac).is_err() {
+                rep.iterations += 1;
+                rep.termination = Termination::Singular;
+                break;
+            }
+            state.factored = true;
+        }
         rep.iterations += 1;
         let mut d: Vec<f64> = e.iter().map(|v| -v).collect();
-        if solver.solve(&jac, &mut d).is_err() {
+        let solved = state.solver.solve_factored(&mut d).is_ok();
+        if chord {
+            // Chord step (module doc): σ = 1, kept only if ‖E‖ contracts by θ_max.
+            let ok = solved && d.iter().all(|v| v.is_finite()) && {
+                for k in 0..n {
+                    trial[k] = y[k] + d[k];
+                }
+                sys.residual(&trial, &mut e_trial);
+                rep.residual_evals += 1;
+                let f1 = norm2(&e_trial);
+                let theta2 = opts.chord_contraction * opts.chord_contraction;
+                f1.is_finite() && f1 <= theta2 * f0
+            };
+            if ok {
+                y.copy_from_slice(&trial);
+                e.copy_from_slice(&e_trial);
+                f0 = norm2(&e);
+                rep.residual_norm = f0.sqrt();
+            } else {
+                state.factored = false;
+            }
+            continue;
+        }
+        if !solved {
             rep.termination = Termination::Singular;
             break;
         }

@@ -63,6 +63,11 @@ pub struct SolveCounters {
     pub residual_evals: usize,
     /// Final-time secant iterations (0 for a fixed-t_f solve).
     pub final_time_iterations: usize,
+    /// Total Jacobian evaluations (= factorisations; fewer than the iterations with chord
+    /// Newton, [`crate::NewtonOptions::chord_contraction`]).
+    pub jacobian_evals: usize,
+    /// Total line-search halvings of σ (§5.2 eq. 11).
+    pub halvings: usize,
 }
 
 /// A converged endo solution.

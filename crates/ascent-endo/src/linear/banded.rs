@@ -30,11 +30,14 @@ pub const KU: usize = 17;
 const KV: usize = KL + KU;
 const LDAB: usize = 2 * KL + KU + 1;
 
-/// Banded LU solver (module doc). Keeps its work arrays between calls.
-#[derive(Debug, Default)]
+/// Banded LU solver (module doc). Keeps its work arrays between calls, and its last LU
+/// factors for [`Self::solve_factored`] (chord Newton, [`crate::newton`]).
+#[derive(Debug, Default, Clone)]
 pub struct BandedSolver {
     ab: Vec<f64>,
     ipiv: Vec<usize>,
+    /// Order of the factorised matrix (0: no valid factors).
+    n: usize,
 }
 
 impl BandedSolver {
@@ -115,12 +118,12 @@ impl BandedSolver {
     }
 }
 
-impl BlockSolver for BandedSolver {
-    fn solve(&mut self, jac: &BlockJacobian, b: &mut [f64]) -> Result<(), LinearError> {
+impl BandedSolver {
+    /// LU-factorises `jac` and keeps the factors (the work arrays are reused, no allocation
+    /// after the first call of a size).
+    pub fn factorize(&mut self, jac: &BlockJacobian) -> Result<(), LinearError> {
         let n = NY * (jac.n_intervals() + 1);
-        if b.len() != n {
-            return Err(LinearError::Dimension { expected: n, got: b.len() });
-        }
+        self.n = 0;
         self.ab.clear();
         self.ab.resize(LDAB * n, 0.0);
         self.ipiv.clear();
@@ -128,7 +131,28 @@ impl BlockSolver for BandedSolver {
         let ab = &mut self.ab;
         for_each_entry(jac, |i, j, v| ab[Self::at(i, j)] = v);
         self.factor(n)?;
-        self.substitute(n, b);
+        self.n = n;
         Ok(())
+    }
+
+    /// Solves with the factors of the last successful [`Self::factorize`]; `b` is overwritten
+    /// with x. Error if there are no factors or `b` has another size.
+    pub fn solve_factored(&self, b: &mut [f64]) -> Result<(), LinearError> {
+        if self.n == 0 || b.len() != self.n {
+            return Err(LinearError::Dimension { expected: self.n, got: b.len() });
+        }
+        self.substitute(self.n, b);
+        Ok(())
+    }
+}
+
+impl BlockSolver for BandedSolver {
+    fn solve(&mut self, jac: &BlockJacobian, b: &mut [f64]) -> Result<(), LinearError> {
+        let n = NY * (jac.n_intervals() + 1);
+        if b.len() != n {
+            return Err(LinearError::Dimension { expected: n, got: b.len() });
+        }
+        self.factorize(jac)?;
+        self.solve_factored(b)
     }
 }

@@ -19,11 +19,12 @@ struct Symbolic {
     order: Vec<usize>,
 }
 
-/// Sparse LU solver (module doc).
+/// Sparse LU solver (module doc). Keeps its last numeric LU for [`Self::solve_factored`].
 #[derive(Debug, Default)]
 pub struct SparseLuSolver {
     symbolic: Option<Symbolic>,
     values: Vec<f64>,
+    numeric: Option<(usize, Lu<usize, f64>)>,
 }
 
 impl SparseLuSolver {
@@ -50,12 +51,11 @@ impl SparseLuSolver {
     }
 }
 
-impl BlockSolver for SparseLuSolver {
-    fn solve(&mut self, jac: &BlockJacobian, b: &mut [f64]) -> Result<(), LinearError> {
+impl SparseLuSolver {
+    /// Numerically factorises `jac` (symbolic analysis reused) and keeps the factors.
+    pub fn factorize(&mut self, jac: &BlockJacobian) -> Result<(), LinearError> {
         let n = NY * (jac.n_intervals() + 1);
-        if b.len() != n {
-            return Err(LinearError::Dimension { expected: n, got: b.len() });
-        }
+        self.numeric = None;
         if self.symbolic.as_ref().is_none_or(|s| s.n != n) {
             self.analyse(jac, n)?;
         }
@@ -69,6 +69,20 @@ impl BlockSolver for SparseLuSolver {
         let a = SparseColMat::<usize, f64>::new(sym.pattern.clone(), ordered);
         let lu = Lu::try_new_with_symbolic(sym.lu.clone(), a.as_ref())
             .map_err(|_| LinearError::Singular { column: 0 })?;
+        self.numeric = Some((n, lu));
+        Ok(())
+    }
+
+    /// Solves with the factors of the last successful [`Self::factorize`]; `b` is overwritten
+    /// with x. Error if there are no factors or `b` has another size.
+    pub fn solve_factored(&self, b: &mut [f64]) -> Result<(), LinearError> {
+        let Some((n, lu)) = self.numeric.as_ref() else {
+            return Err(LinearError::Dimension { expected: 0, got: b.len() });
+        };
+        let n = *n;
+        if b.len() != n {
+            return Err(LinearError::Dimension { expected: n, got: b.len() });
+        }
         let rhs = Col::<f64>::from_fn(n, |i| b[i]);
         let x = lu.solve(&rhs);
         for i in 0..n {
@@ -78,5 +92,16 @@ impl BlockSolver for SparseLuSolver {
             return Err(LinearError::Singular { column: 0 });
         }
         Ok(())
+    }
+}
+
+impl BlockSolver for SparseLuSolver {
+    fn solve(&mut self, jac: &BlockJacobian, b: &mut [f64]) -> Result<(), LinearError> {
+        let n = NY * (jac.n_intervals() + 1);
+        if b.len() != n {
+            return Err(LinearError::Dimension { expected: n, got: b.len() });
+        }
+        self.factorize(jac)?;
+        self.solve_factored(b)
     }
 }

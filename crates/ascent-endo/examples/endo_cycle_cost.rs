@@ -1,0 +1,103 @@
+//! Load-independent cost and counters of one warm closed-loop endo guidance cycle (30 nodes),
+//! the call timed by `benches/endo_cycle.rs`, for `valgrind --tool=callgrind` instruction
+//! counts (`docs/benchmarks.md`, "Endo").
+//!
+//! ```text
+//! endo_cycle_cost T K
+//! ```
+//! Builds the bench's previous-cycle solution starting at mission time T (T = 5: the cold
+//! 30-node solution; otherwise a warm re-solve from the flight state at T) and the state 1 s
+//! later, prints the counters of one warm cycle from there (secant steps, Newton iterations,
+//! Jacobian evaluations, line-search halvings, t_f, m_f), then runs the cycle K times. The setup
+//! is identical for every K, so (I(K = 10) − I(K = 0)) / 10 is the instruction count of one
+//! cycle.
+
+use ascent_endo::example::{
+    COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_initial_state,
+    x33_surrogate, x33_terminal,
+};
+use ascent_endo::{
+    EndoError, EndoModel, FinalTimeOptions, InitialState, Solution, Start, solve_free_final_time,
+};
+use ascent_modes::TerminalConditions;
+use std::hint::black_box;
+
+/// The state of `sol` at mission time `t_s` (linear interpolation between nodes).
+fn state_at(sol: &Solution, t_s: f64) -> InitialState {
+    let n = &sol.nodes;
+    let j = n.partition_point(|x| x.time_s <= t_s).clamp(1, n.len() - 1);
+    let (a, b) = (&n[j - 1], &n[j]);
+    let w = (t_s - a.time_s) / (b.time_s - a.time_s);
+    InitialState {
+        time_s: t_s,
+        position_m: a.position_m * (1.0 - w) + b.position_m * w,
+        velocity_m_s: a.velocity_m_s * (1.0 - w) + b.velocity_m_s * w,
+    }
+}
+
+fn solve(
+    model: &EndoModel,
+    tc: &(dyn TerminalConditions + Send + Sync),
+    init: &InitialState,
+    tf_guess: f64,
+    start: Start<'_>,
+) -> Result<Solution, EndoError> {
+    solve_free_final_time(
+        model,
+        init,
+        tc,
+        target_energy_nd(),
+        tf_guess,
+        start,
+        &FinalTimeOptions::auto(30),
+    )
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let t_prev: f64 = args.first().ok_or("usage: endo_cycle_cost T K")?.parse()?;
+    let k: usize = args.get(1).ok_or("usage: endo_cycle_cost T K")?.parse()?;
+    let mission = X33Mission::I51_6;
+    let model = x33_surrogate(mission)?;
+    let tc = x33_terminal(mission)?;
+    let init = x33_initial_state(&model)?;
+    let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
+    let cold = solve(&model, tc.as_ref(), &init, T_F_GUESS_S, Start::Cold(&guess))?;
+    let prev = if t_prev <= init.time_s {
+        cold
+    } else {
+        let s = state_at(&cold, t_prev);
+        solve(&model, tc.as_ref(), &s, cold.final_time_s(), Start::Warm(&cold))?
+    };
+    let next = state_at(&prev, prev.nodes[0].time_s + 1.0);
+    let sol = solve(&model, tc.as_ref(), &next, prev.final_time_s(), Start::Warm(&prev))?;
+    let c = &sol.counters;
+    println!(
+        "warm cycle at t = {:.1} s: {} secant steps, {} Newton iterations, {} Jacobians, \
+         {} residuals, {} halvings; t_f = {:.6} s, m_f = {:.3} kg, J - J* = {:.3e}",
+        next.time_s,
+        c.final_time_iterations,
+        c.newton_iterations,
+        c.jacobian_evals,
+        c.residual_evals,
+        c.halvings,
+        sol.final_time_s(),
+        sol.final_mass_kg(),
+        sol.final_energy_nd - target_energy_nd(),
+    );
+    let last = sol.nodes.last().ok_or("no nodes")?;
+    println!(
+        "final r = [{:.4}, {:.4}, {:.4}] m, V = [{:.5}, {:.5}, {:.5}] m/s",
+        last.position_m[0],
+        last.position_m[1],
+        last.position_m[2],
+        last.velocity_m_s[0],
+        last.velocity_m_s[1],
+        last.velocity_m_s[2]
+    );
+    for _ in 0..k {
+        let s = solve(&model, tc.as_ref(), black_box(&next), prev.final_time_s(), Start::Warm(&prev))?;
+        black_box(&s);
+    }
+    Ok(())
+}
