@@ -205,18 +205,48 @@ pub fn solve_warm_with_state<TC: TerminalConditions + ?Sized>(
     initial: &InitialState,
     terminal: &TC,
     mesh: Mesh,
+    y: Vec<f64>,
+    opts: &NewtonOptions,
+    state: &mut NewtonState,
+) -> Result<Solution, EndoError> {
+    let mut sol = solve_warm_partial(model, initial, terminal, mesh, y, opts, state)?;
+    if model.epsilon() == 1.0 {
+        sol.complete_nodes(model);
+    } else {
+        let mut m = model.clone();
+        m.set_epsilon(1.0)?;
+        sol.complete_nodes(&m);
+    }
+    Ok(sol)
+}
+
+/// [`solve_warm_with_state`] without the node table ([`Solution::from_y_partial`]): for the
+/// intermediate t_f of the secant search.
+pub(crate) fn solve_warm_partial<TC: TerminalConditions + ?Sized>(
+    model: &EndoModel,
+    initial: &InitialState,
+    terminal: &TC,
+    mesh: Mesh,
     mut y: Vec<f64>,
     opts: &NewtonOptions,
     state: &mut NewtonState,
 ) -> Result<Solution, EndoError> {
     check_len(&mesh, &y)?;
-    let mut m = model.clone();
-    m.set_epsilon(1.0)?;
+    // Clone the model (aero tables included) only when its ε must change.
+    let owned;
+    let m = if model.epsilon() == 1.0 {
+        model
+    } else {
+        let mut c = model.clone();
+        c.set_epsilon(1.0)?;
+        owned = c;
+        &owned
+    };
     let x0 = initial.nd(model);
-    let rep = newton_at(&m, &mesh, x0, terminal, &mut y, opts, state).map_err(|(_, e)| e)?;
+    let rep = newton_at(m, &mesh, x0, terminal, &mut y, opts, state).map_err(|(_, e)| e)?;
     let mut counters = SolveCounters::default();
     accumulate(&mut counters, &rep);
-    Ok(Solution::from_y(&m, mesh, y, rep, counters))
+    Ok(Solution::from_y_partial(m, mesh, y, rep, counters))
 }
 
 fn check_len(mesh: &Mesh, y: &[f64]) -> Result<(), EndoError> {

@@ -26,8 +26,7 @@ use crate::control::{AlphaStatus, Control, optimal_control};
 use crate::dual::V3;
 use crate::dynamics::EndoModel;
 use nalgebra::Const;
-use nalgebra::SVector;
-use num_dual::{DualNum, DualVec, gradient};
+use num_dual::{Derivative, DualNum, DualVec};
 
 /// sin α below which the small-angle form of the aerodynamic terms is used.
 pub const SIN_ALPHA_SMALL: f64 = 1e-7;
@@ -93,6 +92,7 @@ fn acceleration<E: DualNum<Primitive = f64> + Copy>(
 
 /// −∂H/∂x at fixed control (costate equations 22–23 / 35), by forward-mode AD; returns
 /// (H, p').
+#[cfg(test)]
 pub(crate) fn costate_rate<D: DualNum<Primitive = f64> + Copy>(
     model: &EndoModel,
     t_nd: f64,
@@ -100,20 +100,31 @@ pub(crate) fn costate_rate<D: DualNum<Primitive = f64> + Copy>(
     p: &[D; 6],
     ctrl: &Control<D>,
 ) -> (D, [D; 6]) {
+    let (h, pdot, _) = costate_rate_and_acceleration(model, t_nd, x, p, ctrl);
+    (h, pdot)
+}
+
+/// [`costate_rate`] and V' (eq. 10) from the same AD evaluation of H: the real parts of the
+/// dual acceleration are V' itself, so f needs one evaluation of the models, not two.
+fn costate_rate_and_acceleration<D: DualNum<Primitive = f64> + Copy>(
+    model: &EndoModel,
+    t_nd: f64,
+    x: &[D; 6],
+    p: &[D; 6],
+    ctrl: &Control<D>,
+) -> (D, [D; 6], [D; 3]) {
     let constrained = ctrl.status == AlphaStatus::QAlphaLimited;
-    let xv = SVector::<D, 6>::from_column_slice(x);
     let lift = |d: D| DualVec::<D, Const<6>>::from_re(d);
     let pl: [DualVec<D, Const<6>>; 6] = std::array::from_fn(|i| lift(p[i]));
     let bl = ctrl.one_b.map(lift);
     let ll = lift(ctrl.lambda_q_alpha);
-    let (h, g) = gradient(
-        |xe: SVector<DualVec<D, Const<6>>, 6>| {
-            let xa: [DualVec<D, Const<6>>; 6] = std::array::from_fn(|i| xe[i]);
-            hamiltonian(model, t_nd, &xa, &pl, &bl, ll, constrained).0
-        },
-        &xv,
-    );
-    (h, std::array::from_fn(|i| -g[i]))
+    // Seed x as num_dual::gradient does (unit derivative directions).
+    let xa: [DualVec<D, Const<6>>; 6] = std::array::from_fn(|i| {
+        DualVec::new(x[i], Derivative::derivative_generic(Const::<6>, Const::<1>, i))
+    });
+    let (h, acc) = hamiltonian(model, t_nd, &xa, &pl, &bl, ll, constrained);
+    let g = h.eps.unwrap_generic(Const::<6>, Const::<1>);
+    (h.re, std::array::from_fn(|i| -g[i]), std::array::from_fn(|i| acc.0[i].re))
 }
 
 /// Everything the right-hand side computes at one point.
@@ -140,12 +151,10 @@ pub fn rhs<D: DualNum<Primitive = f64> + Copy>(
     let v = V3::from_slice(&y[3..6]);
     let p_v = V3::from_slice(&y[9..12]);
     let ctrl = optimal_control(model, t_nd, &r, &v, &p_v);
-    let constrained = ctrl.status == AlphaStatus::QAlphaLimited;
-    let (_, acc) = hamiltonian(model, t_nd, &x, &p, &ctrl.one_b, ctrl.lambda_q_alpha, constrained);
-    let (h, pdot) = costate_rate(model, t_nd, &x, &p, &ctrl);
+    let (h, pdot, acc) = costate_rate_and_acceleration(model, t_nd, &x, &p, &ctrl);
     let mut dy = [D::from(0.0); 12];
     dy[0..3].copy_from_slice(&v.0);
-    dy[3..6].copy_from_slice(&acc.0);
+    dy[3..6].copy_from_slice(&acc);
     dy[6..12].copy_from_slice(&pdot);
     RhsEval { dy, hamiltonian: h, control: ctrl }
 }

@@ -14,7 +14,7 @@
 //! the previous solution re-meshed onto the new interval (ε = 1).
 
 use crate::continuation::{
-    ContinuationOptions, InitialState, VacuumGuess, linear_guess, solve_warm_with_state,
+    ContinuationOptions, InitialState, VacuumGuess, linear_guess, solve_warm_partial,
     solve_with_continuation,
 };
 use crate::newton::NewtonState;
@@ -78,6 +78,23 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
 ) -> Result<Solution, EndoError> {
     let sc = *model.scales();
     let t0 = initial.time_s;
+    // The ε = 1 model every solve ends with (cloned only if the caller's ε differs).
+    let owned;
+    let model = if model.epsilon() == 1.0 {
+        model
+    } else {
+        let mut c = model.clone();
+        c.set_epsilon(1.0)?;
+        owned = c;
+        &owned
+    };
+    // Warm solves skip the node table (`Solution::from_y_partial`); the returned one gets it.
+    let finish = |mut s: Solution| {
+        if s.nodes.is_empty() {
+            s.complete_nodes(model);
+        }
+        s
+    };
     let nopts = &opts.continuation.newton;
     // LU factors kept across the fixed-t_f solves (chord steps, `crate::newton`).
     let mut state = NewtonState::new(nopts.linear);
@@ -85,7 +102,7 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         match prev {
             Some(p) => {
                 let (mesh, y) = p.remesh(model, t0, tf, opts.n_intervals)?;
-                solve_warm_with_state(model, initial, terminal, mesh, y, nopts, &mut state)
+                solve_warm_partial(model, initial, terminal, mesh, y, nopts, &mut state)
             }
             None => match start {
                 Start::Cold(g) => {
@@ -95,7 +112,7 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
                 }
                 Start::Warm(p) => {
                     let (mesh, y) = p.remesh(model, t0, tf, opts.n_intervals)?;
-                    solve_warm_with_state(model, initial, terminal, mesh, y, nopts, &mut state)
+                    solve_warm_partial(model, initial, terminal, mesh, y, nopts, &mut state)
                 }
             },
         }
@@ -120,7 +137,7 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
     let mut j_a = sol_a.final_energy_nd - target_energy_nd;
     if j_a.abs() <= opts.energy_tolerance_nd {
         sol_a.counters = counters_total;
-        return Ok(sol_a);
+        return Ok(finish(sol_a));
     }
     // Eq. (9): δt_f = (J − J*)/H (nd time).
     let h = sol_a.final_hamiltonian_nd;
@@ -141,7 +158,7 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         if j_b.abs() <= opts.energy_tolerance_nd {
             counters_total.final_time_iterations = it;
             sol_b.counters = counters_total;
-            return Ok(sol_b);
+            return Ok(finish(sol_b));
         }
         // Secant, eq. (8).
         let denom = j_b - j_a;

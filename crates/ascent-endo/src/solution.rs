@@ -97,9 +97,44 @@ impl Solution {
         newton: NewtonReport,
         counters: SolveCounters,
     ) -> Self {
+        let mut s = Self::from_y_partial(model, mesh, y, newton, counters);
+        s.complete_nodes(model);
+        s
+    }
+
+    /// The solution without its node table (`nodes` empty): only J and H(t_f), which is all
+    /// an intermediate t_f of the secant search needs (§6.1); [`Self::complete_nodes`] adds
+    /// the nodes. Saves M + 1 evaluations of f per discarded t_f.
+    pub(crate) fn from_y_partial(
+        model: &EndoModel,
+        mesh: Mesh,
+        y: Vec<f64>,
+        newton: NewtonReport,
+        counters: SolveCounters,
+    ) -> Self {
+        let t_nd = mesh.times_nd();
+        let m = t_nd.len() - 1;
+        let yf: [f64; NY] = std::array::from_fn(|i| y[NY * m + i]);
+        // The phase of the last interval (as in `complete_nodes`).
+        let h_final = rhs(model, t_nd[m] - 1e-12, &yf).hamiltonian;
+        let rf = Vector3::new(yf[0], yf[1], yf[2]).norm();
+        let vf2 = Vector3::new(yf[3], yf[4], yf[5]).norm_squared();
+        Self {
+            nodes: Vec::new(),
+            newton,
+            counters,
+            final_hamiltonian_nd: h_final,
+            final_energy_nd: 1.0 / rf - 0.5 * vf2,
+            y,
+            mesh,
+        }
+    }
+
+    /// Fills the node table (states, costates, controls, mass, q) from Y.
+    pub(crate) fn complete_nodes(&mut self, model: &EndoModel) {
+        let (mesh, y) = (&self.mesh, &self.y);
         let sc = model.scales();
         let mut nodes = Vec::with_capacity(mesh.times_nd().len());
-        let mut h_final = 0.0;
         let t_nd = mesh.times_nd();
         let m = t_nd.len() - 1;
         for (k, &t) in t_nd.iter().enumerate() {
@@ -114,9 +149,6 @@ impl Solution {
             );
             let t_s = sc.dim_time(t);
             let (mass, eta, _) = model.mass_throttle(sc.dim_time(t_eval));
-            if k == m {
-                h_final = ev.hamiltonian;
-            }
             nodes.push(NodeSolution {
                 time_s: t_s,
                 position_m: Vector3::new(yk[0], yk[1], yk[2]) * sc.length_m(),
@@ -133,18 +165,7 @@ impl Solution {
                 thrust_accel_m_s2: env.thrust * sc.accel_m_s2(),
             });
         }
-        let yf: [f64; NY] = std::array::from_fn(|i| y[NY * m + i]);
-        let rf = Vector3::new(yf[0], yf[1], yf[2]).norm();
-        let vf2 = Vector3::new(yf[3], yf[4], yf[5]).norm_squared();
-        Self {
-            nodes,
-            newton,
-            counters,
-            final_hamiltonian_nd: h_final,
-            final_energy_nd: 1.0 / rf - 0.5 * vf2,
-            y,
-            mesh,
-        }
+        self.nodes = nodes;
     }
 
     /// The guidance command (first node's 1_b and throttle).

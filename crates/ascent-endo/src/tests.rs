@@ -164,6 +164,32 @@ fn jacobian_blocks_ad_match_finite_differences() {
     println!("{rejected} draws redrawn (FD oracle inconsistent at a knot or kink)");
 }
 
+/// The AD Jacobian seeding (r, V, p_V) with ∂f/∂p_r filled in analytically equals the
+/// 12-direction AD Jacobian (to rounding), on and off the qα arc.
+#[test]
+fn ad_jacobian_reduced_seed_matches_full_seed() {
+    let mut r = rand_pcg::Pcg64Mcg::seed_from_u64(11);
+    for case in 0..12 {
+        let constrained = case % 2 == 1;
+        let model = x33_model(if constrained { Some(Q_ALPHA_LIMIT) } else { None }, None);
+        let alt = r.random_range(2_000.0..60_000.0);
+        let speed = r.random_range(200.0..2500.0);
+        let gamma = r.random_range(0.3..1.2);
+        let dphi = r.random_range(-0.2..0.2);
+        let pr = [r.random_range(-1.0..1.0), r.random_range(-1.0..1.0), r.random_range(-1.0..1.0)];
+        let (t, y) = sample_point(&model, alt, speed, gamma, dphi, pr);
+        let mesh = Mesh::new(&model, 0.0, 100.0, 4).unwrap();
+        let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, Vector3::z()).unwrap();
+        let sys = FdSystem { model: &model, mesh: &mesh, x0: [0.0; 6], terminal: &tc };
+        let j9 = sys.rhs_jacobian(t, &y, JacobianMethod::ForwardAd);
+        let j12 = sys.rhs_jacobian_ad12(t, &y);
+        let scale = j12.abs().max().max(1e-3);
+        let err = (j9 - j12).abs().max();
+        let status = rhs(&model, t, &y).control.status;
+        assert!(err <= 1e-12 * scale, "case {case} ({status:?}): |J9 − J12| = {err:e}, scale {scale:e}");
+    }
+}
+
 /// A random well-conditioned system with the block-bidiagonal structure.
 fn random_block_system(m: usize, seed: u64) -> (BlockJacobian, Vec<f64>) {
     let mut r = rand_pcg::Pcg64Mcg::seed_from_u64(seed);
@@ -236,6 +262,7 @@ fn vacuum_solution_thrusts_along_primer() {
         &tc,
         &mut y,
         &NewtonOptions::auto(),
+        &mut crate::newton::NewtonState::new(NewtonOptions::auto().linear),
     )
     .map_err(|e| e.1)
     .unwrap();
@@ -268,6 +295,7 @@ fn x33_fixed_final_time_atmosphere_costs_energy() {
         &tc,
         &mut y,
         &NewtonOptions::auto(),
+        &mut crate::newton::NewtonState::new(NewtonOptions::auto().linear),
     )
     .map_err(|e| e.1)
     .unwrap();

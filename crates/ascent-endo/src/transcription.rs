@@ -18,6 +18,13 @@
 //! (`DualSVec64<12>` through f, including the α root via one dual Newton correction, see
 //! [`crate::control`], and the AD costate, i.e. nested duals). The terminal block is the
 //! mode's analytic 6×12 Jacobian.
+//!
+//! The AD Jacobian seeds only the 9 variables f depends on non-trivially, (r, V, p_V)
+//! (`DualSVec64<9>`): p_r enters H only through p_rᵀV (eq. 21), and neither the control (1_b
+//! and α from p_V, eqs. 33–34) nor λ_qα (eq. 40, from ∂H/∂α) involve it, so ∂f/∂p_r is exactly
+//! [0; 0; 0; −I] (the p_V' rows of eq. 23) and is filled in analytically. Seeding 9 instead of
+//! 12 directions cuts the nested-dual arithmetic by ≈ 23 % (test
+//! `ad_jacobian_reduced_seed_matches_full_seed`).
 
 use crate::costate::rhs;
 use crate::dynamics::EndoModel;
@@ -214,7 +221,42 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
     /// ∂f/∂y at one point.
     pub fn rhs_jacobian(&self, t_nd: f64, y: &[f64; NY], method: JacobianMethod) -> Block {
         match method {
-            JacobianMethod::ForwardAd => {
+            JacobianMethod::ForwardAd => self.rhs_jacobian_ad9(t_nd, y),
+            JacobianMethod::FiniteDifference => self.rhs_jacobian_fd(t_nd, y),
+        }
+    }
+
+    /// Forward-AD ∂f/∂y seeding (r, V, p_V) only; ∂f/∂p_r analytic (module doc).
+    fn rhs_jacobian_ad9(&self, t_nd: f64, y: &[f64; NY]) -> Block {
+        /// Seeded components of y: r, V, p_V.
+        const SEEDED: [usize; 9] = [0, 1, 2, 3, 4, 5, 9, 10, 11];
+        let yv = SVector::<f64, 9>::from_fn(|i, _| y[SEEDED[i]]);
+        let (_, j9) = jacobian(
+            |yd: SVector<DualSVec64<9>, 9>| {
+                let mut ya: [DualSVec64<9>; NY] = std::array::from_fn(|i| DualSVec64::from_re(y[i]));
+                for (i, &c) in SEEDED.iter().enumerate() {
+                    ya[c] = yd[i];
+                }
+                SVector::from(rhs(self.model, t_nd, &ya).dy)
+            },
+            &yv,
+        );
+        let mut j = Block::zeros();
+        for (i, &c) in SEEDED.iter().enumerate() {
+            j.set_column(c, &j9.column(i));
+        }
+        // ∂p_V'/∂p_r = −I (eq. 23: p_V' = −p_r − ∂(p_Vᵀ V')/∂V).
+        for i in 0..3 {
+            j[(9 + i, 6 + i)] = -1.0;
+        }
+        j
+    }
+
+    /// Forward-AD ∂f/∂y seeding all 12 components (reference for the reduced seed).
+    #[cfg(test)]
+    pub(crate) fn rhs_jacobian_ad12(&self, t_nd: f64, y: &[f64; NY]) -> Block {
+        {
+            {
                 let yv = SVector::<f64, NY>::from_column_slice(y);
                 let (_, j) = jacobian(
                     |yd: SVector<DualSVec64<NY>, NY>| {
@@ -225,7 +267,13 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
                 );
                 j
             }
-            JacobianMethod::FiniteDifference => {
+        }
+    }
+
+    /// Central-difference ∂f/∂y (report §5.2).
+    fn rhs_jacobian_fd(&self, t_nd: f64, y: &[f64; NY]) -> Block {
+        {
+            {
                 let mut j = Block::zeros();
                 for c in 0..NY {
                     let d = FD_REL_STEP * (1.0 + y[c].abs());
