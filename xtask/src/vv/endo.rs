@@ -178,6 +178,7 @@ fn open_loop(p: &EndoProblem) -> OpenLoop {
                 t_f_s: s.final_time_s(),
                 m_f_kg: s.final_mass_kg(),
                 newton_iterations: s.counters.newton_iterations,
+                jacobian_evals: s.counters.jacobian_evals,
                 epsilon_steps: s.counters.epsilon_steps,
                 epsilon_halvings: s.counters.epsilon_halvings,
                 secant_iterations: s.counters.final_time_iterations,
@@ -203,6 +204,7 @@ fn open_loop(p: &EndoProblem) -> OpenLoop {
             t_f_s: f64::NAN,
             m_f_kg: f64::NAN,
             newton_iterations: 0,
+            jacobian_evals: 0,
             epsilon_steps: 0,
             epsilon_halvings: 0,
             secant_iterations: 0,
@@ -301,11 +303,13 @@ pub fn build() -> anyhow::Result<EndoVvRecord> {
         let p = problem(&root, name)?;
         let ol = open_loop(&p);
         eprintln!(
-            "{name}: {} t_f {:.3} s, m_f {:.1} kg, {} Newton it, {} eps steps, {} secant, {:.0} ms",
+            "{name}: {} t_f {:.3} s, m_f {:.1} kg, {} Newton it ({} Jacobians), {} eps steps, \
+             {} secant, {:.0} ms",
             if ol.converged { "ok" } else { "FAILED" },
             ol.t_f_s,
             ol.m_f_kg,
             ol.newton_iterations,
+            ol.jacobian_evals,
             ol.epsilon_steps,
             ol.secant_iterations,
             ol.solve_ms

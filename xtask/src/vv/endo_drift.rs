@@ -4,7 +4,8 @@
 //! Tolerances (the solver is deterministic, so any drift is a code or data change):
 //! - t_f 0.01 s; m_f 2 kg (≈ 0.01 s of burn at the 4 g mass flow of ≈ 190 kg/s at insertion);
 //! - max |qα| and max thrust acceleration 0.1 % of their committed values;
-//! - convergence status must not change; Newton iterations may grow by at most 50 % + 5,
+//! - convergence status must not change; Newton iterations and Jacobian evaluations may grow
+//!   by at most 50 % + 5 (Jacobians only checked when the committed record has them),
 //!   continuation steps and secant iterations by at most 2;
 //! - insertion residuals: |new| ≤ max(10 |committed|, floor), floors 1 m, 0.01 m/s, 1e-4°.
 
@@ -83,6 +84,15 @@ fn mission_drifts(c: &Mission, n: &Mission, out: &mut Vec<String>) {
         o.newton_iterations + o.newton_iterations / 2 + 5,
         out,
     );
+    if o.jacobian_evals > 0 {
+        grow(
+            "Jacobian evaluations",
+            o.jacobian_evals,
+            p.jacobian_evals,
+            o.jacobian_evals + o.jacobian_evals / 2 + 5,
+            out,
+        );
+    }
     grow("continuation steps", o.epsilon_steps, p.epsilon_steps, o.epsilon_steps + 2, out);
     grow(
         "secant iterations",
@@ -130,6 +140,7 @@ mod tests {
             t_f_s: t_f,
             m_f_kg: m_f,
             newton_iterations: 60,
+            jacobian_evals: 20,
             epsilon_steps: 11,
             epsilon_halvings: 0,
             secant_iterations: 4,

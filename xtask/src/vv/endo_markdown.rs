@@ -109,7 +109,8 @@ pub fn render(r: &EndoVvRecord) -> String {
     let _ = writeln!(
         w,
         "\n## Convergence, path constraints and insertion\n\nNewton = total iterations of the cold \
-         solve (all ε steps, all t_f); ε steps include retries after halving. Path peaks are over the \
+         solve (all ε steps, all t_f; full and chord steps), in brackets the Jacobian evaluations \
+         (= LU factorisations); ε steps include retries after halving. Path peaks are over the \
          101 nodes (the FD controls are evaluated at the nodes and interval midpoints, and the qα \
          arc is enforced exactly on both). Insertion residuals are achieved − target at the last node.\n\n\
          | mission | Newton | ε steps (halvings) | secant | ‖E‖ | max \\|qα\\| (N·rad/m²) | /limit | nodes on qα arc | max T (g) | /4 g | max q (kPa) | Δr (m) | ΔV (m/s) | Δγ (°) | Δi (°) | ΔΩ (°) | wall (ms) |\n\
@@ -122,7 +123,11 @@ pub fn render(r: &EndoVvRecord) -> String {
             w,
             "| {} | {} | {} ({}) | {} | {:.1e} | {} | {} | {} | {} | {} | {} | {:+.1e} | {:+.1e} | {:+.1e} | {:+.1e} | {} | {:.0} |",
             m.name,
-            if ol.converged { ol.newton_iterations.to_string() } else { "FAIL".into() },
+            if ol.converged {
+                format!("{} ({})", ol.newton_iterations, ol.jacobian_evals)
+            } else {
+                "FAIL".into()
+            },
             ol.epsilon_steps,
             ol.epsilon_halvings,
             ol.secant_iterations,

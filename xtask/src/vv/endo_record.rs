@@ -101,8 +101,13 @@ pub struct OpenLoop {
     pub t_f_s: f64,
     /// Final mass, kg.
     pub m_f_kg: f64,
-    /// Total Newton iterations (all ε steps and all t_f).
+    /// Total Newton iterations (all ε steps and all t_f; full and chord steps, i.e. linear
+    /// solves).
     pub newton_iterations: usize,
+    /// Jacobian evaluations (= LU factorisations; chord steps reuse the factors,
+    /// `ascent_endo::newton`). 0 in records written before chord steps existed.
+    #[serde(default)]
+    pub jacobian_evals: usize,
     /// Continuation ε steps (including retries).
     pub epsilon_steps: usize,
     /// Halvings of the ε step.
