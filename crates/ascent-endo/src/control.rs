@@ -195,7 +195,9 @@ pub(crate) fn optimal_control<D: DualNum<Primitive = f64> + Copy>(
     p_v: &V3<D>,
 ) -> Control<D> {
     let env = model.environment(t_nd, r, v);
-    let env0 = model.environment(t_nd, &V3::constant(&r.re()), &V3::constant(&v.re()));
+    // The f64 environment is the real part of the dual one: the Taylor wrappers of
+    // `crate::dual` and the wind model are evaluated at the real parts (dx.re = 0 exactly).
+    let env0 = env.re();
     let zero = D::from(0.0);
     let pv0 = p_v.re();
     let vr0 = env0.vr.re();

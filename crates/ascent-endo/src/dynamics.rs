@@ -284,6 +284,21 @@ pub(crate) struct Env<D> {
     pub q_pa: D,
 }
 
+impl<D: DualNum<Primitive = f64> + Copy> Env<D> {
+    /// The real parts (the f64 environment at the same point).
+    pub fn re(&self) -> Env<f64> {
+        let vr = self.vr.re();
+        Env {
+            vr: V3([vr[0], vr[1], vr[2]]),
+            vr_norm: self.vr_norm.re(),
+            kv2: self.kv2.re(),
+            thrust: self.thrust.re(),
+            mach: self.mach.re(),
+            q_pa: self.q_pa.re(),
+        }
+    }
+}
+
 /// Aerodynamic coefficients (and α-derivatives) in dual type `D`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct AeroD<D> {
