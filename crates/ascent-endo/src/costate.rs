@@ -72,8 +72,8 @@ fn acceleration<E: DualNum<Primitive = f64> + Copy>(
     let s = one_b.cross(&u_vr).norm();
     let (alpha, a_acc, n_over_s) = if s.re() > SIN_ALPHA_SMALL {
         let alpha = s.atan2(c);
-        let co = model.aero(t_nd, env.mach, alpha);
-        (alpha, env.kv2 * co.c_a, env.kv2 * co.c_n / s)
+        let (c_a, c_n) = model.aero_forces(t_nd, env.mach, alpha);
+        (alpha, env.kv2 * c_a, env.kv2 * c_n / s)
     } else {
         let frozen = E::from(s.re().atan2(c.re()));
         let co = model.aero(t_nd, env.mach, frozen);

@@ -488,11 +488,34 @@ impl EndoModel {
         mach: D,
         alpha: D,
     ) -> AeroD<D> {
+        self.aero_impl(t_nd, mach, alpha, carries::<D>(1))
+    }
+
+    /// (C_A, C_N) only, equal to those of [`Self::aero`]: their second-order Taylor terms
+    /// vanish exactly for first-order duals, so the four extra table evaluations of the
+    /// Hessian are made only when `D` carries second derivatives.
+    pub(crate) fn aero_forces<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        t_nd: f64,
+        mach: D,
+        alpha: D,
+    ) -> (D, D) {
+        let c = self.aero_impl(t_nd, mach, alpha, carries::<D>(2));
+        (c.c_a, c.c_n)
+    }
+
+    fn aero_impl<D: DualNum<Primitive = f64> + Copy>(
+        &self,
+        t_nd: f64,
+        mach: D,
+        alpha: D,
+        hessian: bool,
+    ) -> AeroD<D> {
         let ip = self.phase_index(self.scales.dim_time(t_nd));
         let aero = &self.phases[ip].params.aero;
         let (m0, a0) = (mach.re(), alpha.re());
         let c = aero.coefficients(m0, a0);
-        let (ha, hn) = if carries::<D>(1) {
+        let (ha, hn) = if hessian {
             let mp = aero.coefficients(m0 + MACH_STEP, a0);
             let mm = aero.coefficients((m0 - MACH_STEP).max(0.0), a0);
             let dm = m0 + MACH_STEP - (m0 - MACH_STEP).max(0.0);
