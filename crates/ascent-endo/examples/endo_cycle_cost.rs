@@ -96,7 +96,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         last.velocity_m_s[2]
     );
     for _ in 0..k {
-        let s = solve(&model, tc.as_ref(), black_box(&next), prev.final_time_s(), Start::Warm(&prev))?;
+        let s =
+            solve(&model, tc.as_ref(), black_box(&next), prev.final_time_s(), Start::Warm(&prev))?;
         black_box(&s);
     }
     Ok(())

@@ -11,15 +11,17 @@
 //!
 //! Multi-stage vehicles: all phases but the last have known burn times (they are on mesh
 //! nodes); only the last burn changes with t_f. Every t_f after the first is warm-started from
-//! the previous solution re-meshed onto the new interval (ε = 1).
+//! the previous solution re-meshed onto the new interval (ε = 1), with the LU factors of the
+//! previous solve kept for chord steps ([`crate::newton`]); the discarded t_f skip the node
+//! table of their solution.
 
 use crate::continuation::{
     ContinuationOptions, InitialState, VacuumGuess, linear_guess, solve_warm_partial,
     solve_with_continuation,
 };
-use crate::newton::NewtonState;
 use crate::dynamics::EndoModel;
 use crate::error::EndoError;
+use crate::newton::NewtonState;
 use crate::solution::Solution;
 use crate::transcription::Mesh;
 use ascent_modes::TerminalConditions;
@@ -32,7 +34,7 @@ pub fn target_energy_nd(r_star: f64, v_star: f64) -> f64 {
 /// Options of the final-time search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FinalTimeOptions {
-    /// Tolerance on |J − J*| (nd; 1e-9 ≈ 8 mm/s in V_f). `> 0`.
+    /// Tolerance on |J − J*| (nd; 1e-9 ≈ 8 µm/s in V_f: δV = δJ/V_f·√(R₀g₀)). `> 0`.
     pub energy_tolerance_nd: f64,
     /// Secant iteration limit.
     pub max_iterations: usize,

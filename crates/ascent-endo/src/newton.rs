@@ -56,7 +56,9 @@ impl NewtonOptions {
     /// of our measurements (bench profile, 2-core machine, 2026-12): block Jacobian at M = 40,
     /// forward AD 5.1 ms vs central differences 8.8 ms (`benches/jacobian.rs`); Newton step,
     /// banded 0.27 / 0.81 / 1.33 / 3.07 ms vs faer sparse LU (symbolic reused) 0.56 / 1.48 /
-    /// 3.03 / 11.0 ms at M = 30 / 60 / 100 / 200 (`benches/linear.rs`).
+    /// 3.03 / 11.0 ms at M = 30 / 60 / 100 / 200 (`benches/linear.rs`); chord steps with
+    /// θ_max = 0.5 (module doc; the warm X-33 cycle's counters are the same for θ_max = 0.25 …
+    /// 0.9, `docs/benchmarks.md`).
     pub fn auto() -> Self {
         Self {
             tolerance: 1e-9,

@@ -186,7 +186,10 @@ fn ad_jacobian_reduced_seed_matches_full_seed() {
         let scale = j12.abs().max().max(1e-3);
         let err = (j9 - j12).abs().max();
         let status = rhs(&model, t, &y).control.status;
-        assert!(err <= 1e-12 * scale, "case {case} ({status:?}): |J9 − J12| = {err:e}, scale {scale:e}");
+        assert!(
+            err <= 1e-12 * scale,
+            "case {case} ({status:?}): |J9 − J12| = {err:e}, scale {scale:e}"
+        );
     }
 }
 

@@ -233,7 +233,8 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
         let yv = SVector::<f64, 9>::from_fn(|i, _| y[SEEDED[i]]);
         let (_, j9) = jacobian(
             |yd: SVector<DualSVec64<9>, 9>| {
-                let mut ya: [DualSVec64<9>; NY] = std::array::from_fn(|i| DualSVec64::from_re(y[i]));
+                let mut ya: [DualSVec64<9>; NY] =
+                    std::array::from_fn(|i| DualSVec64::from_re(y[i]));
                 for (i, &c) in SEEDED.iter().enumerate() {
                     ya[c] = yd[i];
                 }

@@ -24,7 +24,7 @@ struct Symbolic {
 pub struct SparseLuSolver {
     symbolic: Option<Symbolic>,
     values: Vec<f64>,
-    numeric: Option<(usize, Lu<usize, f64>)>,
+    numeric: Option<(usize, Box<Lu<usize, f64>>)>,
 }
 
 impl SparseLuSolver {
@@ -69,7 +69,7 @@ impl SparseLuSolver {
         let a = SparseColMat::<usize, f64>::new(sym.pattern.clone(), ordered);
         let lu = Lu::try_new_with_symbolic(sym.lu.clone(), a.as_ref())
             .map_err(|_| LinearError::Singular { column: 0 })?;
-        self.numeric = Some((n, lu));
+        self.numeric = Some((n, Box::new(lu)));
         Ok(())
     }
 
