@@ -22,7 +22,7 @@ use crate::continuation::{
 use crate::dynamics::EndoModel;
 use crate::error::EndoError;
 use crate::newton::NewtonState;
-use crate::solution::Solution;
+use crate::solution::{KeptFactors, Solution};
 use crate::transcription::Mesh;
 use ascent_modes::TerminalConditions;
 
@@ -90,16 +90,26 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         owned = c;
         &owned
     };
-    // Warm solves skip the node table (`Solution::from_y_partial`); the returned one gets it.
-    let finish = |mut s: Solution| {
+    // Warm solves skip the node table (`Solution::from_y_partial`); the returned one gets it,
+    // and the last LU factors for the next cycle.
+    let finish = |mut s: Solution, state: &NewtonState| {
         if s.nodes.is_empty() {
             s.complete_nodes(model);
         }
+        s.factors = state.banded_factors().map(|b| KeptFactors(std::sync::Arc::new(b)));
         s
     };
     let nopts = &opts.continuation.newton;
-    // LU factors kept across the fixed-t_f solves (chord steps, `crate::newton`).
-    let mut state = NewtonState::new(nopts.linear);
+    // LU factors kept across the fixed-t_f solves (chord steps, `crate::newton`), starting
+    // from those of the previous guidance cycle on a warm start.
+    let mut state = match start {
+        Start::Warm(Solution { factors: Some(f), .. })
+            if nopts.linear == crate::linear::LinearSolverKind::Banded =>
+        {
+            NewtonState::from_banded((*f.0).clone())
+        }
+        _ => NewtonState::new(nopts.linear),
+    };
     let mut solve_at = |tf: f64, prev: Option<&Solution>| -> Result<Solution, EndoError> {
         match prev {
             Some(p) => {
@@ -139,7 +149,7 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
     let mut j_a = sol_a.final_energy_nd - target_energy_nd;
     if j_a.abs() <= opts.energy_tolerance_nd {
         sol_a.counters = counters_total;
-        return Ok(finish(sol_a));
+        return Ok(finish(sol_a, &state));
     }
     // Eq. (9): δt_f = (J − J*)/H (nd time).
     let h = sol_a.final_hamiltonian_nd;
@@ -160,7 +170,7 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         if j_b.abs() <= opts.energy_tolerance_nd {
             counters_total.final_time_iterations = it;
             sol_b.counters = counters_total;
-            return Ok(finish(sol_b));
+            return Ok(finish(sol_b, &state));
         }
         // Secant, eq. (8).
         let denom = j_b - j_a;

@@ -14,7 +14,7 @@
 //! (`docs/benchmarks.md`), so a contraction rate 0.5 still reaches the tolerance sooner than
 //! fresh Jacobians. θ_max = 0 disables chord steps (every iteration is a full Newton step).
 
-use crate::linear::{AnySolver, LinearSolverKind};
+use crate::linear::{AnySolver, BandedSolver, LinearSolverKind};
 use crate::transcription::{FdSystem, JacobianMethod};
 use ascent_modes::TerminalConditions;
 
@@ -104,6 +104,19 @@ impl NewtonState {
     /// A state without factors for the given linear solver.
     pub fn new(kind: LinearSolverKind) -> Self {
         Self { solver: AnySolver::new(kind), factored: false }
+    }
+
+    /// A copy of the kept banded LU factors, if any (for the next guidance cycle).
+    pub(crate) fn banded_factors(&self) -> Option<BandedSolver> {
+        match (&self.solver, self.factored) {
+            (AnySolver::Banded(b), true) => Some(b.clone()),
+            _ => None,
+        }
+    }
+
+    /// A state whose first step is a chord step with the given banded factors.
+    pub(crate) fn from_banded(factors: BandedSolver) -> Self {
+        Self { solver: AnySolver::Banded(factors), factored: true }
     }
 }
 

@@ -6,6 +6,7 @@ use crate::control::AlphaStatus;
 use crate::costate::rhs;
 use crate::dynamics::EndoModel;
 use crate::error::EndoError;
+use crate::linear::BandedSolver;
 use crate::newton::NewtonReport;
 use crate::transcription::{Mesh, NY};
 use nalgebra::Vector3;
@@ -86,6 +87,19 @@ pub struct Solution {
     /// The unknown vector Y (nd) and the mesh, for warm starts.
     pub(crate) y: Vec<f64>,
     pub(crate) mesh: Mesh,
+    /// The banded LU factors of the last Jacobian of the solve, for chord steps in the next
+    /// guidance cycle ([`crate::newton`], [`crate::final_time`]).
+    pub(crate) factors: Option<KeptFactors>,
+}
+
+/// LU factors carried by a [`Solution`] (Debug prints the size only).
+#[derive(Clone)]
+pub(crate) struct KeptFactors(pub(crate) std::sync::Arc<BandedSolver>);
+
+impl std::fmt::Debug for KeptFactors {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("KeptFactors(banded LU)")
+    }
 }
 
 impl Solution {
@@ -127,6 +141,7 @@ impl Solution {
             final_energy_nd: 1.0 / rf - 0.5 * vf2,
             y,
             mesh,
+            factors: None,
         }
     }
 

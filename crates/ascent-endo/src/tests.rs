@@ -413,6 +413,61 @@ fn x33_warm_start_next_cycle() {
     assert!(ang < 0.02, "command moved by {ang} rad");
 }
 
+/// A chain of warm guidance cycles (X-33 example, 30 nodes, every 10 s from 5 s to 205 s,
+/// each from the previous solution's state 10 s later): carrying the LU factors from cycle to
+/// cycle (chord steps, `crate::newton`) gives the same t_f and final state as solving every
+/// cycle with fresh Jacobians, to the solver tolerances.
+#[test]
+fn warm_cycles_with_carried_factors_match_fresh_jacobians() {
+    use crate::example::{
+        COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_initial_state,
+        x33_surrogate, x33_terminal,
+    };
+    use crate::final_time::{FinalTimeOptions, Start, solve_free_final_time};
+    let mission = X33Mission::I51_6;
+    let model = x33_surrogate(mission).unwrap();
+    let tc = x33_terminal(mission).unwrap();
+    let init = x33_initial_state(&model).unwrap();
+    let opts = FinalTimeOptions::auto(30);
+    let solve = |s: &crate::continuation::InitialState, tf: f64, start: Start<'_>| {
+        solve_free_final_time(&model, s, tc.as_ref(), target_energy_nd(), tf, start, &opts).unwrap()
+    };
+    let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
+    let mut prev = solve(&init, T_F_GUESS_S, Start::Cold(&guess));
+    let (mut jac_carried, mut jac_fresh) = (0, 0);
+    for _ in 0..20 {
+        let t = prev.nodes[0].time_s + 10.0;
+        let n = &prev.nodes;
+        let j = n.partition_point(|x| x.time_s <= t).clamp(1, n.len() - 1);
+        let w = (t - n[j - 1].time_s) / (n[j].time_s - n[j - 1].time_s);
+        let next = crate::continuation::InitialState {
+            time_s: t,
+            position_m: n[j - 1].position_m * (1.0 - w) + n[j].position_m * w,
+            velocity_m_s: n[j - 1].velocity_m_s * (1.0 - w) + n[j].velocity_m_s * w,
+        };
+        let mut stripped = prev.clone();
+        stripped.factors = None;
+        let fresh = solve(&next, prev.final_time_s(), Start::Warm(&stripped));
+        let carried = solve(&next, prev.final_time_s(), Start::Warm(&prev));
+        jac_carried += carried.counters.jacobian_evals;
+        jac_fresh += fresh.counters.jacobian_evals;
+        assert!(
+            (carried.final_time_s() - fresh.final_time_s()).abs() < 1e-6,
+            "t = {t}: t_f {} vs {}",
+            carried.final_time_s(),
+            fresh.final_time_s()
+        );
+        let (a, b) = (carried.nodes.last().unwrap(), fresh.nodes.last().unwrap());
+        assert!((a.position_m - b.position_m).norm() < 1e-3, "t = {t}: final position");
+        assert!((a.velocity_m_s - b.velocity_m_s).norm() < 1e-4, "t = {t}: final velocity");
+        let ang = carried.command().one_b.dot(&fresh.command().one_b).clamp(-1.0, 1.0).acos();
+        assert!(ang < 1e-6, "t = {t}: command differs by {ang} rad");
+        prev = carried;
+    }
+    println!("20 cycles: {jac_carried} Jacobians with carried factors, {jac_fresh} fresh");
+    assert!(jac_carried <= jac_fresh);
+}
+
 /// A two-stage variant (the same engine, 3 t dropped at t = 150 s): the staging time is a mesh
 /// node and the free-t_f problem still converges from a cold start.
 #[test]
