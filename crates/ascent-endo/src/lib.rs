@@ -49,18 +49,20 @@
 //! - Defaults ([`NewtonOptions::auto`]): forward-AD Jacobian (5.1 ms vs 8.8 ms for the FD
 //!   block Jacobian at M = 40 with 12 seeded directions; now 9, [`transcription`]) and the
 //!   banded solver (3.1 ms vs 11.0 ms for faer sparse LU at M = 200), and **chord steps**
-//!   ([`newton`]): the LU factors are kept across iterations and across the secant's solves,
-//!   a chord step is kept if it contracts ‖E‖ by θ_max = 0.5, else J is re-evaluated.
+//!   ([`newton`]): the LU factors are kept across iterations, across the secant's solves and,
+//!   carried in the [`Solution`], into the next warm guidance cycle; a chord step is kept if it
+//!   contracts ‖E‖ by θ_max = 0.5, else J is re-evaluated.
 //! - Warm closed-loop cycle (30 nodes, X-33 surrogate, `benches/endo_cycle.rs`): 2 secant
-//!   steps (3 solves), 8–15 Newton iterations with **one** Jacobian, 19–25 M instructions,
-//!   2.1–3.2 ms median on the 2-core dev machine under load (before the chord steps and the
-//!   cheaper Jacobian: 5–7 Jacobians, 72–100 M instructions, 17.5–25 ms); the target
-//!   of 1 ms is not met (`docs/benchmarks.md` says what remains).
+//!   steps (3 solves), 10–23 chord steps and **no** Jacobian (the previous cycle's factors),
+//!   10.9–21.7 M instructions, 2.2–4.0 ms median on the 2-core dev machine at load ≈ 5 (first
+//!   version: 5–7 Jacobians, 72–100 M instructions, 17.5–25 ms); the target of 1 ms is
+//!   not met — the residual (Brent's α root, the aero tables) is now ≈ 70 % of a cycle
+//!   (`docs/benchmarks.md`).
 //! - X-33-class surrogate ([`example`], the numbers of the committed fixtures: launch mass
 //!   139,926 kg, LC-39B, US-76, no wind, |qα| ≤ 626.74 N·rad/m², T ≤ 4 g), §6.2 four-constraint
 //!   mission i = 51.6°: cold start, 11 ε steps, 4 secant steps, 141 Newton iterations with 12
-//!   Jacobians, t_f = 342.2 s, m_f = 34,188 kg at M = 100 (≈ 0.2 s at the dev profile); the independent
-//!   CasADi/IPOPT collocation optimum of the same model is within 0.01 % in m_f. The report's
+//!   Jacobians, t_f = 342.2 s, m_f = 34,188 kg at M = 100 (≈ 0.2 s at the dev profile); the
+//!   independent CasADi/IPOPT collocation optimum of the same model is within 0.01 % in m_f. The report's
 //!   Table 1 (real X-33 aero and mass): 320.48 s, 38,627.5 kg. All three missions, the
 //!   differences and their causes: `docs/vv/endo.md` (`cargo xtask vv endo`).
 

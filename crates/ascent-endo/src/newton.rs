@@ -4,7 +4,8 @@
 //!
 //! # Chord (simplified Newton) steps
 //! §5.2's method is a *modified* Newton method; we also reuse the LU factors of J across
-//! iterations (and, through [`NewtonState`], across the fixed-t_f solves of the §6.1 secant):
+//! iterations (and, through [`NewtonState`], across the fixed-t_f solves of the §6.1 secant and
+//! from one warm guidance cycle to the next, the factors travelling in the `Solution`):
 //! a step d = −J_old⁻¹E with σ = 1 is a **chord step**. It is accepted only if it contracts the
 //! residual, ‖E(Y + d)‖₂ ≤ θ_max ‖E(Y)‖₂ with θ_max = [`NewtonOptions::chord_contraction`];
 //! otherwise it is discarded and J is re-evaluated and re-factorised at the current Y, and a
@@ -13,6 +14,10 @@
 //! residual and a back-substitution, ≈ 1/10 of a Jacobian and factorisation at M = 30
 //! (`docs/benchmarks.md`), so a contraction rate 0.5 still reaches the tolerance sooner than
 //! fresh Jacobians. θ_max = 0 disables chord steps (every iteration is a full Newton step).
+//! The rule does not look at the age of the factors: factors from earlier cycles are used as
+//! long as they contract by θ_max (20 chained X-33 cycles needed 12 Jacobians, test
+//! `warm_cycles_with_carried_factors_match_fresh_jacobians`). The converged Y meets the same
+//! ‖E‖₂ ≤ tolerance as a full Newton run, so the solution is the same to that tolerance.
 
 use crate::linear::{AnySolver, BandedSolver, LinearSolverKind};
 use crate::transcription::{FdSystem, JacobianMethod};
