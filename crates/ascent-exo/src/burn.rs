@@ -119,7 +119,8 @@ impl BurnModel {
                 / (90.0 * self.n_sub as f64);
             let zeta = j as f64 * h;
             let (sj, cj) = (w * zeta).sin_cos();
-            let (pr, pv) = costate_at(w, &pr0, &pv0, zeta);
+            // eq. (15) as `costate_at`, sharing its sin/cos with the quadrature weights.
+            let pv = cj * pv0 - (sj / w) * pr0;
             let rho = pv.norm();
             if !rho.is_finite() || rho <= 0.0 {
                 return Err(ExoError::NonFinite { context: "primer vector norm in a burn" });
@@ -129,13 +130,12 @@ impl BurnModel {
             ic += (wj * t * cj * a) * u;
             is += (wj * t * sj * a) * u;
             if partials {
+                let pr = cj * pr0 + w * sj * pv0;
                 let kmat = (Matrix3::identity() - u * u.transpose()) / rho;
-                let mut mj = SMatrix::<f64, 3, 6>::zeros();
-                for i in 0..3 {
-                    mj[(i, i)] = -sj / w;
-                    mj[(i, 3 + i)] = cj;
-                }
-                let km = kmat * mj;
+                // K M_j with M_j = [−sin(ωζ)/ω I, cos(ωζ) I], written blockwise.
+                let mut km = SMatrix::<f64, 3, 6>::zeros();
+                km.fixed_view_mut::<3, 3>(0, 0).copy_from(&(kmat * (-sj / w)));
+                km.fixed_view_mut::<3, 3>(0, 3).copy_from(&(kmat * cj));
                 dic_dp += (wj * t * cj * a) * km;
                 dis_dp += (wj * t * sj * a) * km;
                 // u' = K p_V' = −K p_r
@@ -183,6 +183,60 @@ impl BurnModel {
         } else {
             Err(ExoError::NonFinite { context: "burn arc propagation" })
         }
+    }
+    /// End nodes of the burn from `y0` after i·`t_step`, i = 1 … `n_steps`, in one pass (the
+    /// cold-start scan of `guess.rs`, which ranks final-burn durations): I_c, I_s are summed
+    /// panel by panel with **one** Milne panel per step and sin/cos(ωζ) advanced by the
+    /// angle-addition recurrence, so every duration of the scan costs 4 integrand evaluations
+    /// instead of a full [`Self::propagate`]. The nodes agree with `propagate` to the quadrature
+    /// error of a `t_step` panel (≈ 1e-10 for 30 s panels, see the module doc) plus ≈ n ε from
+    /// the recurrence; enough to rank guesses, never used as a solution. Stops with the error
+    /// of the first failing node (mass depleted, zero primer), keeping the nodes before it.
+    pub(crate) fn sweep(
+        &self,
+        y0: &Y,
+        t_step: f64,
+        n_steps: usize,
+        out: &mut Vec<Y>,
+    ) -> Result<(), ExoError> {
+        let w = self.omega;
+        let (r0, v0, pr0, pv0) = (block(y0, 0), block(y0, 1), block(y0, 2), block(y0, 3));
+        let h = 0.25 * t_step;
+        let (sh, ch) = (w * h).sin_cos();
+        let integrand =
+            |j: usize, s: f64, c: f64| -> Result<(Vector3<f64>, Vector3<f64>), ExoError> {
+                let pv = c * pv0 - (s / w) * pr0;
+                let rho = pv.norm();
+                if !rho.is_finite() || rho <= 0.0 {
+                    return Err(ExoError::NonFinite { context: "primer vector norm in a burn" });
+                }
+                let (a, _) = self.accel(j as f64 * h)?;
+                let au = (a / rho) * pv;
+                Ok((c * au, s * au))
+            };
+        let (mut s, mut c) = (0.0, 1.0);
+        let mut f = integrand(0, s, c)?;
+        let mut ic = Vector3::zeros();
+        let mut is = Vector3::zeros();
+        let weight = t_step / 90.0;
+        for step in 0..n_steps {
+            let mut sum_c = MILNE[0] * f.0;
+            let mut sum_s = MILNE[0] * f.1;
+            for k in 1..5 {
+                (s, c) = (s * ch + c * sh, c * ch - s * sh);
+                f = integrand(4 * step + k, s, c)?;
+                sum_c += MILNE[k] * f.0;
+                sum_s += MILNE[k] * f.1;
+            }
+            ic += weight * sum_c;
+            is += weight * sum_s;
+            let r1 = c * r0 + (s / w) * v0 + (s * ic - c * is) / w;
+            let v1 = -w * s * r0 + c * v0 + c * ic + s * is;
+            let pr1 = c * pr0 + w * s * pv0;
+            let pv1 = c * pv0 - (s / w) * pr0;
+            out.push(crate::node::pack(&r1, &v1, &pr1, &pv1));
+        }
+        Ok(())
     }
 }
 

@@ -3,9 +3,10 @@
 //!
 //! Each iteration minimises the linear model ‖s + J p‖ over the scaled trust region
 //! ‖D p‖ ≤ Δ (D = column norms of J, never decreasing, as `hybrj` mode 1):
-//! - the Gauss–Newton step p_GN = −J⁺ s (J⁺ from an SVD with singular values below
-//!   1e-13·σ_max dropped, so a singular Jacobian still gives the minimum-norm least-squares
-//!   step — the report's α₁ = 0 case) is taken when it lies inside the region;
+//! - the Gauss–Newton step p_GN = −J⁺ s (by LU when J is well conditioned; otherwise J⁺ from
+//!   an SVD with singular values below 1e-13·σ_max dropped, so a singular Jacobian still gives
+//!   the minimum-norm least-squares step — the report's α₁ = 0 case) is taken when it lies
+//!   inside the region;
 //! - otherwise the Cauchy point (minimiser of the model along the scaled steepest-descent
 //!   direction −D⁻²Jᵀs) is taken, truncated to the boundary when it lies outside;
 //! - otherwise the dog-leg point on the segment Cauchy → Gauss–Newton at ‖D p‖ = Δ.
@@ -117,6 +118,37 @@ fn finite(v: &DVector<f64>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
+/// Smallest ratio |u_ii| / max |u_jj| of the LU pivots for which the LU solution is used as the
+/// Gauss–Newton step; below it the Jacobian is treated as (nearly) singular and the truncated
+/// SVD decides. Three orders above the SVD truncation (1e-13 σ_max) because a pivot ratio can
+/// overestimate σ_min/σ_max.
+const LU_MIN_PIVOT_RATIO: f64 = 1e-10;
+
+/// Gauss–Newton step p = −J⁺ s. A well-conditioned J (every LU pivot above
+/// [`LU_MIN_PIVOT_RATIO`] of the largest) is solved by LU with partial pivoting (≈ 2n³/3 flops,
+/// some 30× cheaper than the SVD at n = 32, the same step to rounding); otherwise the SVD with
+/// singular values below 1e-13·σ_max dropped gives the minimum-norm least-squares step.
+fn gauss_newton_step(jac: &DMatrix<f64>, f: &DVector<f64>) -> DVector<f64> {
+    let lu = jac.clone().lu();
+    let u = lu.u();
+    let diag = u.diagonal();
+    let umax = diag.amax();
+    let umin = diag.iter().fold(f64::INFINITY, |m, x| m.min(x.abs()));
+    if umax > 0.0
+        && umin >= LU_MIN_PIVOT_RATIO * umax
+        && let Some(p) = lu.solve(f)
+        && finite(&p)
+    {
+        return -p;
+    }
+    let svd = jac.clone().svd(true, true);
+    let smax = svd.singular_values.max();
+    match svd.solve(f, 1e-13 * smax.max(f64::MIN_POSITIVE)) {
+        Ok(p) if finite(&p) => -p,
+        _ => DVector::zeros(f.len()),
+    }
+}
+
 /// Solves s(z) = 0 from `z0`. Errors only on invalid options, a wrong-sized `z0` or a
 /// non-finite s(z₀); otherwise the report carries the [`Termination`].
 pub fn solve(
@@ -165,13 +197,7 @@ pub fn solve(
     };
     let (mut ncsuc, mut nslow) = (0usize, 0usize);
     for it in 1..=options.max_iterations {
-        // Gauss–Newton (minimum-norm least-squares) step.
-        let svd = jac.clone().svd(true, true);
-        let smax = svd.singular_values.max();
-        let p_gn = match svd.solve(&f, 1e-13 * smax.max(f64::MIN_POSITIVE)) {
-            Ok(p) if finite(&p) => -p,
-            _ => DVector::zeros(n),
-        };
+        let p_gn = gauss_newton_step(&jac, &f);
         let gn_norm = diag.component_mul(&p_gn).norm();
         let p = if gn_norm <= delta {
             p_gn

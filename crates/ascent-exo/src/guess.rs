@@ -25,7 +25,7 @@
 
 use crate::error::ExoError;
 use crate::node::{Y, block};
-use crate::shooting::Shooting;
+use crate::shooting::{NdArc, Shooting};
 use crate::solution::ExoSolution;
 use crate::solver::{Setup, omegas_at};
 use ascent_modes::TerminalConditions;
@@ -42,11 +42,40 @@ const BOUNDARY_TOL_S: f64 = 1e-6;
 /// Smallest coast parameter offset above −π/2 used by the warm start.
 const MIN_COAST_PARAM_OFFSET: f64 = 1e-3;
 
-/// A ranked cold-start candidate.
+/// A ranked cold-start candidate: the seed's initial costate and the durations of its best
+/// scan point. The unknown vector is built only for the candidates the solver tries
+/// ([`Candidate::guess`]).
 pub(crate) struct Candidate {
-    pub z: DVector<f64>,
-    pub omegas: Vec<f64>,
+    pr: Vector3<f64>,
+    pv: Vector3<f64>,
+    coast_fraction: f64,
+    t_final: f64,
     pub score: f64,
+}
+
+impl Candidate {
+    /// The forward-filled unknown vector z and the ω per arc measured on it.
+    pub(crate) fn guess(
+        &self,
+        setup: &Setup<'_>,
+        mode: &dyn TerminalConditions,
+    ) -> Result<(DVector<f64>, Vec<f64>), ExoError> {
+        let omegas0 = vec![setup.r0.norm().powf(-1.5); setup.problem.arcs().len()];
+        let sys = Shooting::new(setup.r0, setup.v0, setup.arcs(&omegas0, self.t_final), mode);
+        let n = sys.layout.n;
+        let mut z = DVector::zeros(n);
+        z.rows_mut(0, 3).copy_from(&self.pr);
+        z.rows_mut(3, 3).copy_from(&self.pv);
+        for (k, arc) in sys.arcs.iter().enumerate() {
+            if let (Some(col), NdArc::Coast(c)) = (sys.layout.coast_param[k], arc) {
+                z[col] = c.parameter(self.coast_fraction * c.t_max);
+            }
+        }
+        z[n - 1] = self.t_final;
+        forward_fill(&sys, &mut z)?;
+        let omegas = omegas_at(&sys, &z).unwrap_or(omegas0);
+        Ok((z, omegas))
+    }
 }
 
 /// Fills every node of z by forward propagation from the initial costate and the durations.
@@ -60,7 +89,17 @@ pub(crate) fn forward_fill(sys: &Shooting<'_>, z: &mut DVector<f64>) -> Result<(
     Ok(())
 }
 
+/// Number of final-burn durations scanned: {5, 10, …, 95} % of the burn to depletion.
+const N_DURATIONS: usize = 19;
+
 /// The ranked cold-start candidates (see the module doc).
+///
+/// The scan shares work between its 1,596 points: the arcs before the first coast are
+/// propagated once per seed, the arcs from the first coast to the final burn once per (seed,
+/// coast fraction), and the final burn is swept over all 19 durations in one pass
+/// ([`crate::burn::BurnModel::sweep`]). Each point's score is the norm of the residual of the
+/// forward-filled z (continuity rows are zero by construction; switching, terminal and
+/// normalisation rows as in `shooting.rs`).
 pub(crate) fn cold_candidates(
     setup: &Setup<'_>,
     mode: &dyn TerminalConditions,
@@ -73,6 +112,15 @@ pub(crate) fn cold_candidates(
     let h_hat =
         if h.norm() > 1e-12 { h.normalize() } else { r_hat.cross(&Vector3::z()).normalize() };
     let t_dep = setup.final_depletion_nd();
+    let t_step = 0.05 * t_dep;
+    // The final burn's n_sub does not enter the scan (the sweep has its own panels).
+    let arcs = setup.arcs(&omegas0, 0.5 * t_dep);
+    let first_coast = arcs.iter().position(|a| matches!(a, NdArc::Coast(_))).unwrap_or(m - 1);
+    let n_fractions = if first_coast < m - 1 { COAST_FRACTIONS.len() } else { 1 };
+    let NdArc::Burn { model: final_burn, .. } = arcs[m - 1] else {
+        return Err(ExoError::NonFinite { context: "cold start without a final burn" });
+    };
+    let mut ends = Vec::with_capacity(N_DURATIONS);
     let mut out = Vec::new();
     for &beta_deg in &BETA_DEG {
         for &sigma in &SIGMA {
@@ -81,31 +129,49 @@ pub(crate) fn cold_candidates(
             let pr = sigma * w_init * r_hat;
             let scale = (pr.norm_squared() + w_init * w_init * pv.norm_squared()).sqrt();
             let (pr, pv) = (pr / scale, pv / scale);
+            let norm_row = pr.norm_squared() + w_init * w_init * pv.norm_squared() - 1.0;
+            // Arcs before the first coast: independent of the coast and burn durations.
+            let mut y = crate::node::pack(&setup.r0, &setup.v0, &pr, &pv);
+            let mut ok = true;
+            for arc in &arcs[..first_coast] {
+                let NdArc::Burn { fixed: Some(t), .. } = arc else { break };
+                match arc.propagate(&y, *t, false) {
+                    Ok(map) => y = map.y1,
+                    Err(_) => {
+                        ok = false;
+                        break;
+                    }
+                }
+            }
+            if !ok {
+                continue;
+            }
             let mut best: Option<Candidate> = None;
-            for i_c in 0..COAST_FRACTIONS.len() {
-                for i_t in 1..20 {
-                    let t_f = t_dep * 0.05 * i_t as f64;
-                    let sys = Shooting::new(setup.r0, setup.v0, setup.arcs(&omegas0, t_f), mode);
-                    let n = sys.layout.n;
-                    let mut z = DVector::zeros(n);
-                    z.rows_mut(0, 3).copy_from(&pr);
-                    z.rows_mut(3, 3).copy_from(&pv);
-                    for (k, arc) in sys.arcs.iter().enumerate() {
-                        if let (Some(col), crate::shooting::NdArc::Coast(c)) =
-                            (sys.layout.coast_param[k], arc)
-                        {
-                            z[col] = c.parameter(COAST_FRACTIONS[i_c] * c.t_max);
-                        }
+            'fractions: for &fraction in &COAST_FRACTIONS[..n_fractions] {
+                let mut y_k = y;
+                let mut fixed_sq = norm_row * norm_row;
+                for (k, arc) in arcs.iter().enumerate().take(m - 1).skip(first_coast) {
+                    let t = match arc {
+                        NdArc::Burn { fixed, .. } => fixed.unwrap_or(0.0),
+                        NdArc::Coast(c) => c.duration(c.parameter(fraction * c.t_max)).0,
+                    };
+                    let Ok(map) = arc.propagate(&y_k, t, false) else { continue 'fractions };
+                    y_k = map.y1;
+                    if let NdArc::Coast(c) = arc {
+                        let zc = c.parameter(fraction * c.t_max);
+                        let sw = (1.0 + zc.sin()) * Shooting::h0(&y_k, arcs[k + 1].omega()).0;
+                        fixed_sq += sw * sw;
                     }
-                    z[n - 1] = t_f;
-                    if forward_fill(&sys, &mut z).is_err() {
-                        continue;
-                    }
-                    let Ok(s) = sys.residual_checked(&z) else { continue };
-                    let score = s.norm();
-                    if best.as_ref().is_none_or(|b| score < b.score) {
-                        let omegas = omegas_at(&sys, &z).unwrap_or_else(|_| omegas0.clone());
-                        best = Some(Candidate { z, omegas, score });
+                }
+                ends.clear();
+                // A failing node (depletion, zero primer) keeps the durations before it.
+                let _ = final_burn.sweep(&y_k, t_step, N_DURATIONS, &mut ends);
+                for (i, y_f) in ends.iter().enumerate() {
+                    let t = mode.residual(&Shooting::terminal(y_f));
+                    let score = (fixed_sq + t.norm_squared()).sqrt();
+                    if score.is_finite() && best.as_ref().is_none_or(|b| score < b.score) {
+                        let t_final = t_dep * 0.05 * (i + 1) as f64;
+                        best = Some(Candidate { pr, pv, coast_fraction: fraction, t_final, score });
                     }
                 }
             }

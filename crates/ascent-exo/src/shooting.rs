@@ -191,12 +191,12 @@ impl<'a> Shooting<'a> {
             .collect()
     }
 
-    fn terminal(y: &Y) -> Terminal {
+    pub(crate) fn terminal(y: &Y) -> Terminal {
         Terminal { r: block(y, 0), v: block(y, 1), p_r: block(y, 2), p_v: block(y, 3) }
     }
 
     /// H₀ = p_rᵀV − ω²p_Vᵀr (§7.3 eq. 10 without thrust) and its gradient w.r.t. the node.
-    fn h0(y: &Y, omega: f64) -> (f64, Y) {
+    pub(crate) fn h0(y: &Y, omega: f64) -> (f64, Y) {
         let (r, v, pr, pv) = (block(y, 0), block(y, 1), block(y, 2), block(y, 3));
         let w2 = omega * omega;
         (pr.dot(&v) - w2 * pv.dot(&r), pack(&(-w2 * pv), &pr, &v, &(-w2 * r)))

@@ -329,8 +329,14 @@ pub fn solve(
     let mut best: Option<Attempt> = None;
     let mut last_error = None;
     for (seed, cand) in candidates.into_iter().take(options.max_attempts).enumerate() {
-        let (outcome, stats, last) =
-            passes(&setup, mode, cand.z, cand.omegas, options, &explore, seed);
+        let (z, omegas) = match cand.guess(&setup, mode) {
+            Ok(g) => g,
+            Err(e) => {
+                last_error = Some(e);
+                continue;
+            }
+        };
+        let (outcome, stats, last) = passes(&setup, mode, z, omegas, options, &explore, seed);
         let t = add(&stats);
         match outcome {
             Ok((z, omegas)) => return finish(z, omegas, stats, t),

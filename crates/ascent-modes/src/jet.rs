@@ -6,28 +6,32 @@
 //! d(a·b) = aᵀdb + bᵀda, d(a×b) = da×b + a×db, d|a| = âᵀda, d(1/s) = −ds/s², written out by
 //! hand, so every Jacobian of §9 is exact (no differencing, no external AD). The named modes
 //! write their residuals once, in the report's notation, and get value and Jacobian together.
+//!
+//! The gradient width `N` is a const parameter: 12 (the default) carries the Jacobian, 0 carries
+//! none, so [`crate::TerminalConditions::residual`] evaluates the same expressions on values
+//! only (bit-identical values, about ten times fewer instructions than with the gradient).
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 use crate::Terminal;
 
-/// Gradient row with respect to (r, v, p_r, p_v).
-pub(crate) type Row = SMatrix<f64, 1, 12>;
-/// 3×12 Jacobian block with respect to (r, v, p_r, p_v).
-pub(crate) type Block = SMatrix<f64, 3, 12>;
+/// Gradient row with respect to (r, v, p_r, p_v) (N = 12), or nothing (N = 0).
+pub(crate) type Row<const N: usize = 12> = SMatrix<f64, 1, N>;
+/// 3×12 Jacobian block with respect to (r, v, p_r, p_v) (N = 12), or nothing (N = 0).
+pub(crate) type Block<const N: usize = 12> = SMatrix<f64, 3, N>;
 
 /// Scalar value with its exact gradient.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Jet {
+pub(crate) struct Jet<const N: usize = 12> {
     pub v: f64,
-    pub d: Row,
+    pub d: Row<N>,
 }
 
 /// 3-vector value with its exact 3×12 Jacobian.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Jet3 {
+pub(crate) struct Jet3<const N: usize = 12> {
     pub v: Vector3<f64>,
-    pub d: Block,
+    pub d: Block<N>,
 }
 
 /// Skew-symmetric cross-product matrix: `skew(a) b = a × b`.
@@ -35,7 +39,7 @@ pub(crate) fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
 
-impl Jet {
+impl<const N: usize> Jet<N> {
     pub fn add(self, o: Self) -> Self {
         Self { v: self.v + o.v, d: self.d + o.d }
     }
@@ -57,15 +61,13 @@ impl Jet {
     }
 }
 
-impl Jet3 {
+impl<const N: usize> Jet3<N> {
     pub fn constant(v: Vector3<f64>) -> Self {
         Self { v, d: Block::zeros() }
     }
     /// One of the four terminal sub-vectors (block index 0 = r, 1 = v, 2 = p_r, 3 = p_v).
     fn variable(v: Vector3<f64>, block: usize) -> Self {
-        let mut d = Block::zeros();
-        d.fixed_view_mut::<3, 3>(0, 3 * block).copy_from(&Matrix3::identity());
-        Self { v, d }
+        Self { v, d: Block::from_fn(|i, j| if j == 3 * block + i { 1.0 } else { 0.0 }) }
     }
     /// The four terminal sub-vectors as jets: (r, v, p_r, p_v).
     pub fn terminal(t: &Terminal) -> [Self; 4] {
@@ -77,7 +79,7 @@ impl Jet3 {
         ]
     }
     /// a·b.
-    pub fn dot(self, o: Self) -> Jet {
+    pub fn dot(self, o: Self) -> Jet<N> {
         Jet { v: self.v.dot(&o.v), d: self.v.transpose() * o.d + o.v.transpose() * self.d }
     }
     /// a×b: d(a×b) = da×b + a×db = −skew(b) da + skew(a) db.
@@ -85,20 +87,22 @@ impl Jet3 {
         Self { v: self.v.cross(&o.v), d: skew(&self.v) * o.d - skew(&o.v) * self.d }
     }
     /// ½ a·a.
-    pub fn half_norm_sq(self) -> Jet {
+    pub fn half_norm_sq(self) -> Jet<N> {
         Jet { v: 0.5 * self.v.norm_squared(), d: self.v.transpose() * self.d }
     }
     /// |a|: d|a| = âᵀ da.
-    pub fn norm(self) -> Jet {
+    pub fn norm(self) -> Jet<N> {
         let n = self.v.norm();
         Jet { v: n, d: (self.v / n).transpose() * self.d }
     }
 }
 
 /// Stack six scalar jets into (residual, Jacobian).
-pub(crate) fn stack(rows: [Jet; 6]) -> (nalgebra::Vector6<f64>, SMatrix<f64, 6, 12>) {
+pub(crate) fn stack<const N: usize>(
+    rows: [Jet<N>; 6],
+) -> (nalgebra::Vector6<f64>, SMatrix<f64, 6, N>) {
     let mut f = nalgebra::Vector6::zeros();
-    let mut j = SMatrix::<f64, 6, 12>::zeros();
+    let mut j = SMatrix::<f64, 6, N>::zeros();
     for (i, row) in rows.iter().enumerate() {
         f[i] = row.v;
         j.set_row(i, &row.d);

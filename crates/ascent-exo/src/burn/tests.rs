@@ -69,6 +69,31 @@ fn milne_error_vs_subintervals() {
 }
 
 #[test]
+fn scan_sweep_matches_propagate_at_every_step() {
+    // The cold-start scan's one-pass sweep (one Milne panel per step, sin/cos by recurrence)
+    // against a full propagation with the same panel count at each step end.
+    let units = Units::earth();
+    let b = x37(1);
+    let t_step = 30.0 / units.time_s;
+    let mut ends = Vec::new();
+    b.sweep(&y0(), t_step, 19, &mut ends).unwrap();
+    assert_eq!(ends.len(), 19);
+    let mut worst: f64 = 0.0;
+    for (i, y) in ends.iter().enumerate() {
+        let n = i + 1;
+        let exact = x37(n).propagate(&y0(), n as f64 * t_step, false).unwrap().y1;
+        worst = worst.max((y - exact).amax());
+    }
+    println!("sweep vs propagate (same panels): worst node difference {worst:.2e}");
+    assert!(worst < 1e-12, "{worst}");
+    // Past burn-out the sweep stops with the depletion error, keeping the earlier nodes.
+    let mut ends = Vec::new();
+    let t_empty = b.m0_kg / b.q_kg;
+    let r = b.sweep(&y0(), 0.3 * t_empty, 4, &mut ends);
+    assert!(matches!(r, Err(ExoError::MassDepleted { .. })) && ends.len() == 3, "{r:?}");
+}
+
+#[test]
 fn zero_duration_is_identity() {
     let m = x37(2).propagate(&y0(), 0.0, true).unwrap();
     assert!((m.y1 - y0()).norm() < 1e-15);

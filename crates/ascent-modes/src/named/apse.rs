@@ -45,7 +45,7 @@ impl ApseAei {
         Ok(Self { a, e, i_rad, north, r_star, v_star })
     }
 
-    fn rows(&self, t: &Terminal) -> [Jet; 6] {
+    fn rows<const N: usize>(&self, t: &Terminal) -> [Jet<N>; 6] {
         let [r, v, p_r, p_v] = Jet3::terminal(t);
         let (rs, vs) = (self.r_star, self.v_star);
         let n = Jet3::constant(self.north);
@@ -119,7 +119,7 @@ macro_rules! apse_mode {
                 self.0.v_star
             }
 
-            fn rows(&self, t: &Terminal) -> [Jet; 6] {
+            fn rows<const N: usize>(&self, t: &Terminal) -> [Jet<N>; 6] {
                 self.0.rows(t)
             }
         }

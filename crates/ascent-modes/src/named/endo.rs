@@ -69,7 +69,7 @@ impl FourConstraint {
         self.north
     }
 
-    fn rows(&self, t: &Terminal) -> [Jet; 6] {
+    fn rows<const N: usize>(&self, t: &Terminal) -> [Jet<N>; 6] {
         let [r, v, p_r, p_v] = Jet3::terminal(t);
         let n = Jet3::constant(self.north);
         let h = r.cross(v);
@@ -129,7 +129,7 @@ impl FiveConstraint {
         self.plane_normal
     }
 
-    fn rows(&self, t: &Terminal) -> [Jet; 6] {
+    fn rows<const N: usize>(&self, t: &Terminal) -> [Jet<N>; 6] {
         let [r, v, p_r, p_v] = Jet3::terminal(t);
         let n = Jet3::constant(self.plane_normal);
         let v2 = v.dot(v);

@@ -29,10 +29,10 @@ macro_rules! impl_terminal_conditions {
                 $k
             }
             fn residual(&self, t: &crate::Terminal) -> nalgebra::Vector6<f64> {
-                crate::jet::stack(self.rows(t)).0
+                crate::jet::stack(self.rows::<0>(t)).0
             }
             fn jacobian(&self, t: &crate::Terminal) -> nalgebra::SMatrix<f64, 6, 12> {
-                crate::jet::stack(self.rows(t)).1
+                crate::jet::stack(self.rows::<12>(t)).1
             }
         }
     };
@@ -45,7 +45,13 @@ pub(crate) use impl_terminal_conditions;
 ///
 /// Its ξ = (c₁h, c₂h), c₁ = hᵀ(r × 1_N), c₂ = hᵀ(V × 1_N), is the out-of-plane part of a rotation
 /// about 1_N; it vanishes when 1_N ∥ h (equatorial orbits), which the constructors reject.
-pub(crate) fn out_of_plane(r: Jet3, v: Jet3, p_r: Jet3, p_v: Jet3, north: Vector3<f64>) -> Jet {
+pub(crate) fn out_of_plane<const N: usize>(
+    r: Jet3<N>,
+    v: Jet3<N>,
+    p_r: Jet3<N>,
+    p_v: Jet3<N>,
+    north: Vector3<f64>,
+) -> Jet<N> {
     let n = Jet3::constant(north);
     let h = r.cross(v);
     let c1 = h.dot(r.cross(n));
@@ -54,7 +60,7 @@ pub(crate) fn out_of_plane(r: Jet3, v: Jet3, p_r: Jet3, p_v: Jet3, north: Vector
 }
 
 /// Energy constraint ½VᵀV − 1/r + 1/(2a*) (§9.1 eq. 7, §9.2 eq. 18), μ = 1.
-pub(crate) fn energy(r: Jet3, v: Jet3, a: f64) -> Jet {
+pub(crate) fn energy<const N: usize>(r: Jet3<N>, v: Jet3<N>, a: f64) -> Jet<N> {
     v.half_norm_sq().sub(r.norm().powi(-1)).add_const(0.5 / a)
 }
 

@@ -69,12 +69,12 @@ impl Mode41 {
         self.plane_normal * self.h_star
     }
 
-    fn rows(&self, t: &Terminal) -> [Jet; 6] {
-        let [r, v, p_r, p_v] = Jet3::terminal(t);
+    fn rows<const N: usize>(&self, t: &Terminal) -> [Jet<N>; 6] {
+        let [r, v, p_r, p_v] = Jet3::<N>::terminal(t);
         let hs = self.h_target();
         let h = r.cross(v);
         let hstar = Jet3::constant(hs);
-        let comp = |k: usize| Jet { v: h.v[k] - hs[k], d: h.d.row(k).into_owned() };
+        let comp = |k: usize| Jet::<N> { v: h.v[k] - hs[k], d: h.d.row(k).into_owned() };
         [
             comp(0),
             comp(1),

@@ -74,7 +74,7 @@ impl Mode46 {
         self.north
     }
 
-    fn rows(&self, t: &Terminal) -> [Jet; 6] {
+    fn rows<const N: usize>(&self, t: &Terminal) -> [Jet<N>; 6] {
         let [r, v, p_r, p_v] = Jet3::terminal(t);
         let (rs, vs) = (self.r_star, self.v_star);
         let (sg, cg) = self.gamma_rad.sin_cos();

@@ -80,7 +80,7 @@ impl Mode51 {
         self.v_star
     }
 
-    fn rows(&self, t: &Terminal) -> [Jet; 6] {
+    fn rows<const N: usize>(&self, t: &Terminal) -> [Jet<N>; 6] {
         let [r, v, p_r, p_v] = Jet3::terminal(t);
         let (rs, vs) = (self.r_star, self.v_star);
         let n = Jet3::constant(self.plane_normal);
