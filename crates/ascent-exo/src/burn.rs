@@ -178,7 +178,8 @@ impl BurnModel {
             d_t.fixed_rows_mut::<3>(6).copy_from(&(w * w * pv1));
             d_t.fixed_rows_mut::<3>(9).copy_from(&(-pr1));
         }
-        if y1.iter().chain(d_y0.iter()).chain(d_t.iter()).all(|x| x.is_finite()) {
+        let finite = crate::dogleg::all_finite;
+        if finite(y1.as_slice()) && finite(d_y0.as_slice()) && finite(d_t.as_slice()) {
             Ok(ArcMap { y1, d_y0, d_t })
         } else {
             Err(ExoError::NonFinite { context: "burn arc propagation" })

@@ -115,7 +115,14 @@ pub struct DoglegReport {
 }
 
 fn finite(v: &DVector<f64>) -> bool {
-    v.iter().all(|x| x.is_finite())
+    all_finite(v.as_slice())
+}
+
+/// Whether every element is finite: x − x is 0 for finite x and NaN otherwise, so the sum is 0
+/// exactly when all are finite (a branch-free loop the compiler vectorises; this check runs on
+/// every Jacobian).
+pub(crate) fn all_finite(x: &[f64]) -> bool {
+    x.iter().fold(0.0, |acc, &v| acc + (v - v)) == 0.0
 }
 
 /// Smallest ratio |u_ii| / max |u_jj| of the LU pivots for which the LU solution is used as the
@@ -129,17 +136,12 @@ const LU_MIN_PIVOT_RATIO: f64 = 1e-10;
 /// some 30× cheaper than the SVD at n = 32, the same step to rounding); otherwise the SVD with
 /// singular values below 1e-13·σ_max dropped gives the minimum-norm least-squares step.
 fn gauss_newton_step(jac: &DMatrix<f64>, f: &DVector<f64>) -> DVector<f64> {
-    let lu = jac.clone().lu();
-    let u = lu.u();
-    let diag = u.diagonal();
-    let umax = diag.amax();
-    let umin = diag.iter().fold(f64::INFINITY, |m, x| m.min(x.abs()));
-    if umax > 0.0
-        && umin >= LU_MIN_PIVOT_RATIO * umax
-        && let Some(p) = lu.solve(f)
-        && finite(&p)
-    {
-        return -p;
+    let lu = lu::Lu::new(jac);
+    if lu.pivot_ratio() >= LU_MIN_PIVOT_RATIO {
+        let p = lu.solve(f);
+        if finite(&p) {
+            return -p;
+        }
     }
     let svd = jac.clone().svd(true, true);
     let smax = svd.singular_values.max();
@@ -181,7 +183,7 @@ pub fn solve(
         return Ok(report(z, f, Termination::Converged, 0, n_f, n_j));
     }
     let mut jac = match system.jacobian(&z) {
-        Some(j) if j.iter().all(|x| x.is_finite()) => j,
+        Some(j) if all_finite(j.as_slice()) => j,
         _ => return Ok(report(z, f, Termination::NonFinite, 0, n_f, 1)),
     };
     n_j += 1;
@@ -262,7 +264,7 @@ pub fn solve(
             }
             n_j += 1;
             jac = match system.jacobian(&z) {
-                Some(j) if j.iter().all(|x| x.is_finite()) => j,
+                Some(j) if all_finite(j.as_slice()) => j,
                 _ => return Ok(report(z, f, Termination::NonFinite, it, n_f, n_j)),
             };
             for j in 0..n {
@@ -285,6 +287,8 @@ pub fn solve(
     let it = options.max_iterations;
     Ok(report(z, f, Termination::MaxIterations, it, n_f, n_j))
 }
+
+mod lu;
 
 #[cfg(test)]
 mod tests;

@@ -21,7 +21,8 @@
 //! # Warm start
 //! The previous solution's costate is propagated (closed form, eq. 15) to the elapsed time, its
 //! later nodes, coast and final-burn durations are reused (the arc in flight loses the elapsed
-//! time), and so are its ω per arc.
+//! time), and so are its ω per arc, except the arc in flight's, which is re-predicted from the
+//! new start radius (see [`warm_guess`]).
 
 use crate::error::ExoError;
 use crate::node::{Y, block};
@@ -226,7 +227,20 @@ pub(crate) fn warm_guess(
     let y0: Y = previous.starts[k0];
     let w0 = previous.arcs_nd[k0].omega();
     let (pr, pv) = crate::node::costate_at(w0, &block(&y0, 2), &block(&y0, 3), into_nd);
-    let omegas: Vec<f64> = previous.arcs_nd[k0..].iter().map(|a| a.omega()).collect();
+    let mut omegas: Vec<f64> = previous.arcs_nd[k0..].iter().map(|a| a.omega()).collect();
+    // The arc in flight starts at the new state: its ω (eq. 4, mean of the end radii) is
+    // re-predicted from the new start radius and the previous end radius, so that when the
+    // end radius stays put (insertion at a fixed radius) the first ω pass is already
+    // consistent and the solver needs no second pass.
+    let r_end = if k0 + 1 < previous.starts.len() {
+        block(&previous.starts[k0 + 1], 0).norm()
+    } else {
+        block(&previous.final_node, 0).norm()
+    };
+    let predicted = (0.5 * (setup.r0.norm() + r_end)).powf(-1.5);
+    if predicted.is_finite() && predicted > 0.0 {
+        omegas[0] = predicted;
+    }
     let durations: Vec<f64> = previous.durations_nd[k0..]
         .iter()
         .enumerate()

@@ -41,7 +41,7 @@ use crate::dogleg::NonlinearSystem;
 use crate::error::ExoError;
 use crate::node::{M12, Y, block, pack};
 use ascent_modes::{Terminal, TerminalConditions};
-use nalgebra::{DMatrix, DVector, SMatrix, Vector3};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector3};
 
 /// A non-dimensional arc of the shooting problem.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -221,7 +221,7 @@ impl<'a> Shooting<'a> {
         let w0 = self.arcs[0].omega();
         let (pr0, pv0) = (block(&ev[0].y0, 2), block(&ev[0].y0, 3));
         s[l.n - 1] = pr0.norm_squared() + w0 * w0 * pv0.norm_squared() - 1.0;
-        if s.iter().all(|x| x.is_finite()) {
+        if crate::dogleg::all_finite(s.as_slice()) {
             Ok(s)
         } else {
             Err(ExoError::NonFinite { context: "shooting residual" })
@@ -234,31 +234,34 @@ impl<'a> Shooting<'a> {
         let l = &self.layout;
         let m = l.n_arcs;
         let mut j = DMatrix::zeros(l.n, l.n);
-        // Writes `rows_block * ∂(arc k end)/∂(its inputs)` into rows starting at `row`.
-        let put = |j: &mut DMatrix<f64>, row: usize, k: usize, left: &DMatrix<f64>| {
-            let a: &M12 = &ev[k].map.d_y0;
-            let a_dyn = DMatrix::from_column_slice(12, 12, a.as_slice());
-            let la = left * &a_dyn;
+        // Adds `left · ∂(arc k end)/∂(its inputs)` into the rows starting at `row` (fixed-size
+        // blocks: `left` is the 12×12 identity for continuity rows, the 6×12 terminal Jacobian
+        // for the terminal rows).
+        fn put<const R: usize>(
+            sys: &Shooting<'_>,
+            j: &mut DMatrix<f64>,
+            z: &DVector<f64>,
+            row: usize,
+            k: usize,
+            la: &SMatrix<f64, R, 12>,
+            lb: &SVector<f64, R>,
+        ) {
             if k == 0 {
-                let cols = la.columns(6, 6).into_owned();
-                let mut target = j.view_mut((row, 0), (left.nrows(), 6));
-                target += &cols;
+                let mut target = j.fixed_view_mut::<R, 6>(row, 0);
+                target += la.fixed_columns::<6>(6);
             } else {
-                let mut target = j.view_mut((row, l.node(k)), (left.nrows(), 12));
-                target += &la;
+                let mut target = j.fixed_view_mut::<R, 12>(row, sys.layout.node(k));
+                target += la;
             }
-            if let (_, Some((col, dt))) = self.duration(z, k) {
-                let b = DMatrix::from_column_slice(12, 1, ev[k].map.d_t.as_slice());
-                let lb = left * b * dt;
-                let mut target = j.view_mut((row, col), (left.nrows(), 1));
-                target += &lb;
+            if let (_, Some((col, dt))) = sys.duration(z, k) {
+                let mut target = j.fixed_view_mut::<R, 1>(row, col);
+                target += lb * dt;
             }
-        };
-        let eye = DMatrix::<f64>::identity(12, 12);
+        }
         for k in 0..m - 1 {
-            put(&mut j, 12 * k, k, &eye);
-            let mut target = j.view_mut((12 * k, l.node(k + 1)), (12, 12));
-            target -= &eye;
+            put(self, &mut j, z, 12 * k, k, &ev[k].map.d_y0, &ev[k].map.d_t);
+            let mut target = j.fixed_view_mut::<12, 12>(12 * k, l.node(k + 1));
+            target -= M12::identity();
             if let (Some(row), Some(col)) = (l.switch_row[k], l.coast_param[k]) {
                 let (h0, grad) = Self::h0(&self.start_node(z, k + 1), self.arcs[k + 1].omega());
                 let f = 1.0 + z[col].sin();
@@ -269,14 +272,14 @@ impl<'a> Shooting<'a> {
             }
         }
         let jt: SMatrix<f64, 6, 12> = self.mode.jacobian(&Self::terminal(&ev[m - 1].map.y1));
-        let jt_dyn = DMatrix::from_column_slice(6, 12, jt.as_slice());
-        put(&mut j, l.terminal_row(), m - 1, &jt_dyn);
+        let last = &ev[m - 1].map;
+        put(self, &mut j, z, l.terminal_row(), m - 1, &(jt * last.d_y0), &(jt * last.d_t));
         let w0 = self.arcs[0].omega();
         for i in 0..3 {
             j[(l.n - 1, i)] = 2.0 * z[i];
             j[(l.n - 1, 3 + i)] = 2.0 * w0 * w0 * z[3 + i];
         }
-        if j.iter().all(|x| x.is_finite()) {
+        if crate::dogleg::all_finite(j.as_slice()) {
             Ok(j)
         } else {
             Err(ExoError::NonFinite { context: "shooting Jacobian" })

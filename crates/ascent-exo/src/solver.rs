@@ -161,7 +161,13 @@ type Attempt = (f64, usize, DVector<f64>, Vec<f64>, ExoError);
 /// Iteration budget of each cold-start seed in the first round (see [`solve`]).
 const EXPLORE_ITERATIONS: usize = 60;
 
-/// Runs the ω-update passes from (z, ω) with the given dog-leg options.
+/// Residual tolerance of an intermediate ω pass relative to the last ω change (see [`passes`]).
+const LOOSE_PASS_FACTOR: f64 = 1e-4;
+
+/// Runs the ω-update passes from (z, ω) with the given dog-leg options. The first pass and the
+/// last (the one after which ω changes by at most `omega_rel_tol`) are solved to the full
+/// residual tolerance; the passes between, whose ω is about to change by `change` (relative),
+/// stop at max(tolerance, 1e-4·change).
 fn passes(
     setup: &Setup<'_>,
     mode: &dyn TerminalConditions,
@@ -182,11 +188,16 @@ fn passes(
     };
     let mut used = omegas.clone();
     let mut prev_step: Vec<f64> = Vec::new();
-    for _ in 0..options.max_passes {
+    // Residual tolerance of the current pass (loosened while ω is still moving, see below).
+    let mut pass_options = *dogleg_options;
+    for pass in 0..options.max_passes {
         let n = z.len();
         used.clone_from(&omegas);
+        if pass + 1 == options.max_passes {
+            pass_options.residual_tol = dogleg_options.residual_tol;
+        }
         let sys = Shooting::new(setup.r0, setup.v0, setup.arcs(&omegas, z[n - 1]), mode);
-        let rep = match dogleg::solve(&sys, &z, dogleg_options) {
+        let rep = match dogleg::solve(&sys, &z, &pass_options) {
             Ok(rep) => rep,
             Err(e) => return (Err(e), stats, None),
         };
@@ -228,8 +239,18 @@ fn passes(
             omegas = new;
         }
         prev_step = step;
+        let full_tol = pass_options.residual_tol <= dogleg_options.residual_tol;
         if change <= options.omega_rel_tol && n_sub_old == n_sub_new {
-            return (Ok((z, used)), stats, None);
+            if full_tol {
+                return (Ok((z, used)), stats, None);
+            }
+            // ω has settled during a loose pass: one more pass at the full tolerance.
+            pass_options.residual_tol = dogleg_options.residual_tol;
+        } else {
+            // While ω still moves by `change`, the next system differs from this one by about
+            // that much; solving it below LOOSE_PASS_FACTOR·change is wasted work (the last
+            // pass, with ω settled, always runs at the full tolerance).
+            pass_options.residual_tol = dogleg_options.residual_tol.max(LOOSE_PASS_FACTOR * change);
         }
     }
     // The last pass converged but ω still moved: return the ω that z solves exactly.

@@ -112,3 +112,12 @@ fn invalid_options_and_sizes_are_errors() {
     assert!(solve(&sys, &DVector::from_vec(vec![1.0]), &opt).is_err());
     assert!(solve(&sys, &DVector::from_vec(vec![1.0, 2.0]), &DoglegOptions::standard()).is_err());
 }
+
+#[test]
+fn all_finite_flags_nan_and_infinities() {
+    assert!(super::all_finite(&[0.0, -1e308, 1e308, f64::MIN_POSITIVE]));
+    assert!(super::all_finite(&[]));
+    assert!(!super::all_finite(&[1.0, f64::NAN]));
+    assert!(!super::all_finite(&[f64::INFINITY, 1.0]));
+    assert!(!super::all_finite(&[1.0, f64::NEG_INFINITY]));
+}
