@@ -19,7 +19,8 @@
 //!
 //! # Quadrature
 //! I_c, I_s use the composite Milne (Boole) rule: the arc is split into `n_sub` equal
-//! sub-intervals, each integrated by eq. (21) (weights 7, 32, 12, 32, 7 over 90). The crate uses
+//! sub-intervals, each integrated by eq. (21) (weights 7, 32, 12, 32, 7 over 90); sin/cos(ωζ)
+//! at the three inner nodes of a panel come from the angle-addition formulas. The crate uses
 //! [`n_sub_for`] = ⌈t/30 s⌉ sub-intervals (at least 1). The `milne_error_vs_subintervals` test
 //! (335 s X-37 burn, mass falling 5,443 → 2,413 kg, a fast-turning primer) measures the
 //! end-state error against RK4 in non-dimensional units: 3.2e-5 (n = 1, ≈ 200 m), 9.8e-7 (2),
@@ -113,12 +114,17 @@ impl BurnModel {
         let mut dis_dp = SMatrix::<f64, 3, 6>::zeros();
         let mut dic_dt = Vector3::zeros();
         let mut dis_dt = Vector3::zeros();
+        // sin/cos(ωζ_j): exact at each panel start, advanced by angle addition inside a panel
+        // (three steps, a few ulp), a quarter of the libm calls.
+        let (sh, ch) = (w * h).sin_cos();
+        let (mut sj, mut cj) = (0.0, 1.0);
         for j in 0..=n {
             let k = j % 4;
             let wj = if j != 0 && j != n && k == 0 { 14.0 } else { MILNE[k] }
                 / (90.0 * self.n_sub as f64);
             let zeta = j as f64 * h;
-            let (sj, cj) = (w * zeta).sin_cos();
+            (sj, cj) =
+                if k == 0 { (w * zeta).sin_cos() } else { (sj * ch + cj * sh, cj * ch - sj * sh) };
             // eq. (15) as `costate_at`, sharing its sin/cos with the quadrature weights.
             let pv = cj * pv0 - (sj / w) * pr0;
             let rho = pv.norm();

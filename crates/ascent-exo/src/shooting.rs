@@ -42,6 +42,7 @@ use crate::error::ExoError;
 use crate::node::{M12, Y, block, pack};
 use ascent_modes::{Terminal, TerminalConditions};
 use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector3};
+use std::cell::RefCell;
 
 /// A non-dimensional arc of the shooting problem.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -124,6 +125,10 @@ pub(crate) struct Shooting<'a> {
     pub arcs: Vec<NdArc>,
     pub layout: Layout,
     pub mode: &'a dyn TerminalConditions,
+    /// z of the last residual evaluation and the (start, end) radius of each arc there: the ω
+    /// update after a converged pass ([`crate::solver::omegas_at`]) reads them instead of
+    /// propagating every arc again.
+    last_radii: RefCell<Option<(DVector<f64>, Vec<(f64, f64)>)>>,
 }
 
 /// One arc as evaluated at a given z.
@@ -141,7 +146,22 @@ impl<'a> Shooting<'a> {
         mode: &'a dyn TerminalConditions,
     ) -> Self {
         let layout = Layout::new(&arcs);
-        Self { r0, v0, arcs, layout, mode }
+        Self { r0, v0, arcs, layout, mode, last_radii: RefCell::new(None) }
+    }
+
+    /// (start, end) radius of each arc at z, from the last residual evaluation when it was at
+    /// this z, else by evaluating the arcs.
+    pub(crate) fn arc_radii(&self, z: &DVector<f64>) -> Result<Vec<(f64, f64)>, ExoError> {
+        if let Some((zc, radii)) = &*self.last_radii.borrow()
+            && zc == z
+        {
+            return Ok(radii.clone());
+        }
+        Ok(Self::radii(&self.evaluate(z, false)?))
+    }
+
+    fn radii(ev: &[ArcEval]) -> Vec<(f64, f64)> {
+        ev.iter().map(|e| (block(&e.y0, 0).norm(), block(&e.map.y1, 0).norm())).collect()
     }
 
     /// Start node of arc k.
@@ -222,6 +242,7 @@ impl<'a> Shooting<'a> {
         let (pr0, pv0) = (block(&ev[0].y0, 2), block(&ev[0].y0, 3));
         s[l.n - 1] = pr0.norm_squared() + w0 * w0 * pv0.norm_squared() - 1.0;
         if crate::dogleg::all_finite(s.as_slice()) {
+            *self.last_radii.borrow_mut() = Some((z.clone(), Self::radii(&ev)));
             Ok(s)
         } else {
             Err(ExoError::NonFinite { context: "shooting residual" })

@@ -118,14 +118,7 @@ impl<'p> Setup<'p> {
 
 /// ω_k from the mean of each arc's start and end radius at z (μ = 1: ω = r̄^(−3/2)).
 pub(crate) fn omegas_at(sys: &Shooting<'_>, z: &DVector<f64>) -> Result<Vec<f64>, ExoError> {
-    let ev = sys.evaluate(z, false)?;
-    Ok(ev
-        .iter()
-        .map(|e| {
-            let rbar = 0.5 * (block(&e.y0, 0).norm() + block(&e.map.y1, 0).norm());
-            rbar.powf(-1.5)
-        })
-        .collect())
+    Ok(sys.arc_radii(z)?.iter().map(|(a, b)| (0.5 * (a + b)).powf(-1.5)).collect())
 }
 
 fn validate(options: &SolverOptions) -> Result<(), ExoError> {
