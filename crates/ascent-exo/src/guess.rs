@@ -13,7 +13,19 @@
 //!    propagation, so every continuity residual is zero and the score ‖s(z)‖ measures only the
 //!    terminal, switching and normalisation conditions. The best pair is kept per seed.
 //! 3. **Ranking.** The 12 candidates are sorted by score and the solver tries them in that order
-//!    (at most `SolverOptions::max_attempts`), keeping the first that converges.
+//!    (at most `SolverOptions::max_attempts`), keeping the first that converges; a candidate's
+//!    z is forward-filled (exact arcs) only when it is tried.
+//!
+//! **Cost.** The 12 × 7 × 19 = 1,596 scan points share their propagations: the arcs before the
+//! first coast depend only on the seed (12 propagations), the arcs from the first coast to the
+//! final burn on the seed and the coast fraction (84), and the final burn is swept once per
+//! (seed, fraction) over all 19 durations with one Milne panel per 5 % step
+//! ([`crate::burn::BurnModel::sweep`], ≈ 1e-10 from the exact arc at 30 s steps: it only ranks).
+//! The terminal residual is the mode's value-only evaluation. Measured by instruction count
+//! (`docs/benchmarks.md`): ≈ 1.2 M instructions for the scan of case 33, against ≈ 75 M when
+//! every point was propagated twice and scored with the Jacobian-carrying mode residual.
+//! The points, their scores (to the sweep's ≈ 1e-10) and so the ranking are those of the
+//! point-by-point scan.
 //!
 //! The grid never puts a coast at exactly zero: with t_c = (t_max/2)(1 + sin z), z = −π/2 is a
 //! stationary point of t_c and a coast started there could never open.

@@ -64,7 +64,7 @@ pub struct SolveStats {
     /// Dog-leg iterations summed over all passes and guesses tried.
     pub n_iterations: usize,
     /// Residual evaluations, all passes and guesses tried (the cold-start scan of
-    /// `guess.rs`, 133 evaluations per seed, is not counted).
+    /// `guess.rs`, 133 points per seed, is not counted).
     pub n_residual_evals: usize,
     /// Jacobian evaluations, all passes and guesses.
     pub n_jacobian_evals: usize,

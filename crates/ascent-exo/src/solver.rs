@@ -8,9 +8,12 @@
 //! held fixed during a dog-leg pass (so the system solved is one smooth function of z) and
 //! updated between passes from the converged trajectory; the passes stop when no ω changes by
 //! more than `omega_rel_tol` (relative). Because the unknowns are the physical state and
-//! costate at the nodes, the converged z of one pass is a near-solution of the next (2–4 passes,
-//! the later ones taking 1–3 iterations). The number of Milne panels of each burn
-//! ([`crate::burn`]) is refreshed the same way.
+//! costate at the nodes, the converged z of one pass is a near-solution of the next (cold: 4–8
+//! passes, the later ones taking 1–3 iterations; a warm cycle usually needs one, because the
+//! warm start re-predicts the ω of the arc in flight). The passes between the first and the
+//! last stop at a residual tolerance of 1e-4 × the last relative ω change: their system is
+//! about to change by that much. The number of Milne panels of each burn ([`crate::burn`]) is
+//! refreshed the same way.
 
 use crate::burn::{BurnModel, n_sub_for};
 use crate::coast::CoastModel;
@@ -208,6 +211,8 @@ fn passes(
             };
             return (Err(e), stats, Some((rep.z, used)));
         }
+        // A loose pass may still have met the full tolerance (Newton overshoots it).
+        let full_tol = rep.residual.amax() <= dogleg_options.residual_tol;
         z = rep.z;
         let new = match omegas_at(&sys, &z) {
             Ok(w) => w,
@@ -232,7 +237,6 @@ fn passes(
             omegas = new;
         }
         prev_step = step;
-        let full_tol = pass_options.residual_tol <= dogleg_options.residual_tol;
         if change <= options.omega_rel_tol && n_sub_old == n_sub_new {
             if full_tol {
                 return (Ok((z, used)), stats, None);
