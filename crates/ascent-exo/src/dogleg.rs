@@ -118,11 +118,11 @@ fn finite(v: &DVector<f64>) -> bool {
     all_finite(v.as_slice())
 }
 
-/// Whether every element is finite: x − x is 0 for finite x and NaN otherwise, so the sum is 0
+/// Whether every element is finite: 0·x is ±0 for finite x and NaN otherwise, so the sum is 0
 /// exactly when all are finite (a branch-free loop the compiler vectorises; this check runs on
 /// every Jacobian).
 pub(crate) fn all_finite(x: &[f64]) -> bool {
-    x.iter().fold(0.0, |acc, &v| acc + (v - v)) == 0.0
+    x.iter().fold(0.0, |acc, &v| acc + 0.0 * v) == 0.0
 }
 
 /// Smallest ratio |u_ii| / max |u_jj| of the LU pivots for which the LU solution is used as the

@@ -128,8 +128,11 @@ pub(crate) struct Shooting<'a> {
     /// z of the last residual evaluation and the (start, end) radius of each arc there: the ω
     /// update after a converged pass ([`crate::solver::omegas_at`]) reads them instead of
     /// propagating every arc again.
-    last_radii: RefCell<Option<(DVector<f64>, Vec<(f64, f64)>)>>,
+    last_radii: RefCell<Option<RadiiAt>>,
 }
+
+/// A z and the (start, end) radius of each arc there.
+type RadiiAt = (DVector<f64>, Vec<(f64, f64)>);
 
 /// One arc as evaluated at a given z.
 pub(crate) struct ArcEval {

@@ -8,7 +8,7 @@
 //! held fixed during a dog-leg pass (so the system solved is one smooth function of z) and
 //! updated between passes from the converged trajectory; the passes stop when no ω changes by
 //! more than `omega_rel_tol` (relative). Because the unknowns are the physical state and
-//! costate at the nodes, the converged z of one pass is a near-solution of the next (cold: 4–8
+//! costate at the nodes, the converged z of one pass is a near-solution of the next (cold: 4–7
 //! passes, the later ones taking 1–3 iterations; a warm cycle usually needs one, because the
 //! warm start re-predicts the ω of the arc in flight). The passes between the first and the
 //! last stop at a residual tolerance of 1e-4 × the last relative ω change: their system is

@@ -477,7 +477,8 @@ mod tests {
         let m = c.target.mode().unwrap();
         let s = solve(&p, m.as_ref(), &SolverOptions::standard()).unwrap();
         let t = trial(&c, &s, &c, &s, Kind::SelfShifted, 0.0).unwrap();
-        assert!(t.primer_angle_deg < 1e-6 && (t.primer_ratio - 1.0).abs() < 1e-12);
+        // Identical vectors: acos of a cosine one or two ulp below 1 is already ≈ 1e-6°.
+        assert!(t.primer_angle_deg < 1e-5 && (t.primer_ratio - 1.0).abs() < 1e-12, "{t:?}");
         assert_eq!(t.coast_diff_s, 0.0);
         assert!(matches!(t.outcome, Outcome::Success { iterations } if iterations <= 3), "{t:?}");
         // Shifted by 40 s, the guess primer is rotated by a measurable angle.
