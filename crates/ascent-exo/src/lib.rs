@@ -18,8 +18,8 @@
 //! 272.53 s). A cold solve takes 12–24 dog-leg iterations over 5–7 ω passes in 36 of the 41
 //! cases (58 in case 39), 75–193 when the first seed fails (cases 4, 20, 40, 41); a warm 1 Hz
 //! cycle takes 2 (one ω pass). Speed (`docs/benchmarks.md`, bench profile, shared 2-core Zen 1):
-//! a cold solve of case 9 or 33 ≈ 3.5 M instructions, 0.5–0.73 ms median (issue target 1 ms);
-//! a warm cycle ≈ 104 k instructions, 13 µs median (target 50 µs).
+//! a cold solve of case 9 or 33 ≈ 3.5 M instructions, 0.43–0.73 ms median (issue target 1 ms);
+//! a warm cycle ≈ 105 k instructions, 13–19 µs median (target 50 µs).
 //! In a 1 Hz closed loop under inverse-square gravity (test
 //! `closed_loop_case9_reaches_the_target_orbit`) case 9 is inserted within 0.3 m, 0.001 m/s
 //! and 0.0004°.
