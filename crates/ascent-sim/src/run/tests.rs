@@ -116,9 +116,16 @@ fn fly_rejects_bad_options_and_endo_missions() {
 
 #[test]
 fn fly_case40_enters_the_terminal_phase_when_convergence_is_lost() {
-    // Case 40 (Mode 46, γ* = −2°): the warm solve stops converging at t_go ≈ 11 s, inside the
-    // terminal window; the guidance then holds the last solution instead of failing.
-    let r = fly(&mission("exo/case-40.ron"), &FlyOptions::standard()).unwrap();
+    // Case 40 (Mode 46, γ* = −2°): the Mode 46 warm solves degenerate near cut-off. With the
+    // standard 10 s hold they now converge down to the hold (measured: no early hold since the
+    // exo-speed changes of ascent-exo, LU steps and the ω of the arc in flight re-predicted by
+    // the warm start; before, convergence was lost at t_go ≈ 11 s); with a 5 s hold the solve stops converging between t_go = 10 s and 5 s,
+    // inside the terminal window, and the guidance holds the last solution instead of failing.
+    let standard = fly(&mission("exo/case-40.ron"), &FlyOptions::standard()).unwrap();
+    assert!(standard.inserted && standard.converged, "{:?}", standard.outcome);
+    assert_eq!(standard.guidance.n_failures, 0);
+    let short_hold = FlyOptions { terminal_hold_s: 5.0, ..FlyOptions::standard() };
+    let r = fly(&mission("exo/case-40.ron"), &short_hold).unwrap();
     assert!(r.inserted && r.converged, "{:?}", r.outcome);
     assert_eq!(r.guidance.n_failures, 0);
     assert_eq!(r.guidance.n_early_hold, 1);
