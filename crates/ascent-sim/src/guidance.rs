@@ -35,14 +35,13 @@
 //! Where the degeneration starts depends on the target: case 40 (Mode 46, γ* = −2°) lost
 //! convergence at t_go ≈ 11 s before the exo-speed changes of `ascent-exo` (LU steps, the ω of
 //! the arc in flight re-predicted by the warm start), and now loses it between t_go = 10 s and
-//! 5 s (test
-//! `fly_case40_enters_the_terminal_phase_when_convergence_is_lost`, 5 s hold). So the terminal
-//! phase also starts early when a final-burn solve
-//! fails with less than [`ExoGuidanceOptions::terminal_window_s`] (default
-//! [`DEFAULT_TERMINAL_WINDOW_S`] = 30 s) to go: that cycle is recorded as
-//! [`CycleKind::EarlyHold`] (counted in [`GuidanceStats::n_early_hold`], not as a failure —
-//! it returns a valid command, the held law) and the last good solution is flown to its
-//! cut-off. A failure earlier in the flight is a failure (counted, retried cold next cycle).
+//! 5 s (test `fly_case40_enters_the_terminal_phase_when_convergence_is_lost`, 5 s hold). So the
+//! terminal phase also starts early when a final-burn solve fails with less than
+//! [`ExoGuidanceOptions::terminal_window_s`] (default [`DEFAULT_TERMINAL_WINDOW_S`] = 30 s) to
+//! go: that cycle is recorded as [`CycleKind::EarlyHold`] (counted in
+//! [`GuidanceStats::n_early_hold`], not as a failure — it returns a valid command, the held
+//! law) and the last good solution is flown to its cut-off. A failure earlier in the flight is
+//! a failure (counted, retried cold next cycle).
 //!
 //! ## Staging
 //! Each cycle rebuilds the problem from the simulator's discrete state ([`VehicleStatus`]):
