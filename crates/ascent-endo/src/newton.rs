@@ -9,7 +9,7 @@ use ascent_modes::TerminalConditions;
 /// Why Newton stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Termination {
-    /// ‖E‖₂ ≤ tolerance.
+    /// ‖E‖₂ ≤ tolerance (or a stall at ‖E‖₂ ≤ `acceptable_tolerance`, [`NewtonOptions`]).
     Converged,
     /// No σ = 2^−i, i ≤ max_halvings, decreased ‖E‖².
     LineSearchFailed,
@@ -26,6 +26,12 @@ pub enum Termination {
 pub struct NewtonOptions {
     /// Convergence tolerance on ‖E‖₂ (nd). `> 0`.
     pub tolerance: f64,
+    /// A run that stalls (line search failed or iteration limit) with ‖E‖₂ at or below this is
+    /// reported [`Termination::Converged`] (its `residual_norm` tells how far it got): the noise
+    /// floor of a Newton iteration whose Jacobian is inexact (the wind's second derivatives
+    /// are not in the AD Jacobian, crate doc). `>= tolerance`; [`Self::auto`] sets it equal to
+    /// `tolerance` (no relaxation).
+    pub acceptable_tolerance: f64,
     /// Iteration limit.
     pub max_iterations: usize,
     /// Largest i in σ = 2^−i (eq. 11).
@@ -45,6 +51,7 @@ impl NewtonOptions {
     pub fn auto() -> Self {
         Self {
             tolerance: 1e-9,
+            acceptable_tolerance: 1e-9,
             max_iterations: 50,
             max_halvings: 30,
             jacobian: JacobianMethod::ForwardAd,
@@ -157,5 +164,10 @@ pub fn solve<TC: TerminalConditions + ?Sized>(
         rep.residual_norm = f0.sqrt();
     }
     rep.residual_norm = f0.sqrt();
+    if matches!(rep.termination, Termination::LineSearchFailed | Termination::MaxIterations)
+        && rep.residual_norm <= opts.acceptable_tolerance
+    {
+        rep.termination = Termination::Converged;
+    }
     rep
 }

@@ -30,9 +30,11 @@
 //!   the aero coefficients are evaluated at the total angle of attack.
 //! - **Winds** are horizontal, altitude-only profiles (the *actual* profile of a wind pair; the
 //!   guidance is told its own).
-//! - **Throttle** is held over a guidance cycle; each stage's core ignites once and shuts down
-//!   once (no restarts), so coast/burn never chatters. Strap-on boosters fly their nominal
-//!   throttle.
+//! - **Throttle** is held over a guidance cycle, unless the command carries a [`ThrottleLaw`]
+//!   (acceleration limit and q ≤ q_max feedback, §4.7), which the simulator evaluates at the
+//!   start of every integration step and holds over the step; each stage's core ignites once
+//!   and shuts down once (no restarts), so coast/burn never chatters. Strap-on boosters fly
+//!   their nominal throttle.
 //!
 //! ## Event model
 //! The discrete state (stage, core on/off, propellant levels, boosters, jettisons, throttle) is
@@ -82,6 +84,7 @@ mod outcome;
 mod recorder;
 pub mod simulator;
 mod stage_run;
+mod throttle;
 mod time;
 
 #[cfg(test)]
@@ -99,4 +102,5 @@ pub use outcome::{
 };
 pub use recorder::{CSV_COLUMNS, Trajectory, TrajectorySample};
 pub use simulator::{simulate, simulate_with_actuator};
+pub use throttle::{QFeedback, ThrottleLaw};
 pub use time::{SimTime, TICKS_PER_SECOND};

@@ -1,5 +1,8 @@
 //! # Closed-loop exo-atmospheric guidance: [`ExoGuidance`]
 //!
+//! (The endo-atmospheric guidance is [`endo::EndoGuidance`]; it shares the cycle records and
+//! counters defined here, [`CycleRecord`] and [`GuidanceStats`].)
+//!
 //! The report's exo guidance in the loop (§7–8, §11): at every guidance cycle (1 Hz) the whole
 //! remaining burn/coast sequence is re-solved by `ascent-exo` from the navigation state, warm
 //! started from the previous cycle's solution ([`ascent_exo::solve_warm`]; a cold
@@ -555,6 +558,13 @@ impl Guidance for ExoGuidance {
         }
     }
 }
+
+pub mod endo;
+
+pub use endo::{
+    AttitudeLaw, DEFAULT_ENDO_TERMINAL_HOLD_S, DEFAULT_ENDO_TERMINAL_WINDOW_S, EndoGuidance,
+    EndoGuidanceOptions, VerticalRise, vertical_command,
+};
 
 #[cfg(test)]
 mod tests;

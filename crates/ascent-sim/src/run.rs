@@ -17,19 +17,28 @@
 //! Errors are [`RunError`]s naming the mission file; nothing here panics on any mission.
 
 mod fly;
+mod fly_endo;
 mod insertion;
 mod output;
 mod plan;
+mod plan_endo;
 
+#[cfg(test)]
+mod endo_tests;
 #[cfg(test)]
 mod tests;
 
 use std::path::PathBuf;
 
-pub use fly::{FlownArc, FlyOptions, FlyReport, fly};
+pub use fly::{FlownArc, FlyOptions, FlyReport, PathLimits, fly};
+pub use fly_endo::{fly_endo, resolve_wind};
 pub use insertion::{Insertion, InsertionErrors, insertion_errors};
-pub use output::{FIGURE_FILE, TRAJECTORY_FILE, write_outputs};
+pub use output::{
+    FIGURE_FILE, GEODETIC_ALT_M, TRAJECTORY_FILE, write_atmospheric_outputs, write_outputs,
+};
+pub(crate) use plan::launch_frames;
 pub use plan::{PLAN_SAMPLE_PERIOD_S, PlanArc, PlanReport, PlanSample, plan};
+pub use plan_endo::{EndoPlanReport, plan_endo};
 
 use crate::flight::FlightError;
 use crate::output::OutputError;
@@ -67,6 +76,22 @@ pub enum RunError {
         value: f64,
         /// The allowed range.
         allowed: &'static str,
+    },
+    /// The wind pair of an endo flight cannot be resolved.
+    #[error("{}: winds: {message}", file.display())]
+    Wind {
+        /// Mission file.
+        file: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The endo open-loop solve failed.
+    #[error("{}: the endo solver failed from the initial state: {source}", file.display())]
+    EndoSolve {
+        /// Mission file.
+        file: PathBuf,
+        /// The endo crate's error.
+        source: ascent_endo::EndoError,
     },
     /// Writing the outputs failed.
     #[error(transparent)]

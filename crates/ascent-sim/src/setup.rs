@@ -1,5 +1,7 @@
 //! # Mission → exo-atmospheric guidance problem
 //!
+//! (The endo-atmospheric missions are set up by [`endo`].)
+//!
 //! Turns a validated exo-atmospheric mission ([`MissionConfig`]) into what the exo solver
 //! (`ascent-exo`, report §7–8) needs: the vehicle's burn/coast sequence in solver form
 //! ([`ExoVehicle`]), the initial [`ExoProblem`], the terminal conditions of the target
@@ -110,6 +112,22 @@ pub enum SetupError {
         /// Mission file.
         file: PathBuf,
         /// The frames crate's error, displayed.
+        message: String,
+    },
+    /// A mission feature the endo guidance does not fly ([`endo`] module doc).
+    #[error("{file}: {what} is not supported by the endo guidance")]
+    EndoUnsupported {
+        /// Mission file.
+        file: PathBuf,
+        /// The feature.
+        what: String,
+    },
+    /// The endo guidance model was rejected (masses, limits).
+    #[error("{file}: endo model: {message}")]
+    Endo {
+        /// Mission file.
+        file: PathBuf,
+        /// The endo crate's error, displayed.
         message: String,
     },
     /// The exo problem was rejected (masses, durations).
@@ -513,6 +531,10 @@ fn element_targets(t: &ElementTargets, l: f64, s: f64) -> Vec<ElementTarget> {
     out.extend(t.flight_path_angle_rad.map(ElementTarget::FlightPathAngle));
     out
 }
+
+pub mod endo;
+
+pub use endo::{EndoSetup, EndoTerminal, FlownWind, endo_setup, is_endo_mission};
 
 #[cfg(test)]
 mod tests;

@@ -1,6 +1,8 @@
-//! `ascent fly MISSION.ron [--json] [--out DIR] [--j2] [--hold S]`: the closed-loop
-//! exo-atmospheric flight of a mission ([`crate::run::fly`]: 100 Hz simulation, 1 Hz exo
-//! guidance, report §11). Output and exit codes as `ascent plan` ([`super::plan`]); exit
+//! `ascent fly MISSION.ron [--json] [--out DIR] [--j2] [--hold S] [--wind-pair N
+//! [--wind-library FILE]]`: the closed-loop flight of a mission ([`crate::run::fly`]: 100 Hz
+//! simulation, 1 Hz guidance): exo-atmospheric (report §11) or, for `EndoOnly` missions,
+//! endo-atmospheric from the pad through the atmosphere and winds (§6.3; `--out` writes the
+//! Figs. 7–13 set). Output and exit codes as `ascent plan` ([`super::plan`]); exit
 //! [`super::plan::EXIT_RUN_FAILED`] when the vehicle does not reach insertion.
 
 use std::fmt::Write as _;
@@ -28,9 +30,17 @@ pub struct FlyArgs {
     /// Fly with J2 gravity (the guidance does not model it).
     #[arg(long)]
     pub j2: bool,
-    /// Terminal hold: stop re-solving when less final burn than this remains, s.
-    #[arg(long, value_name = "S", default_value_t = crate::guidance::DEFAULT_TERMINAL_HOLD_S)]
-    pub hold: f64,
+    /// Terminal hold: stop re-solving when less final burn than this remains, s (default: the
+    /// guidance's, 10 s exo and endo).
+    #[arg(long, value_name = "S")]
+    pub hold: Option<f64>,
+    /// Endo missions: fly wind pair N of the wind library (guidance told the smoothed profile,
+    /// vehicle flying the raw one, §6.3).
+    #[arg(long, value_name = "N")]
+    pub wind_pair: Option<usize>,
+    /// The wind library of --wind-pair (default: the one the mission's `winds` names).
+    #[arg(long, value_name = "FILE")]
+    pub wind_library: Option<PathBuf>,
 }
 
 /// The human summary of a flight.
@@ -77,6 +87,33 @@ pub fn fly_text(r: &FlyReport, files: &[String]) -> String {
         );
     }
     let _ = writeln!(out, "  final mass {:.2} kg", r.final_mass_kg);
+    if r.atmospheric {
+        let p = &r.peaks;
+        let lim = |v: Option<f64>, unit: &str| {
+            v.map_or_else(|| String::from("no limit"), |x| format!("limit {x:.2}{unit}"))
+        };
+        let _ = writeln!(
+            out,
+            "  wind:      {}",
+            r.wind_pair.map_or_else(
+                || String::from("calm"),
+                |i| format!(
+                    "pair {i} (guidance told the smoothed profile, vehicle flies the raw one)"
+                )
+            )
+        );
+        let _ = writeln!(
+            out,
+            "  peaks:     q {:.1} Pa at t = {:.1} s ({}), |qα| {:.2} Pa·rad ({}), axial {:.3} g ({})",
+            p.max_q_pa,
+            p.max_q_t_s,
+            lim(r.limits.q_max_pa, " Pa"),
+            p.max_q_alpha_pa_rad,
+            lim(r.limits.q_alpha_max_pa_rad, " Pa·rad"),
+            p.max_axial_accel_m_s2 / 9.80665,
+            lim(r.limits.accel_max_m_s2.map(|a| a / 9.80665), " g"),
+        );
+    }
     insertion_text(&mut out, &r.insertion, &r.insertion_error);
     for f in files {
         let _ = writeln!(out, "  wrote {f}");
@@ -90,14 +127,21 @@ pub fn execute(args: &FlyArgs) -> CliOutput {
         Ok(m) => m,
         Err(out) => return out,
     };
-    let options = FlyOptions { j2: args.j2, terminal_hold_s: args.hold, ..FlyOptions::standard() };
+    let options = FlyOptions {
+        j2: args.j2,
+        terminal_hold_s: args.hold,
+        wind_pair: args.wind_pair,
+        wind_library: args.wind_library.clone(),
+        ..FlyOptions::standard()
+    };
     let report = match fly(&mission, &options) {
         Ok(r) => r,
         Err(e) => return fail(&e),
     };
     let mut summary = report.summary();
+    let limits = report.atmospheric.then_some(&report.limits);
     if let Err(out) =
-        write_files(args.out.as_deref(), report.table(), &report.mission_name, &mut summary)
+        write_files(args.out.as_deref(), report.table(), &report.mission_name, &mut summary, limits)
     {
         return out;
     }

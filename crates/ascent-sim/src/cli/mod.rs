@@ -39,9 +39,10 @@ pub enum Command {
     /// Validate mission, vehicle, launch-site, aero-table or wind-library files and print a
     /// summary of each (a directory checks every `.ron` file below it).
     Check(check::CheckArgs),
-    /// Solve the open-loop optimal trajectory of an exo-atmospheric mission.
+    /// Solve the open-loop optimal trajectory of a mission (exo- or endo-atmospheric).
     Plan(plan::PlanArgs),
-    /// Fly an exo-atmospheric mission in closed loop (100 Hz simulation, 1 Hz guidance).
+    /// Fly a mission in closed loop (100 Hz simulation, 1 Hz guidance; endo missions through
+    /// the atmosphere and winds).
     Fly(fly::FlyArgs),
 }
 

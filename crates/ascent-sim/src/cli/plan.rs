@@ -1,5 +1,7 @@
-//! `ascent plan MISSION.ron [--json] [--out DIR]`: the open-loop optimal trajectory of an
-//! exo-atmospheric mission ([`crate::run::plan`]). Prints a human summary (default) or one JSON
+//! `ascent plan MISSION.ron [--json] [--out DIR] [--wind-pair N [--wind-library FILE]]`: the
+//! open-loop optimal trajectory of a mission: exo-atmospheric ([`crate::run::plan`]) or
+//! endo-atmospheric ([`crate::run::plan_endo`], report §6.2; `--out` writes the Figs. 7–13 set
+//! from the solution's nodes). Prints a human summary (default) or one JSON
 //! object ([`crate::output::RunSummary`], `--json`); `--out DIR` writes the trajectory CSV and
 //! the altitude/speed/pitch/yaw SVG (report Figs. 16–17).
 //!
@@ -14,7 +16,10 @@ use clap::Args;
 use super::{EXIT_INVALID, EXIT_OK};
 use crate::config::{MissionConfig, load_mission_file};
 use crate::output::{RunSummary, to_json_string};
-use crate::run::{Insertion, InsertionErrors, PlanReport, RunError, plan, write_outputs};
+use crate::run::{
+    EndoPlanReport, FlyOptions, Insertion, InsertionErrors, PathLimits, PlanReport, RunError, plan,
+    plan_endo, write_atmospheric_outputs, write_outputs,
+};
 
 /// Exit code when the mission is valid but the solve (plan) or the flight (fly) failed.
 pub const EXIT_RUN_FAILED: u8 = 3;
@@ -30,6 +35,12 @@ pub struct PlanArgs {
     /// Write the trajectory CSV and SVG plots into this directory.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Endo missions: plan with the guidance profile of wind pair N of the wind library.
+    #[arg(long, value_name = "N")]
+    pub wind_pair: Option<usize>,
+    /// The wind library of --wind-pair (default: the one the mission's `winds` names).
+    #[arg(long, value_name = "FILE")]
+    pub wind_library: Option<PathBuf>,
 }
 
 /// What a command prints and its exit code (the commands run in-process, so tests can read
@@ -66,7 +77,7 @@ pub(crate) fn load(path: &Path) -> Result<MissionConfig, CliOutput> {
 /// The output of a run error.
 pub(crate) fn fail(e: &RunError) -> CliOutput {
     let code = match e {
-        RunError::Setup(_) | RunError::InvalidOption { .. } => EXIT_INVALID,
+        RunError::Setup(_) | RunError::InvalidOption { .. } | RunError::Wind { .. } => EXIT_INVALID,
         _ => EXIT_RUN_FAILED,
     };
     CliOutput::error(e, code)
@@ -78,11 +89,15 @@ pub(crate) fn write_files(
     table: Result<crate::output::Table, crate::output::OutputError>,
     label: &str,
     summary: &mut RunSummary,
+    atmospheric: Option<&PathLimits>,
 ) -> Result<(), CliOutput> {
     let Some(dir) = out else { return Ok(()) };
     let files = table
         .map_err(RunError::from)
-        .and_then(|t| write_outputs(dir, &t, label))
+        .and_then(|t| match atmospheric {
+            Some(limits) => write_atmospheric_outputs(dir, &t, label, limits),
+            None => write_outputs(dir, &t, label),
+        })
         .map_err(|e| fail(&e))?;
     summary.files = files.iter().map(|p| p.display().to_string()).collect();
     Ok(())
@@ -194,19 +209,99 @@ pub fn plan_text(r: &PlanReport, files: &[String]) -> String {
     out
 }
 
+/// The human summary of an endo plan.
+pub fn endo_plan_text(r: &EndoPlanReport, files: &[String]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "plan {} ({})", r.mission_name, r.mission_file.display());
+    let _ = writeln!(out, "  target:    {}", r.target_mode);
+    let c = &r.counters;
+    let _ = writeln!(
+        out,
+        "  solver:    endo FD, {} intervals: {} ε steps ({} halvings), {} Newton iterations, {} secant steps, |defects| = {:.2e}, {:.0} ms",
+        r.n_intervals,
+        c.epsilon_steps,
+        c.epsilon_halvings,
+        c.newton_iterations,
+        c.final_time_iterations,
+        r.residual_norm,
+        r.wall_time_s * 1e3
+    );
+    let _ = writeln!(
+        out,
+        "  start:     t = {:.3} s after the vertical rise, mass {:.2} kg",
+        r.start_time_s, r.start_mass_kg
+    );
+    let _ = writeln!(
+        out,
+        "  insertion at t_f = {:.3} s, final mass {:.2} kg (open loop)",
+        r.insertion_time_s, r.final_mass_kg
+    );
+    let _ = writeln!(
+        out,
+        "  peaks at the nodes: q {:.1} Pa, |qα| {:.2} Pa·rad ({} nodes on the limit{}), thrust {:.3} g",
+        r.max_q_pa,
+        r.max_q_alpha_pa_rad,
+        r.n_q_alpha_limited,
+        r.limits.q_alpha_max_pa_rad.map_or_else(String::new, |l| format!(" {l:.2}")),
+        r.max_thrust_accel_m_s2 / 9.80665
+    );
+    if let Some(i) = r.wind_pair {
+        let _ = writeln!(out, "  wind:      guidance profile of pair {i}");
+    }
+    insertion_text(&mut out, &r.insertion, &r.insertion_error);
+    for f in files {
+        let _ = writeln!(out, "  wrote {f}");
+    }
+    out
+}
+
+fn execute_endo(args: &PlanArgs, mission: &MissionConfig) -> CliOutput {
+    let options = FlyOptions {
+        wind_pair: args.wind_pair,
+        wind_library: args.wind_library.clone(),
+        ..FlyOptions::standard()
+    };
+    let report = match plan_endo(mission, &options) {
+        Ok(r) => r,
+        Err(e) => return fail(&e),
+    };
+    let mut summary = report.summary();
+    if let Err(out) = write_files(
+        args.out.as_deref(),
+        report.table(),
+        &report.mission_name,
+        &mut summary,
+        Some(report.limits()),
+    ) {
+        return out;
+    }
+    let stdout = if args.json {
+        match json_line(&summary) {
+            Ok(s) => s,
+            Err(out) => return out,
+        }
+    } else {
+        endo_plan_text(&report, &summary.files)
+    };
+    CliOutput { stdout, stderr: String::new(), code: EXIT_OK }
+}
+
 /// Runs `ascent plan` in-process.
 pub fn execute(args: &PlanArgs) -> CliOutput {
     let mission = match load(&args.mission) {
         Ok(m) => m,
         Err(out) => return out,
     };
+    if crate::setup::is_endo_mission(&mission) {
+        return execute_endo(args, &mission);
+    }
     let report = match plan(&mission) {
         Ok(r) => r,
         Err(e) => return fail(&e),
     };
     let mut summary = report.summary();
     if let Err(out) =
-        write_files(args.out.as_deref(), report.table(), &report.mission_name, &mut summary)
+        write_files(args.out.as_deref(), report.table(), &report.mission_name, &mut summary, None)
     {
         return out;
     }

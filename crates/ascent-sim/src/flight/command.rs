@@ -1,5 +1,5 @@
 //! What a guidance cycle hands the simulator: the [`Command`] (thrust-direction law over the
-//! cycle, throttle, engine on/off, scheduled cut-off or ignition) and the typed
+//! cycle, throttle or a per-step throttle law, engine on/off, scheduled cut-off or ignition) and the typed
 //! [`GuidanceFailure`] of a cycle that did not produce one.
 //!
 //! # Thrust-direction laws
@@ -10,6 +10,7 @@
 //! over its node values ([`DirectionLaw::Polyline`]). Every law is closure-free plain data, so a
 //! command can be logged, compared and replayed.
 
+use super::throttle::ThrottleLaw;
 use nalgebra::Vector3;
 
 /// Smallest norm of an unnormalised direction for it to define a unit vector (below it the law
@@ -243,17 +244,35 @@ pub struct Command {
     pub cutoff_at_s: Option<f64>,
     /// Scheduled ignition of the next stage at the end of a free coast, s since lift-off.
     pub ignition_at_s: Option<f64>,
+    /// A throttle law the simulator evaluates at every integration step while this command is
+    /// flown, replacing `throttle` (`None`: `throttle` is held over the cycle). The endo
+    /// guidance's acceleration limit and q ≤ q_max feedback (§4.7 eqs. (42), (49)–(52)).
+    pub throttle_law: Option<ThrottleLaw>,
 }
 
 impl Command {
     /// Burn at `throttle` along `direction`, no scheduled cut-off.
     pub fn burn(direction: DirectionLaw, throttle: f64) -> Self {
-        Self { direction, throttle, engine_on: true, cutoff_at_s: None, ignition_at_s: None }
+        Self {
+            direction,
+            throttle,
+            engine_on: true,
+            cutoff_at_s: None,
+            ignition_at_s: None,
+            throttle_law: None,
+        }
     }
 
     /// Coast (engine off) holding `direction` as the attitude.
     pub fn coast(direction: DirectionLaw) -> Self {
-        Self { direction, throttle: 0.0, engine_on: false, cutoff_at_s: None, ignition_at_s: None }
+        Self {
+            direction,
+            throttle: 0.0,
+            engine_on: false,
+            cutoff_at_s: None,
+            ignition_at_s: None,
+            throttle_law: None,
+        }
     }
 
     /// The same command with a scheduled cut-off at `t_s` (s since lift-off).
@@ -268,9 +287,20 @@ impl Command {
         self
     }
 
-    /// Checks the direction law, the throttle and the scheduled times.
+    /// The same command with a per-step throttle law (its prescribed throttle also becomes
+    /// `throttle`, the value reported before the first step).
+    pub fn with_throttle_law(mut self, law: ThrottleLaw) -> Self {
+        self.throttle = law.prescribed;
+        self.throttle_law = Some(law);
+        self
+    }
+
+    /// Checks the direction law, the throttle, the throttle law and the scheduled times.
     pub fn validate(&self) -> Result<(), CommandError> {
         self.direction.validate()?;
+        if let Some(law) = &self.throttle_law {
+            law.validate()?;
+        }
         finite("throttle", self.throttle)?;
         if self.throttle < 0.0 {
             return Err(CommandError::OutOfRange {

@@ -13,6 +13,9 @@
 //!    guidance update" is well defined) and its command takes effect at once (an immediate
 //!    cut-off or ignition is applied in the same instant);
 //! 4. the sample is recorded (after the events).
+//!
+//! A command's throttle law ([`super::ThrottleLaw`]) is evaluated at the start of every
+//! integration step, from the state at that instant, and held over the step.
 
 use super::command::Command;
 use super::command::DirectionLaw;
@@ -28,8 +31,11 @@ use super::outcome::{
 };
 use super::recorder::{Trajectory, TrajectorySample, sample};
 use super::stage_run::StageRun;
+use super::throttle::ThrottleInputs;
 use super::time::SimTime;
 use ascent_frames::OrbitalElements;
+use ascent_frames::geodesy::earth_rotation_eci_rad_s;
+use ascent_models::propulsion::Propulsion;
 use ascent_models::vehicle::{BoosterDrop, Coast};
 use nalgebra::Vector3;
 
@@ -395,7 +401,11 @@ impl<'a> Sim<'a> {
         let t_s = self.t.seconds();
         self.cutoff_at = cmd.cutoff_at_s.and_then(SimTime::from_seconds).filter(|&c| c > self.t);
         self.ignition_request = cmd.ignition_at_s.map(SimTime::from_seconds_saturating);
-        self.stage.throttle = cmd.throttle;
+        // A throttle law sets the throttle at every step (`step`); until the first step the
+        // last value stays in effect.
+        if cmd.throttle_law.is_none() {
+            self.stage.throttle = cmd.throttle;
+        }
         if let Some(u) = cmd.direction.direction_at(t_s) {
             self.last_u = u;
         }
@@ -550,8 +560,84 @@ impl<'a> Sim<'a> {
             p.max_axial_accel_m_s2.max((e.thrust_newton - e.axial_newton) / e.mass_kg);
     }
 
+    /// Evaluates the command's [`super::ThrottleLaw`] (if any) at the current instant and sets
+    /// the throttle held over the coming step (`throttle` module doc).
+    fn apply_throttle_law(&mut self, actuator: &dyn ActuatorModel) {
+        let Some(law) = self.command.as_ref().and_then(|c| c.throttle_law) else { return };
+        if !self.stage.core_on {
+            return;
+        }
+        let vehicle = self.spec.vehicle;
+        let env = self.spec.environment;
+        let stage = self.stage.stage(vehicle);
+        let (mut t_vac, mut exit_area, mut eta_min) = (0.0, 0.0, f64::INFINITY);
+        for g in stage.engines() {
+            if let Propulsion::Liquid(e) = &g.propulsion {
+                let n = f64::from(g.count);
+                t_vac += n * e.vacuum_thrust_newton();
+                exit_area += n * e.nozzle_exit_area_m2();
+                eta_min = eta_min.min(e.throttle_range().0);
+            }
+        }
+        if t_vac <= 0.0 {
+            return;
+        }
+        let t_s = self.t.seconds();
+        let burners = self.stage.burners(vehicle, self.t);
+        let fallback = self.last_u;
+        let default_dir = DirectionLaw::Fixed { u_eci: fallback };
+        let direction = self.command.as_ref().map_or(&default_dir, |c| &c.direction);
+        let seg = Segment {
+            env,
+            burners: &burners,
+            aero: stage.aero(),
+            direction,
+            actuator,
+            fallback_u: fallback,
+            mass_start_kg: self.mass_kg(),
+            min_airspeed_m_s: self.spec.options.min_airspeed_m_s,
+        };
+        let (r, v) = (self.x.r, self.x.v);
+        let e = seg.evaluate(t_s, &r, &v, false);
+        let q_rate = match &env.atmosphere {
+            Some(atm) if e.q_pa > 0.0 => {
+                let s = atm.sample(e.alt_m);
+                // V_r' = V' − ω_E × V − V_w' (eq. (44) of §4.7, ω_E constant, V_w' = ∂V_w/∂r · V).
+                let omega = earth_rotation_eci_rad_s();
+                let mut a0 = e.accel_m_s2 - e.u_b * (e.thrust_newton / e.mass_kg) - omega.cross(&v);
+                if let Some(w) = &env.wind
+                    && let Ok(iw) = w.inertial(&r, e.alt_m, &Vector3::z())
+                {
+                    a0 -= iw.d_v_w_d_r_1_s * v;
+                }
+                let h_dot = r.normalize().dot(&v);
+                Some(ascent_endo::q_rate(
+                    s.density_kg_m3,
+                    s.d_density_d_alt_kg_m4,
+                    &e.v_rel_m_s,
+                    h_dot,
+                    &a0,
+                    &e.u_b,
+                    t_vac,
+                    s.pressure_pa.max(0.0) * exit_area,
+                    e.mass_kg,
+                ))
+            }
+            _ => None,
+        };
+        let inputs = ThrottleInputs {
+            mass_kg: e.mass_kg,
+            vacuum_thrust_newton: t_vac,
+            throttle_min: eta_min,
+            q_pa: e.q_pa,
+            q_rate,
+        };
+        self.stage.throttle = law.throttle(&inputs);
+    }
+
     /// One integration step to the next scheduled instant (or the located depletion / impact).
     fn step(&mut self, actuator: &mut dyn ActuatorModel) -> Result<(), FlightError> {
+        self.apply_throttle_law(&*actuator);
         let vehicle = self.spec.vehicle;
         let env = self.spec.environment;
         let t_a = self.t;

@@ -162,6 +162,12 @@ pub struct RunSummary {
     /// Peak |q·α|, Pa·rad (report Table 3 "max |qα|", N-rad/m²).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub peak_q_alpha_pa_rad: Option<f64>,
+    /// Peak sensed axial acceleration (T − A)/m, in g₀ = 9.80665 m/s² (report §6.2 eq. (17)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_axial_accel_g: Option<f64>,
+    /// Wind pair flown (library index; endo flights).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind_pair: Option<usize>,
     /// Achieved minus targeted insertion conditions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub insertion_error: Option<InsertionError>,
@@ -194,6 +200,8 @@ impl RunSummary {
             failed_cycles: None,
             peak_q_pa: None,
             peak_q_alpha_pa_rad: None,
+            peak_axial_accel_g: None,
+            wind_pair: None,
             insertion_error: None,
             files: Vec::new(),
         }

@@ -1,4 +1,5 @@
-//! [`fly`]: the closed-loop exo-atmospheric flight of a mission ([`FlyReport`], report §11).
+//! [`fly`]: the closed-loop flight of a mission ([`FlyReport`]): exo-atmospheric (report §11)
+//! here, endo-atmospheric (§6.3) in [`super::fly_endo`].
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -12,23 +13,33 @@ use super::insertion::{Insertion, InsertionErrors, insertion_errors};
 use super::plan::launch_frames;
 use crate::config::MissionConfig;
 use crate::flight::{
-    Environment, EventKind, FinalState, FlightCounters, FlightEvent, FlightOutcome, FlightSpec,
-    InitialState, SimOptions, SimTime, Trajectory, simulate,
+    Environment, EventKind, FinalState, FlightCounters, FlightEvent, FlightOutcome, FlightPeaks,
+    FlightSpec, InitialState, SimOptions, SimTime, Trajectory, simulate,
 };
 use crate::guidance::{CycleKind, CycleRecord, ExoGuidance, ExoGuidanceOptions, GuidanceStats};
 use crate::setup::{CoastAfter, exo_setup};
 
 /// Options of [`fly`] beyond the mission file.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct FlyOptions {
     /// Fly (not guide) with the J2 zonal term (EGM96 J2, pole = ECI Z) on top of the
     /// inverse-square field. The report's closed loop uses inverse-square gravity (§11).
     pub j2: bool,
-    /// Terminal hold of the guidance, s ([`crate::guidance`] module doc).
+    /// Terminal hold of the guidance, s ([`crate::guidance`] module doc; `None`: the
+    /// guidance's default, exo [`crate::guidance::DEFAULT_TERMINAL_HOLD_S`] or endo
+    /// [`crate::guidance::DEFAULT_ENDO_TERMINAL_HOLD_S`]).
     /// ```text
-    /// finite, >= 0
+    /// finite, >= 0 if given
     /// ```
-    pub terminal_hold_s: f64,
+    pub terminal_hold_s: Option<f64>,
+    /// Endo missions: fly wind pair N of the wind library (the guidance is told the pair's
+    /// smoothed `guidance` profile, the vehicle flies its `actual` profile, §6.3), overriding
+    /// the mission's `winds` (`None`: the mission's `winds`).
+    pub wind_pair: Option<usize>,
+    /// The wind library of `wind_pair` (`None`: the library the mission's `winds` names).
+    pub wind_library: Option<PathBuf>,
+    /// Endo missions: the attitude command law ([`crate::guidance::AttitudeLaw`]).
+    pub endo_attitude: crate::guidance::AttitudeLaw,
     /// Trajectory sample period, s (events are sampled too).
     /// ```text
     /// finite, > 0
@@ -42,22 +53,27 @@ pub struct FlyOptions {
 }
 
 impl FlyOptions {
-    /// Inverse-square gravity, [`crate::guidance::DEFAULT_TERMINAL_HOLD_S`], 1 s samples,
-    /// 3600 s limit.
+    /// Inverse-square gravity, the guidance's default terminal hold, the mission's winds, 1 s
+    /// samples, 3600 s limit.
     pub fn standard() -> Self {
         Self {
             j2: false,
-            terminal_hold_s: crate::guidance::DEFAULT_TERMINAL_HOLD_S,
+            terminal_hold_s: None,
+            wind_pair: None,
+            wind_library: None,
+            endo_attitude: crate::guidance::AttitudeLaw::Nodes,
             sample_period_s: 1.0,
             max_flight_s: 3600.0,
         }
     }
 
-    fn validate(&self) -> Result<(), RunError> {
+    pub(super) fn validate(&self) -> Result<(), RunError> {
         let bad =
             |quantity, value, allowed| Err(RunError::InvalidOption { quantity, value, allowed });
-        if !(self.terminal_hold_s.is_finite() && self.terminal_hold_s >= 0.0) {
-            return bad("terminal_hold_s", self.terminal_hold_s, "finite, >= 0");
+        if let Some(h) = self.terminal_hold_s
+            && !(h.is_finite() && h >= 0.0)
+        {
+            return bad("terminal_hold_s", h, "finite, >= 0");
         }
         if !(self.sample_period_s.is_finite() && self.sample_period_s > 0.0) {
             return bad("sample_period_s", self.sample_period_s, "finite, > 0");
@@ -80,6 +96,17 @@ pub struct FlownArc {
     pub start_time_s: f64,
     /// Duration, s.
     pub duration_s: f64,
+}
+
+/// The path limits of an endo flight (SI), for comparing with [`FlyReport::peaks`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PathLimits {
+    /// |qα| limit the guidance used, Pa·rad (without or with wind, §6.2 eq. (16), §6.3 eq. (19)).
+    pub q_alpha_max_pa_rad: Option<f64>,
+    /// q limit of the throttle feedback, Pa (§6.3 eq. (18)).
+    pub q_max_pa: Option<f64>,
+    /// Thrust-acceleration limit, m/s² (§6.2 eq. (17)).
+    pub accel_max_m_s2: Option<f64>,
 }
 
 /// The closed-loop flight of a mission.
@@ -115,6 +142,15 @@ pub struct FlyReport {
     pub counters: FlightCounters,
     /// Simulator events.
     pub events: Vec<FlightEvent>,
+    /// Peak loads along the flight (q, |qα|, axial acceleration; evaluated at every step).
+    pub peaks: FlightPeaks,
+    /// The path limits the flight was guided to (endo missions; `None` fields: not enforced).
+    pub limits: PathLimits,
+    /// The wind pair flown (endo missions; `None`: calm).
+    pub wind_pair: Option<usize>,
+    /// An atmospheric (endo) flight: the table has the α, q, qα, axial-acceleration columns and
+    /// `--out` writes the Figs. 7–13 set.
+    pub atmospheric: bool,
     /// Recorded trajectory.
     pub trajectory: Trajectory,
     /// Wall-clock time of the whole flight, s.
@@ -129,6 +165,9 @@ pub struct FlyReport {
 /// [`RunError::InvalidOption`] for bad options.
 pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, RunError> {
     options.validate()?;
+    if crate::setup::is_endo_mission(mission) {
+        return super::fly_endo::fly_endo(mission, options);
+    }
     let wall = Instant::now();
     let setup = exo_setup(mission)?;
     let file = mission.file.clone();
@@ -148,26 +187,8 @@ pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, R
         })?;
         environment.gravity = GravityModel::J2(g);
     }
-    let seconds = |quantity, s: f64| {
-        SimTime::from_seconds(s).filter(|t| *t > SimTime::ZERO).ok_or(RunError::InvalidOption {
-            quantity,
-            value: s,
-            allowed: "> 0 and representable in ns ticks",
-        })
-    };
-    let step = seconds("integration step (s)", 1.0 / mission.guidance.integration_rate_hz)?;
-    let period_s = 1.0 / mission.guidance.guidance_rate_hz;
-    let guidance_period = seconds("guidance period (s)", period_s)?;
     let start = SimTime::from_seconds(setup.start_time_s).unwrap_or(SimTime::ZERO);
-    let sim = SimOptions {
-        step,
-        guidance_period,
-        sample_period: Some(seconds("sample period (s)", options.sample_period_s)?),
-        time_limit: start.saturating_add(seconds("max flight (s)", options.max_flight_s)?),
-        impact_altitude_m: 0.0,
-        max_consecutive_failures: None,
-        min_airspeed_m_s: 0.1,
-    };
+    let (sim, period_s) = sim_options(mission, options, start)?;
     let spec = FlightSpec {
         vehicle: &mission.model,
         environment: &environment,
@@ -182,7 +203,9 @@ pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, R
         initial_command: None,
     };
     let guidance_options = ExoGuidanceOptions {
-        terminal_hold_s: options.terminal_hold_s,
+        terminal_hold_s: options
+            .terminal_hold_s
+            .unwrap_or(crate::guidance::DEFAULT_TERMINAL_HOLD_S),
         period_s,
         ..ExoGuidanceOptions::standard()
     };
@@ -216,14 +239,47 @@ pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, R
         cycles,
         counters: result.counters,
         events: result.events,
+        peaks: result.peaks,
+        limits: PathLimits::default(),
+        wind_pair: None,
+        atmospheric: false,
         trajectory: result.trajectory,
         wall_time_s: wall.elapsed().as_secs_f64(),
     })
 }
 
+/// The simulator options of a mission: its integration and guidance rates, the run's sample
+/// period and flight-time limit from `start`; also the guidance period, s.
+pub(super) fn sim_options(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    start: SimTime,
+) -> Result<(SimOptions, f64), RunError> {
+    let seconds = |quantity, s: f64| {
+        SimTime::from_seconds(s).filter(|t| *t > SimTime::ZERO).ok_or(RunError::InvalidOption {
+            quantity,
+            value: s,
+            allowed: "> 0 and representable in ns ticks",
+        })
+    };
+    let step = seconds("integration step (s)", 1.0 / mission.guidance.integration_rate_hz)?;
+    let period_s = 1.0 / mission.guidance.guidance_rate_hz;
+    let guidance_period = seconds("guidance period (s)", period_s)?;
+    let sim = SimOptions {
+        step,
+        guidance_period,
+        sample_period: Some(seconds("sample period (s)", options.sample_period_s)?),
+        time_limit: start.saturating_add(seconds("max flight (s)", options.max_flight_s)?),
+        impact_altitude_m: 0.0,
+        max_consecutive_failures: None,
+        min_airspeed_m_s: 0.1,
+    };
+    Ok((sim, period_s))
+}
+
 /// Burns (ignition → cut-off) and coasts (cut-off → next ignition, for stages followed by a
 /// free coast, including zero-length ones) from the event list.
-fn flown_arcs(events: &[FlightEvent], has_coast: &[bool]) -> Vec<FlownArc> {
+pub(super) fn flown_arcs(events: &[FlightEvent], has_coast: &[bool]) -> Vec<FlownArc> {
     let mut arcs = Vec::new();
     let mut ignition: Option<(usize, f64)> = None;
     let mut cutoff: Option<(usize, f64)> = None;

@@ -21,6 +21,9 @@ pub const TRAJECTORY_FILE: &str = "trajectory.csv";
 /// File name of the altitude/speed/pitch/yaw figure written by [`write_outputs`].
 pub const FIGURE_FILE: &str = "ascent.svg";
 
+/// Standard gravity for the axial acceleration in g (the report's "4.0 (g)", §6.2 eq. (17)).
+const G0_M_S2: f64 = 9.80665;
+
 /// Reference radius of the `alt_m` column, m: altitudes are |r| − R₀ on the report's spherical
 /// Earth (§4.4, exo-test-state.md), as in Figs. 16–17.
 const R0_M: f64 = ascent_models::earth::EQUATORIAL_RADIUS_M;
@@ -30,6 +33,19 @@ fn arc_kind(k: ArcKind) -> output::ArcKind {
         ArcKind::Burn => output::ArcKind::Burn,
         ArcKind::Coast => output::ArcKind::Coast,
     }
+}
+
+/// The atmospheric quantities of a flown sample (endo flights, report Figs. 7–13).
+struct AtmoRow {
+    roll_rad: f64,
+    alpha_rad: f64,
+    q_pa: f64,
+    q_alpha_pa_rad: f64,
+    axial_accel_m_s2: f64,
+    mach: f64,
+    airspeed_m_s: f64,
+    thrust_newton: f64,
+    geodetic_alt_m: f64,
 }
 
 /// One row of the trajectory table.
@@ -43,9 +59,48 @@ struct Row {
     yaw_rad: f64,
     stage: f64,
     throttle: f64,
+    atmo: Option<AtmoRow>,
 }
 
 fn table(rows: &[Row]) -> Result<Table, OutputError> {
+    let mut t = base_table(rows)?;
+    if rows.iter().all(|r| r.atmo.is_some()) {
+        let nan = AtmoRow {
+            roll_rad: f64::NAN,
+            alpha_rad: f64::NAN,
+            q_pa: f64::NAN,
+            q_alpha_pa_rad: f64::NAN,
+            axial_accel_m_s2: f64::NAN,
+            mach: f64::NAN,
+            airspeed_m_s: f64::NAN,
+            thrust_newton: f64::NAN,
+            geodetic_alt_m: f64::NAN,
+        };
+        let a = |r: &Row, f: &dyn Fn(&AtmoRow) -> f64| f(r.atmo.as_ref().unwrap_or(&nan));
+        let col = |name: &str, unit: &str, f: &dyn Fn(&AtmoRow) -> f64| {
+            Column::new(name, unit, rows.iter().map(|r| a(r, f)).collect())
+        };
+        for c in [
+            col(names::ROLL_DEG, "deg", &|x| x.roll_rad.to_degrees()),
+            col(names::ALPHA_DEG, "deg", &|x| x.alpha_rad.to_degrees()),
+            col(names::Q_PA, "Pa", &|x| x.q_pa),
+            col(names::Q_ALPHA_PA_RAD, "Pa rad", &|x| x.q_alpha_pa_rad),
+            col(names::AXIAL_ACCEL_M_S2, "m/s^2", &|x| x.axial_accel_m_s2),
+            col(names::MACH, "-", &|x| x.mach),
+            col(names::AIRSPEED_M_S, "m/s", &|x| x.airspeed_m_s),
+            col(names::THRUST_NEWTON, "N", &|x| x.thrust_newton),
+            col(GEODETIC_ALT_M, "m", &|x| x.geodetic_alt_m),
+        ] {
+            t.push_column(c)?;
+        }
+    }
+    Ok(t)
+}
+
+/// Column of the geodetic altitude in endo flight tables (`alt_m` is |r| − R₀).
+pub const GEODETIC_ALT_M: &str = "geodetic_alt_m";
+
+fn base_table(rows: &[Row]) -> Result<Table, OutputError> {
     let col = |name: &str, unit: &str, f: &dyn Fn(&Row) -> f64| {
         Column::new(name, unit, rows.iter().map(f).collect())
     };
@@ -113,6 +168,7 @@ impl PlanReport {
                 yaw_rad: p.yaw_rad,
                 stage: self.arcs.get(p.arc).and_then(|a| a.stage).map_or(f64::NAN, |s| s as f64),
                 throttle: if p.burning { 1.0 } else { 0.0 },
+                atmo: None,
             })
             .collect();
         table(&rows)
@@ -144,6 +200,12 @@ impl FlyReport {
         s.guidance_cycles = Some(self.guidance.n_cycles);
         s.failed_cycles = Some(self.guidance.n_failures);
         s.insertion_error = Some(self.insertion_error.summary());
+        if self.atmospheric {
+            s.peak_q_pa = Some(self.peaks.max_q_pa);
+            s.peak_q_alpha_pa_rad = Some(self.peaks.max_q_alpha_pa_rad);
+            s.peak_axial_accel_g = Some(self.peaks.max_axial_accel_m_s2 / G0_M_S2);
+            s.wind_pair = self.wind_pair;
+        }
         s
     }
 
@@ -159,6 +221,17 @@ impl FlyReport {
                     Some(a) => (a.pitch_rad, a.yaw_rad),
                     None => pitch_yaw_rad(None, &s.u_eci),
                 };
+                let atmo = self.atmospheric.then(|| AtmoRow {
+                    roll_rad: s.pitch_yaw_roll.map_or(f64::NAN, |a| a.roll_rad),
+                    alpha_rad: s.alpha_rad,
+                    q_pa: s.q_pa,
+                    q_alpha_pa_rad: s.q_alpha_pa_rad,
+                    axial_accel_m_s2: s.axial_accel_m_s2,
+                    mach: s.mach,
+                    airspeed_m_s: s.airspeed_m_s,
+                    thrust_newton: s.thrust_newton,
+                    geodetic_alt_m: s.geodetic_alt_m,
+                });
                 Row {
                     t_s: s.t_s,
                     r: s.r_eci_m,
@@ -169,6 +242,7 @@ impl FlyReport {
                     yaw_rad,
                     stage: s.stage_index as f64,
                     throttle: s.throttle,
+                    atmo,
                 }
             })
             .collect();
@@ -187,6 +261,37 @@ fn outcome_words(r: &FlyReport) -> String {
             format!("guidance lost after {consecutive_failures} failed cycles")
         }
     }
+}
+
+/// Writes an atmospheric flight's `table` as [`TRAJECTORY_FILE`] and the report's Figs. 7–13
+/// (`altitude_velocity.svg`, `alpha.svg`, `q_alpha.svg` and `q.svg` with the limits of
+/// `limits`, `throttle.svg` with the axial acceleration, `euler.svg`) into `dir`.
+///
+/// # Errors
+/// [`RunError::Output`] when the directory or a file cannot be written or a column is missing.
+pub fn write_atmospheric_outputs(
+    dir: &Path,
+    table: &Table,
+    label: &str,
+    limits: &super::PathLimits,
+) -> Result<Vec<PathBuf>, RunError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|source| RunError::Output(OutputError::Io { path: dir.to_path_buf(), source }))?;
+    let csv = dir.join(TRAJECTORY_FILE);
+    output::write_csv(&csv, table)?;
+    let mut files = vec![csv];
+    let columns = output::AtmosphericColumns {
+        alt_m: GEODETIC_ALT_M.into(),
+        q_alpha_limit_pa_rad: limits.q_alpha_max_pa_rad,
+        q_limit_pa: limits.q_max_pa,
+        ..output::AtmosphericColumns::default()
+    };
+    for (stem, figure) in output::atmospheric_ascent_figures(&[table], &columns, &[label])? {
+        let path = dir.join(format!("{stem}.svg"));
+        output::write_svg(&path, &figure)?;
+        files.push(path);
+    }
+    Ok(files)
 }
 
 /// Writes `table` as [`TRAJECTORY_FILE`] and its altitude/speed/pitch/yaw figure (report

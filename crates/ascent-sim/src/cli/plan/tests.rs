@@ -37,8 +37,13 @@ fn check_required_keys(v: &serde_json::Value) {
 #[test]
 fn plan_json_and_out_files() {
     let dir = std::env::temp_dir().join(format!("ascent-plan-test-{}", std::process::id()));
-    let args =
-        PlanArgs { mission: mission_path("exo/case-17.ron"), json: true, out: Some(dir.clone()) };
+    let args = PlanArgs {
+        mission: mission_path("exo/case-17.ron"),
+        json: true,
+        out: Some(dir.clone()),
+        wind_pair: None,
+        wind_library: None,
+    };
     let out = execute(&args);
     assert_eq!(out.code, EXIT_OK, "{out:?}");
     let v = json_of(&out);
@@ -72,7 +77,9 @@ fn fly_json_has_the_required_keys_and_out_writes_files() {
         json: true,
         out: Some(dir.clone()),
         j2: false,
-        hold: crate::guidance::DEFAULT_TERMINAL_HOLD_S,
+        hold: None,
+        wind_pair: None,
+        wind_library: None,
     };
     let out = fly_execute(&args);
     assert_eq!(out.code, EXIT_OK, "{out:?}");
@@ -91,6 +98,8 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         mission: PathBuf::from("/nonexistent/mission.ron"),
         json: true,
         out: None,
+        wind_pair: None,
+        wind_library: None,
     });
     assert_eq!(missing.code, EXIT_INVALID, "{missing:?}");
     assert!(missing.stdout.is_empty());
@@ -100,7 +109,9 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         json: false,
         out: None,
         j2: false,
-        hold: 10.0,
+        hold: Some(10.0),
+        wind_pair: None,
+        wind_library: None,
     });
     assert_eq!(endo.code, EXIT_INVALID, "{endo:?}");
     assert!(
@@ -113,7 +124,9 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         json: false,
         out: None,
         j2: false,
-        hold: -1.0,
+        hold: Some(-1.0),
+        wind_pair: None,
+        wind_library: None,
     });
     assert_eq!(bad_hold.code, EXIT_INVALID, "{bad_hold:?}");
 }

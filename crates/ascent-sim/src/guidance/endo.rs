@@ -1,0 +1,370 @@
+//! # Closed-loop endo-atmospheric guidance: [`EndoGuidance`]
+//!
+//! The report's atmospheric optimal guidance in the loop (§4–6, §6.3): the vehicle rises
+//! vertically from the pad for the mission's `vertical_rise_s` (thrust along the local
+//! vertical), then at every guidance cycle (1 Hz) the whole remaining ascent to insertion is
+//! re-solved by `ascent-endo` from the navigation state, with the mission's 30 nodes:
+//! - **first cycle, cold**: the §5.4 vacuum guess, density continuation ε = 0 → 1 and the
+//!   final-time secant of §6.1 ([`ascent_endo::solve_free_final_time`] with [`Start::Cold`]);
+//! - **later cycles, warm**: the previous solution re-meshed onto [t, t_f] (ε = 1 directly,
+//!   §5.4 last sentence) and the secant on t_f started from the previous t_f
+//!   ([`Start::Warm`]); if the warm solve fails, a cold solve is tried in the same cycle;
+//! - **model**: rebuilt every cycle from the current mass ([`EndoSetup::model`]): the q ≤ q_max
+//!   feedback throttles below the prescribed schedule, so the flown mass drifts from the one the
+//!   previous solution assumed;
+//! - **attitude**: the solution's body axis 1_b at its nodes (plumbline → ECI with T_EPᵀ), as a
+//!   [`DirectionLaw::Polyline`] ([`AttitudeLaw::Nodes`], default), or the first node's 1_b held
+//!   over the cycle ([`AttitudeLaw::FirstNode`], the report's literal "first data … as the
+//!   guidance commands", §6.3);
+//! - **throttle**: not a per-cycle value but the setup's [`crate::flight::ThrottleLaw`] (η_prb,
+//!   the T ≤ 4 g limit of eq. (42) and the q ≤ q_max feedback of eqs. (49)–(52)), evaluated by
+//!   the simulator at every integration step;
+//! - **cut-off**: the solution's t_f, applied by the simulator at that exact tick (insertion).
+//!
+//! ## Terminal phase
+//! As t_go → 0 the fixed-t_f problems of the secant degenerate like the exo ones (the
+//! remaining flight can no longer move the final state in every constrained direction and the
+//! costates become ill-determined), so the guidance stops re-solving when less than
+//! [`EndoGuidanceOptions::terminal_hold_s`] remains and flies the last solution's attitude
+//! polyline to its cut-off. A solve that fails with less than
+//! [`EndoGuidanceOptions::terminal_window_s`] to go starts the terminal phase early
+//! ([`CycleKind::EarlyHold`], not a failure). See the crate docs for the measured values.
+//!
+//! ## Failures
+//! A failed cycle returns a [`GuidanceFailure`]: the simulator keeps flying the previous
+//! command (the last good solution's attitude polyline, cut-off and throttle law) and counts
+//! it; the next cycle warm-starts from the last good solution again.
+
+use std::time::Instant;
+
+use ascent_endo::{EndoError, Solution};
+use nalgebra::Vector3;
+
+use super::{CycleKind, CycleRecord, GuidanceStats};
+use crate::flight::{
+    Command, DirectionLaw, FlightPhase, Guidance, GuidanceFailure, NavState, ThrottleLaw,
+    VehicleStatus,
+};
+use crate::setup::EndoSetup;
+
+/// Default terminal hold of the endo guidance, s (module doc; measured in the crate docs).
+pub const DEFAULT_ENDO_TERMINAL_HOLD_S: f64 = 10.0;
+
+/// Default terminal window of the endo guidance, s.
+pub const DEFAULT_ENDO_TERMINAL_WINDOW_S: f64 = 30.0;
+
+/// Default warm retries on a shifted mesh ([`EndoGuidanceOptions::mesh_retries`]).
+pub const DEFAULT_MESH_RETRIES: usize = 2;
+
+/// How the attitude command is built from a solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AttitudeLaw {
+    /// The solution's 1_b at all its nodes, linearly interpolated (default).
+    Nodes,
+    /// The first node's 1_b, held until the next cycle (§6.3 literally).
+    FirstNode,
+}
+
+/// Options of [`EndoGuidance`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EndoGuidanceOptions {
+    /// Time to go below which the last solution is held to cut-off, s.
+    /// ```text
+    /// finite, >= 0
+    /// ```
+    pub terminal_hold_s: f64,
+    /// Time to go below which a failed solve starts the terminal phase, s.
+    /// ```text
+    /// finite, >= terminal_hold_s
+    /// ```
+    pub terminal_window_s: f64,
+    /// Attitude command.
+    pub attitude: AttitudeLaw,
+    /// Mesh intervals of the closed-loop solves (`None`: the mission's `guidance.nodes`).
+    pub nodes: Option<usize>,
+    /// Warm retries with one more mesh interval each before a cold start (module doc).
+    pub mesh_retries: usize,
+}
+
+impl EndoGuidanceOptions {
+    /// [`DEFAULT_ENDO_TERMINAL_HOLD_S`], [`DEFAULT_ENDO_TERMINAL_WINDOW_S`], node polyline, the
+    /// mission's nodes.
+    pub fn standard() -> Self {
+        Self {
+            terminal_hold_s: DEFAULT_ENDO_TERMINAL_HOLD_S,
+            terminal_window_s: DEFAULT_ENDO_TERMINAL_WINDOW_S,
+            attitude: AttitudeLaw::Nodes,
+            nodes: None,
+            mesh_retries: DEFAULT_MESH_RETRIES,
+        }
+    }
+}
+
+/// The vertical-rise command: thrust along the local (geocentric) vertical of the current
+/// position, with the throttle law `law`.
+pub fn vertical_command(nav: &NavState, law: ThrottleLaw) -> Command {
+    Command::burn(DirectionLaw::fixed(nav.r_eci_m), law.prescribed).with_throttle_law(law)
+}
+
+/// A guidance that only flies the vertical rise (used by the open-loop plan to reach the state
+/// where the optimal guidance starts).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VerticalRise {
+    /// The throttle law.
+    pub law: ThrottleLaw,
+}
+
+impl Guidance for VerticalRise {
+    fn update(
+        &mut self,
+        _t_s: f64,
+        nav: &NavState,
+        _status: &VehicleStatus,
+    ) -> Result<Command, GuidanceFailure> {
+        Ok(vertical_command(nav, self.law))
+    }
+}
+
+/// The closed-loop endo guidance (module doc).
+pub struct EndoGuidance {
+    setup: EndoSetup,
+    options: EndoGuidanceOptions,
+    last: Option<Solution>,
+    in_terminal_phase: bool,
+    stats: GuidanceStats,
+    cycles: Vec<CycleRecord>,
+    /// Secant iterations of the solved cycles (parallel to their records).
+    secant_iterations: Vec<usize>,
+}
+
+impl std::fmt::Debug for EndoGuidance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("EndoGuidance")
+            .field("setup", &self.setup)
+            .field("options", &self.options)
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
+    }
+}
+
+fn endo_failure(e: EndoError) -> GuidanceFailure {
+    match e {
+        EndoError::NotConverged { iterations, residual_norm, .. } => {
+            GuidanceFailure::NotConverged { n_iterations: iterations, residual_norm }
+        }
+        other => GuidanceFailure::Solver { solver: "ascent-endo", message: other.to_string() },
+    }
+}
+
+impl EndoGuidance {
+    /// A guidance for the mission set up in `setup` ([`crate::setup::endo_setup`]).
+    pub fn new(setup: EndoSetup, options: EndoGuidanceOptions) -> Self {
+        Self {
+            setup,
+            options,
+            last: None,
+            in_terminal_phase: false,
+            stats: GuidanceStats::default(),
+            cycles: Vec::new(),
+            secant_iterations: Vec::new(),
+        }
+    }
+
+    /// Counters so far (vertical-rise cycles are not guidance cycles and are not counted).
+    pub fn stats(&self) -> &GuidanceStats {
+        &self.stats
+    }
+
+    /// Every guidance cycle after the vertical rise.
+    pub fn cycles(&self) -> &[CycleRecord] {
+        &self.cycles
+    }
+
+    /// Final-time secant iterations of each solved (warm or cold) cycle, in order.
+    pub fn secant_iterations(&self) -> &[usize] {
+        &self.secant_iterations
+    }
+
+    /// The last good solution.
+    pub fn last_solution(&self) -> Option<&Solution> {
+        self.last.as_ref()
+    }
+
+    /// The setup.
+    pub fn setup(&self) -> &EndoSetup {
+        &self.setup
+    }
+
+    fn n_intervals(&self) -> usize {
+        self.options.nodes.unwrap_or(self.setup.nodes)
+    }
+
+    /// The vertical-rise command.
+    fn vertical(&self, nav: &NavState) -> Command {
+        vertical_command(nav, self.setup.throttle_law)
+    }
+
+    fn solve(
+        &self,
+        t_s: f64,
+        nav: &NavState,
+        status: &VehicleStatus,
+    ) -> Result<(Solution, CycleKind), GuidanceFailure> {
+        let n = self.n_intervals();
+        let (r, v, m) = (&nav.r_eci_m, &nav.v_eci_m_s, nav.mass_kg);
+        if let Some(prev) = &self.last
+            && prev.final_time_s() > t_s
+        {
+            for k in 0..=self.options.mesh_retries {
+                if let Ok(s) = self.setup.solve_warm(prev, t_s, r, v, m, n + k) {
+                    return Ok((s, CycleKind::Warm));
+                }
+            }
+        }
+        let s = self
+            .setup
+            .solve_cold(t_s, r, v, m, status.core_propellant_kg, n)
+            .map_err(endo_failure)?;
+        Ok((s, CycleKind::Cold))
+    }
+
+    /// The command that flies `sol` from `t_s` (module doc).
+    fn command(&self, sol: &Solution, t_s: f64, hold: bool) -> Result<Command, GuidanceFailure> {
+        let back = self.setup.dcm_p_eci.transpose();
+        let to_eci = |u: &Vector3<f64>| back.apply(u);
+        let direction = if hold || self.options.attitude == AttitudeLaw::Nodes {
+            let mut times_s = Vec::with_capacity(sol.nodes.len());
+            let mut directions_eci = Vec::with_capacity(sol.nodes.len());
+            for n in &sol.nodes {
+                if times_s.last().is_some_and(|&t| n.time_s <= t) {
+                    continue;
+                }
+                times_s.push(n.time_s);
+                directions_eci.push(to_eci(&n.one_b));
+            }
+            DirectionLaw::Polyline { times_s, directions_eci }
+        } else {
+            let first = sol.nodes.iter().rev().find(|n| n.time_s <= t_s + 1e-9);
+            let n = first.unwrap_or(&sol.nodes[0]);
+            DirectionLaw::fixed(to_eci(&n.one_b))
+        };
+        direction.validate().map_err(GuidanceFailure::from)?;
+        let law = self.setup.throttle_law;
+        Ok(Command::burn(direction, law.prescribed)
+            .with_throttle_law(law)
+            .with_cutoff_at(sol.final_time_s()))
+    }
+
+    fn hold(
+        &mut self,
+        t_s: f64,
+        kind: CycleKind,
+        n_it: usize,
+        start: Instant,
+    ) -> Result<Command, GuidanceFailure> {
+        let Some(prev) = self.last.take() else {
+            return Err(GuidanceFailure::UnsupportedState {
+                quantity: "terminal hold without a solution at t_s",
+                value: t_s,
+            });
+        };
+        let cmd = self.command(&prev, t_s, true);
+        let cutoff_s = prev.final_time_s();
+        self.last = Some(prev);
+        self.record(CycleRecord {
+            t_s,
+            kind,
+            n_iterations: n_it,
+            residual_norm: f64::NAN,
+            cutoff_s,
+            wall_s: start.elapsed().as_secs_f64(),
+        });
+        cmd
+    }
+
+    fn record(&mut self, rec: CycleRecord) {
+        let s = &mut self.stats;
+        s.n_cycles += 1;
+        match rec.kind {
+            CycleKind::Warm => s.n_warm += 1,
+            CycleKind::Cold => s.n_cold += 1,
+            CycleKind::Hold => s.n_hold += 1,
+            CycleKind::EarlyHold => {
+                s.n_hold += 1;
+                s.n_early_hold += 1;
+            }
+            CycleKind::Failed => s.n_failures += 1,
+        }
+        s.n_iterations += rec.n_iterations;
+        s.max_iterations = s.max_iterations.max(rec.n_iterations);
+        s.wall_total_s += rec.wall_s;
+        s.wall_max_s = s.wall_max_s.max(rec.wall_s);
+        self.cycles.push(rec);
+    }
+}
+
+impl Guidance for EndoGuidance {
+    fn update(
+        &mut self,
+        t_s: f64,
+        nav: &NavState,
+        status: &VehicleStatus,
+    ) -> Result<Command, GuidanceFailure> {
+        if t_s < self.setup.vertical_rise_s - 1e-9 {
+            return Ok(self.vertical(nav));
+        }
+        if status.phase != FlightPhase::Burning {
+            return Err(GuidanceFailure::UnsupportedState {
+                quantity: "engine not burning at t_s",
+                value: t_s,
+            });
+        }
+        let start = Instant::now();
+        let t_go = self.last.as_ref().map(|p| p.final_time_s() - t_s);
+        if let Some(t_go) = t_go
+            && (self.in_terminal_phase || t_go < self.options.terminal_hold_s)
+        {
+            self.in_terminal_phase = true;
+            return self.hold(t_s, CycleKind::Hold, 0, start);
+        }
+        match self.solve(t_s, nav, status).and_then(|(s, k)| {
+            let c = self.command(&s, t_s, false)?;
+            Ok((s, k, c))
+        }) {
+            Ok((sol, kind, cmd)) => {
+                self.record(CycleRecord {
+                    t_s,
+                    kind,
+                    n_iterations: sol.counters.newton_iterations,
+                    residual_norm: sol.newton.residual_norm,
+                    cutoff_s: sol.final_time_s(),
+                    wall_s: start.elapsed().as_secs_f64(),
+                });
+                self.secant_iterations.push(sol.counters.final_time_iterations);
+                self.last = Some(sol);
+                Ok(cmd)
+            }
+            Err(failure) => {
+                let n_it = match &failure {
+                    GuidanceFailure::NotConverged { n_iterations, .. } => *n_iterations,
+                    _ => 0,
+                };
+                if let Some(t_go) = t_go
+                    && t_go < self.options.terminal_window_s
+                {
+                    self.in_terminal_phase = true;
+                    return self.hold(t_s, CycleKind::EarlyHold, n_it, start);
+                }
+                self.record(CycleRecord {
+                    t_s,
+                    kind: CycleKind::Failed,
+                    n_iterations: n_it,
+                    residual_norm: f64::NAN,
+                    cutoff_s: self.last.as_ref().map_or(f64::NAN, Solution::final_time_s),
+                    wall_s: start.elapsed().as_secs_f64(),
+                });
+                Err(failure)
+            }
+        }
+    }
+}

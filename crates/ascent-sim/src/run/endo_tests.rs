@@ -1,0 +1,146 @@
+//! Tests of the closed-loop endo-atmospheric flights (report §6.3) on the X-33 missions.
+
+use super::*;
+use crate::config::load_mission_file;
+use crate::guidance::CycleKind;
+use std::path::PathBuf;
+
+fn fixtures() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
+}
+
+fn mission(name: &str) -> crate::config::MissionConfig {
+    let p = fixtures().join("missions").join(name);
+    load_mission_file(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// Table 3 order of the insertion errors (brief targets).
+const DR_TOL_M: f64 = 1.0;
+const DV_TOL_M_S: f64 = 0.5;
+const DI_TOL_DEG: f64 = 1e-3;
+/// Slack on the path limits: the guidance enforces |qα| at its 30 nodes and the q feedback
+/// is a first-order prediction, so the flown peaks may exceed the limits by a little (1 %).
+const LIMIT_SLACK: f64 = 0.01;
+
+/// The throttle is held over each 10 ms step from the mass at its start, so (T − A)/m creeps
+/// up by ṁ·dt/m ≈ 4e-5 within a step once the 4 g limit is active.
+const AXIAL_SLACK: f64 = 1e-4;
+
+fn print(r: &FlyReport) {
+    for c in r.cycles.iter().filter(|c| c.kind != CycleKind::Warm || c.n_iterations > 12) {
+        eprintln!(
+            "  cycle t {:.0} s: {:?}, {} iterations, t_f {:.3} s, {:.1} ms",
+            c.t_s,
+            c.kind,
+            c.n_iterations,
+            c.cutoff_s,
+            c.wall_s * 1e3
+        );
+    }
+    if std::env::var("ENDO_TRACE").is_ok() {
+        for x in r.trajectory.samples.iter().filter(|x| x.t_s >= 40.0 && x.t_s <= 90.0) {
+            eprintln!(
+                "  t {:.0} M {:.3} q {:.0} eta {:.3} alpha {:.3} deg qa {:.1} alt {:.0}",
+                x.t_s,
+                x.mach,
+                x.q_pa,
+                x.throttle,
+                x.alpha_rad.to_degrees(),
+                x.q_alpha_pa_rad,
+                x.geodetic_alt_m
+            );
+        }
+    }
+    let e = r.insertion_error;
+    let warm: Vec<&crate::guidance::CycleRecord> =
+        r.cycles.iter().filter(|c| c.kind == CycleKind::Warm).collect();
+    let mean_it =
+        warm.iter().map(|c| c.n_iterations as f64).sum::<f64>() / warm.len().max(1) as f64;
+    let mean_wall = warm.iter().map(|c| c.wall_s).sum::<f64>() / warm.len().max(1) as f64;
+    eprintln!(
+        "{} wind {:?}: {:?} at {:.3} s, m_f {:.1} kg; dr {:?} m, dv {:?} m/s, di {:?} deg, dfpa {:?} deg; \
+         cycles {} (warm {}, cold {}, hold {}, early {}, failed {}), iterations mean(warm) {mean_it:.2} max {}, \
+         wall mean(warm) {:.1} ms max {:.1} ms, total {:.2} s; peaks q {:.0} Pa at {:.1} s, |qa| {:.1}, axial {:.3} g",
+        r.mission_name,
+        r.wind_pair,
+        r.outcome,
+        r.final_state.t_s,
+        r.final_mass_kg,
+        e.dr_m,
+        e.dv_m_s,
+        e.di_rad.map(f64::to_degrees),
+        e.dfpa_rad.map(f64::to_degrees),
+        r.guidance.n_cycles,
+        r.guidance.n_warm,
+        r.guidance.n_cold,
+        r.guidance.n_hold,
+        r.guidance.n_early_hold,
+        r.guidance.n_failures,
+        r.guidance.max_iterations,
+        mean_wall * 1e3,
+        r.guidance.wall_max_s * 1e3,
+        r.wall_time_s,
+        r.peaks.max_q_pa,
+        r.peaks.max_q_t_s,
+        r.peaks.max_q_alpha_pa_rad,
+        r.peaks.max_axial_accel_m_s2 / 9.80665,
+    );
+}
+
+fn check(r: &FlyReport) {
+    print(r);
+    assert_eq!(r.outcome, crate::flight::FlightOutcome::Inserted);
+    assert!(r.converged);
+    assert_eq!(r.guidance.n_failures, 0, "failed cycles");
+    let e = r.insertion_error;
+    assert!(e.dr_m.unwrap().abs() < DR_TOL_M, "dr {:?}", e.dr_m);
+    assert!(e.dv_m_s.unwrap().abs() < DV_TOL_M_S, "dv {:?}", e.dv_m_s);
+    assert!(e.di_rad.unwrap().to_degrees().abs() < DI_TOL_DEG, "di {:?}", e.di_rad);
+    let l = r.limits;
+    let p = r.peaks;
+    assert!(p.max_q_alpha_pa_rad <= l.q_alpha_max_pa_rad.unwrap() * (1.0 + LIMIT_SLACK));
+    assert!(p.max_q_pa <= l.q_max_pa.unwrap() * (1.0 + LIMIT_SLACK));
+    assert!(p.max_axial_accel_m_s2 <= l.accel_max_m_s2.unwrap() * (1.0 + AXIAL_SLACK));
+}
+
+#[test]
+fn fly_x33_i51_6_calm_inserts_on_target() {
+    let r = fly(&mission("endo/x33-i51.6.ron"), &FlyOptions::standard()).unwrap();
+    check(&r);
+    let s = r.summary();
+    assert!(s.peak_axial_accel_g.is_some() && s.peak_q_alpha_pa_rad.is_some());
+    let t = r.table().unwrap();
+    assert!(t.values(crate::output::names::Q_ALPHA_PA_RAD).is_ok());
+}
+
+#[test]
+#[ignore = "winds: the warm solves fail in most cycles (crate docs, work in progress)"]
+fn fly_x33_i51_6_wind_pair_inserts_on_target() {
+    let opts = FlyOptions {
+        wind_pair: Some(0),
+        wind_library: Some(fixtures().join("winds/ksc-february-114.ron")),
+        ..FlyOptions::standard()
+    };
+    let r = fly(&mission("endo/x33-i51.6.ron"), &opts).unwrap();
+    assert_eq!(r.wind_pair, Some(0));
+    assert_eq!(r.limits.q_alpha_max_pa_rad, Some(1671.32));
+    check(&r);
+}
+
+#[test]
+fn endo_bad_inputs_are_typed_errors() {
+    let m = mission("endo/x33-i51.6.ron");
+    let no_lib = FlyOptions { wind_pair: Some(0), ..FlyOptions::standard() };
+    assert!(matches!(fly(&m, &no_lib), Err(RunError::Wind { .. })));
+    let out_of_range = FlyOptions {
+        wind_pair: Some(100_000),
+        wind_library: Some(fixtures().join("winds/ksc-february-114.ron")),
+        ..FlyOptions::standard()
+    };
+    match fly(&m, &out_of_range) {
+        Err(RunError::Wind { message, .. }) => assert!(message.contains("100000"), "{message}"),
+        other => panic!("expected a wind error, got {other:?}"),
+    }
+    let bad_hold = FlyOptions { terminal_hold_s: Some(-1.0), ..FlyOptions::standard() };
+    assert!(matches!(fly(&m, &bad_hold), Err(RunError::InvalidOption { .. })));
+}

@@ -1,0 +1,167 @@
+//! [`fly_endo`]: the closed-loop endo-atmospheric flight of a mission (report §6.3): lift-off
+//! from the pad, the vertical rise, then the atmospheric optimal guidance
+//! ([`crate::guidance::EndoGuidance`], 1 Hz, warm-started, the mission's nodes) to insertion;
+//! 100 Hz RK4 through US-76 with the vehicle's aerodynamics and, optionally, the `actual`
+//! profile of a wind pair whose `guidance` profile the guidance is told. Reached through
+//! [`super::fly`], which dispatches on the mission's phase split.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use ascent_models::atmosphere::Us76;
+use ascent_models::wind::WindPair;
+
+use super::RunError;
+use super::fly::{FlyOptions, FlyReport, PathLimits, flown_arcs, sim_options};
+use super::insertion::{Insertion, insertion_errors};
+use crate::config::MissionConfig;
+use crate::config::settings::WindSelection;
+use crate::flight::{
+    AltitudeModel, Environment, FlightOutcome, FlightSpec, InitialState, SimTime, simulate,
+};
+use crate::guidance::{CycleKind, EndoGuidance, EndoGuidanceOptions};
+use crate::setup::{FlownWind, endo_setup};
+
+/// The wind pair an endo flight flies: `options.wind_pair` of `options.wind_library` (or of the
+/// mission's library), else the mission's `LibraryPair`, else calm.
+///
+/// # Errors
+/// [`RunError::Wind`] when no library is known, it does not load, or the index is out of range.
+pub fn resolve_wind(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+) -> Result<Option<FlownWind>, RunError> {
+    let mission_library = match &mission.winds {
+        WindSelection::None => None,
+        WindSelection::LibraryPair { library, .. }
+        | WindSelection::RandomFromLibrary { library } => Some(library.clone()),
+    };
+    let (library, index): (PathBuf, usize) = match (options.wind_pair, &mission.winds) {
+        (Some(i), _) => {
+            let Some(lib) = options.wind_library.clone().or(mission_library) else {
+                return Err(RunError::Wind {
+                    file: mission.file.clone(),
+                    message: format!(
+                        "wind pair {i} requested but neither the options nor the mission's \
+                         `winds` name a wind library (give one, e.g. \
+                         fixtures/winds/ksc-february-114.ron)"
+                    ),
+                });
+            };
+            (lib, i)
+        }
+        (None, WindSelection::LibraryPair { library, index }) => (library.clone(), *index),
+        (None, WindSelection::RandomFromLibrary { .. }) => {
+            return Err(RunError::Wind {
+                file: mission.file.clone(),
+                message: "winds = RandomFromLibrary draws a pair per Monte Carlo run; a single \
+                          flight needs a pair index"
+                    .into(),
+            });
+        }
+        (None, WindSelection::None) => return Ok(None),
+    };
+    let pairs = load_pairs(mission, &library)?;
+    let n = pairs.len();
+    let pair = pairs.into_iter().nth(index).ok_or_else(|| RunError::Wind {
+        file: mission.file.clone(),
+        message: format!(
+            "wind pair index {index} is out of range (allowed: 0 to {} for {})",
+            n.saturating_sub(1),
+            library.display()
+        ),
+    })?;
+    Ok(Some(FlownWind { index, pair }))
+}
+
+fn load_pairs(mission: &MissionConfig, library: &Path) -> Result<Vec<WindPair>, RunError> {
+    crate::wind_library::load_library(library)
+        .map_err(|e| RunError::Wind { file: mission.file.clone(), message: e.to_string() })
+}
+
+/// The closed-loop flight of an endo-atmospheric mission (module doc).
+///
+/// # Errors
+/// As [`super::fly`]; [`RunError::Wind`] for a wind pair that cannot be resolved.
+pub fn fly_endo(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, RunError> {
+    let wall = Instant::now();
+    let wind = resolve_wind(mission, options)?;
+    let wind_pair = wind.as_ref().map(|w| w.index);
+    let setup = endo_setup(mission, wind)?;
+    let file = mission.file.clone();
+    if options.j2 {
+        return Err(RunError::InvalidOption {
+            quantity: "j2 (endo missions fly inverse-square gravity, as their guidance models)",
+            value: 1.0,
+            allowed: "false",
+        });
+    }
+    let mut environment = Environment::with_atmosphere(Box::new(Us76::new()));
+    environment.wind = setup.actual_wind();
+    environment.altitude = AltitudeModel::Spherical { radius_m: setup.surface_radius_m };
+    let (sim, _) = sim_options(mission, options, SimTime::ZERO)?;
+    let limits = PathLimits {
+        q_alpha_max_pa_rad: setup.q_alpha_limit_pa_rad,
+        q_max_pa: setup.throttle_law.q_feedback.map(|q| q.q_max_pa),
+        accel_max_m_s2: setup.throttle_law.accel_limit_m_s2,
+    };
+    let spec = FlightSpec {
+        vehicle: &mission.model,
+        environment: &environment,
+        initial: InitialState {
+            time: SimTime::ZERO,
+            r_eci_m: setup.r_eci_m,
+            v_eci_m_s: setup.v_eci_m_s,
+            stage_index: 0,
+        },
+        options: sim,
+        frames: Some(setup.frames),
+        initial_command: None,
+    };
+    let guidance_options = EndoGuidanceOptions {
+        terminal_hold_s: options
+            .terminal_hold_s
+            .unwrap_or(crate::guidance::DEFAULT_ENDO_TERMINAL_HOLD_S),
+        attitude: options.endo_attitude,
+        ..EndoGuidanceOptions::standard()
+    };
+    let guidance_options = EndoGuidanceOptions {
+        terminal_window_s: guidance_options.terminal_window_s.max(guidance_options.terminal_hold_s),
+        ..guidance_options
+    };
+    let mut guidance = EndoGuidance::new(setup, guidance_options);
+    let result = simulate(&spec, &mut guidance)
+        .map_err(|source| RunError::Flight { file: file.clone(), source })?;
+    let inserted = result.outcome == FlightOutcome::Inserted;
+    let cycles = guidance.cycles().to_vec();
+    let last_solve_ok = cycles
+        .iter()
+        .rev()
+        .find(|c| c.kind != CycleKind::Hold)
+        .is_some_and(|c| c.kind != CycleKind::Failed);
+    let fs = result.final_state;
+    let insertion = Insertion::from_state(fs.r_eci_m, fs.v_eci_m_s);
+    Ok(FlyReport {
+        mission_name: mission.name.clone(),
+        mission_file: mission.file.clone(),
+        target_mode: mission.target.mode_name(),
+        outcome: result.outcome,
+        inserted,
+        converged: inserted && last_solve_ok,
+        final_state: fs,
+        insertion_error: insertion_errors(&mission.target, &insertion),
+        insertion,
+        final_mass_kg: fs.mass_kg,
+        arcs: flown_arcs(&result.events, &[false]),
+        guidance: *guidance.stats(),
+        cycles,
+        counters: result.counters,
+        events: result.events,
+        peaks: result.peaks,
+        limits,
+        wind_pair,
+        atmospheric: true,
+        trajectory: result.trajectory,
+        wall_time_s: wall.elapsed().as_secs_f64(),
+    })
+}

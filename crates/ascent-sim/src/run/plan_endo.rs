@@ -1,0 +1,264 @@
+//! [`plan_endo`]: the open-loop optimal ascent of an endo-atmospheric mission (report §6.2,
+//! Table 1): the simulator flies the vertical rise from the pad (the vehicle's own physics,
+//! [`crate::guidance::VerticalRise`]), then one cold `ascent-endo` solve (§5.4 guess, density
+//! continuation, §6.1 secant on t_f) at the mission's `plan_nodes` from that state. The report
+//! ([`EndoPlanReport`]) has t_f, m_f, the solution's insertion state and its errors (≈ the
+//! solver's tolerance), the peak q, |qα| and thrust acceleration at the nodes, the solver
+//! counters, and the nodes as a table with the Figs. 7–13 columns.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use ascent_endo::{AlphaStatus, Solution, SolveCounters};
+use ascent_models::atmosphere::Us76;
+
+use super::RunError;
+use super::fly::{FlyOptions, PathLimits, sim_options};
+use super::fly_endo::resolve_wind;
+use super::insertion::{Insertion, InsertionErrors, insertion_errors};
+use super::output::GEODETIC_ALT_M;
+use crate::config::MissionConfig;
+use crate::flight::{AltitudeModel, Environment, FlightSpec, InitialState, SimTime, simulate};
+use crate::guidance::VerticalRise;
+use crate::output::{ArcKind, ArcSummary, Column, Command, OutputError, RunSummary, Table, names};
+use crate::setup::endo_setup;
+
+/// The open-loop endo plan of a mission.
+#[derive(Debug, Clone)]
+pub struct EndoPlanReport {
+    /// Mission name.
+    pub mission_name: String,
+    /// Mission file.
+    pub mission_file: PathBuf,
+    /// Target description.
+    pub target_mode: &'static str,
+    /// Start of the optimal ascent (end of the vertical rise), s since lift-off.
+    pub start_time_s: f64,
+    /// Mass at that instant, kg.
+    pub start_mass_kg: f64,
+    /// Insertion time t_f, s since lift-off.
+    pub insertion_time_s: f64,
+    /// Mass at insertion, kg.
+    pub final_mass_kg: f64,
+    /// Insertion state of the solution.
+    pub insertion: Insertion,
+    /// Its errors against the target.
+    pub insertion_error: InsertionErrors,
+    /// Mesh intervals.
+    pub n_intervals: usize,
+    /// Solver counters (continuation steps, Newton and secant iterations).
+    pub counters: SolveCounters,
+    /// Final defect norm (nd).
+    pub residual_norm: f64,
+    /// Largest q at the nodes, Pa.
+    pub max_q_pa: f64,
+    /// Largest |qα| at the nodes, Pa·rad.
+    pub max_q_alpha_pa_rad: f64,
+    /// Largest thrust acceleration at the nodes, m/s².
+    pub max_thrust_accel_m_s2: f64,
+    /// Nodes on the |qα| limit.
+    pub n_q_alpha_limited: usize,
+    /// The limits the plan was solved with (`q_max_pa` is not part of the TPBVP, §4.7).
+    pub limits: PathLimits,
+    /// Wind pair told to the planner (`None`: calm).
+    pub wind_pair: Option<usize>,
+    /// The solution (plumbline frame).
+    pub solution: Solution,
+    /// ECI ← plumbline rotation for the table.
+    dcm_eci_p: ascent_frames::Dcm<ascent_frames::Eci, ascent_frames::Plumbline>,
+    /// Launch frames (Euler angles).
+    frames: crate::flight::LaunchFrames,
+    /// Wall-clock time of the solve, s.
+    pub wall_time_s: f64,
+}
+
+/// The open-loop optimal ascent of an endo mission (module doc). `options.wind_pair` (or the
+/// mission's `LibraryPair`) selects the wind profile the planner is told.
+///
+/// # Errors
+/// [`RunError::Setup`] for an unsupported mission, [`RunError::Flight`] if the vertical rise
+/// cannot be flown, [`RunError::EndoSolve`] when the solver fails.
+pub fn plan_endo(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+) -> Result<EndoPlanReport, RunError> {
+    options.validate()?;
+    let wind = resolve_wind(mission, options)?;
+    let wind_pair = wind.as_ref().map(|w| w.index);
+    let setup = endo_setup(mission, wind)?;
+    let file = mission.file.clone();
+    let mut environment = Environment::with_atmosphere(Box::new(Us76::new()));
+    environment.wind = setup.actual_wind();
+    environment.altitude = AltitudeModel::Spherical { radius_m: setup.surface_radius_m };
+    let (mut sim, _) = sim_options(mission, options, SimTime::ZERO)?;
+    let rise = SimTime::from_seconds(setup.vertical_rise_s).unwrap_or(SimTime::ZERO);
+    sim.time_limit = rise.max(SimTime::from_ticks(1));
+    let spec = FlightSpec {
+        vehicle: &mission.model,
+        environment: &environment,
+        initial: InitialState {
+            time: SimTime::ZERO,
+            r_eci_m: setup.r_eci_m,
+            v_eci_m_s: setup.v_eci_m_s,
+            stage_index: 0,
+        },
+        options: sim,
+        frames: Some(setup.frames),
+        initial_command: None,
+    };
+    let mut vertical = VerticalRise { law: setup.throttle_law };
+    let rise_result = simulate(&spec, &mut vertical)
+        .map_err(|source| RunError::Flight { file: file.clone(), source })?;
+    let fs = rise_result.final_state;
+    let propellant_kg = mission
+        .model
+        .stages()
+        .first()
+        .map_or(0.0, |s| s.propellant_mass_kg() - (setup.mass_kg - fs.mass_kg));
+    let start = Instant::now();
+    let n = setup.plan_nodes;
+    let solution = setup
+        .solve_cold(fs.t_s, &fs.r_eci_m, &fs.v_eci_m_s, fs.mass_kg, propellant_kg, n)
+        .map_err(|source| RunError::EndoSolve { file: file.clone(), source })?;
+    let wall_time_s = start.elapsed().as_secs_f64();
+    let dcm_eci_p = setup.dcm_p_eci.transpose();
+    let last = solution.nodes.last().copied().unwrap_or(solution.nodes[0]);
+    let insertion = Insertion::from_state(
+        dcm_eci_p.apply(&last.position_m),
+        dcm_eci_p.apply(&last.velocity_m_s),
+    );
+    let fold = |f: &dyn Fn(&ascent_endo::NodeSolution) -> f64| {
+        solution.nodes.iter().map(f).fold(0.0, f64::max)
+    };
+    Ok(EndoPlanReport {
+        mission_name: mission.name.clone(),
+        mission_file: mission.file.clone(),
+        target_mode: mission.target.mode_name(),
+        start_time_s: fs.t_s,
+        start_mass_kg: fs.mass_kg,
+        insertion_time_s: solution.final_time_s(),
+        final_mass_kg: solution.final_mass_kg(),
+        insertion_error: insertion_errors(&mission.target, &insertion),
+        insertion,
+        n_intervals: n,
+        counters: solution.counters,
+        residual_norm: solution.newton.residual_norm,
+        max_q_pa: fold(&|x| x.q_pa),
+        max_q_alpha_pa_rad: fold(&|x| x.q_alpha_pa_rad.abs()),
+        max_thrust_accel_m_s2: fold(&|x| x.thrust_accel_m_s2),
+        n_q_alpha_limited: solution
+            .nodes
+            .iter()
+            .filter(|x| x.alpha_status == AlphaStatus::QAlphaLimited)
+            .count(),
+        limits: PathLimits {
+            q_alpha_max_pa_rad: setup.q_alpha_limit_pa_rad,
+            q_max_pa: setup.throttle_law.q_feedback.map(|q| q.q_max_pa),
+            accel_max_m_s2: setup.throttle_law.accel_limit_m_s2,
+        },
+        wind_pair,
+        solution,
+        dcm_eci_p,
+        frames: setup.frames,
+        wall_time_s,
+    })
+}
+
+impl EndoPlanReport {
+    /// The `--json` summary (`command: "plan"`; peaks at the nodes).
+    pub fn summary(&self) -> RunSummary {
+        let arcs = vec![ArcSummary {
+            kind: ArcKind::Burn,
+            duration_s: self.insertion_time_s,
+            stage: Some(0),
+        }];
+        let mut s = RunSummary::new(
+            Command::Plan,
+            true,
+            self.final_mass_kg,
+            arcs,
+            self.insertion.summary(),
+            self.counters.newton_iterations,
+        );
+        s.termination = Some("converged".into());
+        s.residual_norm = Some(self.residual_norm);
+        s.flight_time_s = Some(self.insertion_time_s);
+        s.insertion_error = Some(self.insertion_error.summary());
+        s.peak_q_pa = Some(self.max_q_pa);
+        s.peak_q_alpha_pa_rad = Some(self.max_q_alpha_pa_rad);
+        s.peak_axial_accel_g = Some(self.max_thrust_accel_m_s2 / 9.80665);
+        s.wind_pair = self.wind_pair;
+        s
+    }
+
+    /// The solution's nodes as a table with the columns of the atmospheric figures (`alpha_deg`,
+    /// `q_pa`, `q_alpha_pa_rad`, `throttle`, `axial_accel_m_s2` = the thrust acceleration at the
+    /// nodes, Euler angles of 1_b in the plumbline frame with zero roll).
+    ///
+    /// # Errors
+    /// [`OutputError`] for inconsistent columns (not expected).
+    pub fn table(&self) -> Result<Table, OutputError> {
+        let nodes = &self.solution.nodes;
+        let d = &self.dcm_eci_p;
+        let r: Vec<_> = nodes.iter().map(|n| d.apply(&n.position_m)).collect();
+        let v: Vec<_> = nodes.iter().map(|n| d.apply(&n.velocity_m_s)).collect();
+        let u: Vec<_> = nodes.iter().map(|n| d.apply(&n.one_b)).collect();
+        let p_eci = self.frames.dcm_p_eci();
+        let pitch_yaw: Vec<(f64, f64)> =
+            u.iter().map(|x| super::plan::pitch_yaw_rad(Some(&p_eci), x)).collect();
+        let r0 = ascent_models::earth::EQUATORIAL_RADIUS_M;
+        let col = |name: &str, unit: &str, vals: Vec<f64>| Column::new(name, unit, vals);
+        let geo: Vec<f64> = r
+            .iter()
+            .zip(nodes)
+            .map(|(x, n)| {
+                ascent_frames::geodesy::geodetic_altitude_m(&ascent_frames::geodesy::eci_to_ecef(
+                    x, n.time_s,
+                ))
+                .unwrap_or(f64::NAN)
+            })
+            .collect();
+        Table::new(vec![
+            col(names::T_S, "s", nodes.iter().map(|n| n.time_s).collect()),
+            col(names::R_ECI_X_M, "m", r.iter().map(|x| x.x).collect()),
+            col(names::R_ECI_Y_M, "m", r.iter().map(|x| x.y).collect()),
+            col(names::R_ECI_Z_M, "m", r.iter().map(|x| x.z).collect()),
+            col(names::V_ECI_X_M_S, "m/s", v.iter().map(|x| x.x).collect()),
+            col(names::V_ECI_Y_M_S, "m/s", v.iter().map(|x| x.y).collect()),
+            col(names::V_ECI_Z_M_S, "m/s", v.iter().map(|x| x.z).collect()),
+            col(names::ALT_M, "m", r.iter().map(|x| x.norm() - r0).collect()),
+            col(names::SPEED_M_S, "m/s", v.iter().map(|x| x.norm()).collect()),
+            col(
+                names::FPA_DEG,
+                "deg",
+                r.iter()
+                    .zip(&v)
+                    .map(|(a, b)| ascent_frames::flight_path_angle_rad(a, b).to_degrees())
+                    .collect(),
+            ),
+            col(names::MASS_KG, "kg", nodes.iter().map(|n| n.mass_kg).collect()),
+            col(names::U_ECI_X, "-", u.iter().map(|x| x.x).collect()),
+            col(names::U_ECI_Y, "-", u.iter().map(|x| x.y).collect()),
+            col(names::U_ECI_Z, "-", u.iter().map(|x| x.z).collect()),
+            col(names::PITCH_DEG, "deg", pitch_yaw.iter().map(|p| p.0.to_degrees()).collect()),
+            col(names::YAW_DEG, "deg", pitch_yaw.iter().map(|p| p.1.to_degrees()).collect()),
+            col(names::THROTTLE, "-", nodes.iter().map(|n| n.throttle).collect()),
+            col(names::STAGE, "-", vec![0.0; nodes.len()]),
+            col(names::ROLL_DEG, "deg", vec![0.0; nodes.len()]),
+            col(names::ALPHA_DEG, "deg", nodes.iter().map(|n| n.alpha_rad.to_degrees()).collect()),
+            col(names::Q_PA, "Pa", nodes.iter().map(|n| n.q_pa).collect()),
+            col(names::Q_ALPHA_PA_RAD, "Pa rad", nodes.iter().map(|n| n.q_alpha_pa_rad).collect()),
+            col(
+                names::AXIAL_ACCEL_M_S2,
+                "m/s^2",
+                nodes.iter().map(|n| n.thrust_accel_m_s2).collect(),
+            ),
+            col(GEODETIC_ALT_M, "m", geo),
+        ])
+    }
+
+    /// The path limits (for the figures' limit lines).
+    pub fn limits(&self) -> &PathLimits {
+        &self.limits
+    }
+}
