@@ -114,6 +114,18 @@ fn fly_x33_i51_6_calm_inserts_on_target() {
 }
 
 #[test]
+fn fly_x33_i28_5_calm_inserts_on_target() {
+    check(&fly(&mission("endo/x33-i28.5.ron"), &FlyOptions::standard()).unwrap());
+}
+
+#[test]
+fn fly_x33_raan_104_calm_inserts_on_target() {
+    let r = fly(&mission("endo/x33-i51.6-raan-104.ron"), &FlyOptions::standard()).unwrap();
+    check(&r);
+    assert!(r.insertion_error.draan_rad.unwrap().to_degrees().abs() < DI_TOL_DEG);
+}
+
+#[test]
 #[ignore = "winds: the warm solves fail in most cycles (crate docs, work in progress)"]
 fn fly_x33_i51_6_wind_pair_inserts_on_target() {
     let opts = FlyOptions {

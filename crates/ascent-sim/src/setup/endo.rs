@@ -87,6 +87,12 @@ pub const NEWTON_ACCEPTABLE_ND: f64 = 1e-7;
 /// δJ = −V δV), above the J noise of [`NEWTON_ACCEPTABLE_ND`].
 pub const ENERGY_TOLERANCE_ND: f64 = 1e-7;
 
+/// Offsets of the cold-start t_f guesses from [`EndoSetup::burnout_time_s`], s, tried in
+/// order until one converges: the §6.1 secant from a cold start is sensitive to its first t_f
+/// (measured: x33-i28.5 at t = 5 s fails from the burnout guess, 20 secant steps, and
+/// converges from the t = 6 s state).
+pub const COLD_FINAL_TIME_OFFSETS_S: [f64; 4] = [0.0, 10.0, -10.0, 20.0];
+
 /// The wind pair flown by an endo mission: the profile told to the guidance and the one the
 /// vehicle flies through (report §6.3).
 #[derive(Debug, Clone, PartialEq)]
@@ -203,6 +209,12 @@ impl EndoSetup {
         o.continuation.newton.tolerance = NEWTON_TOLERANCE_ND;
         o.continuation.newton.acceptable_tolerance = NEWTON_ACCEPTABLE_ND;
         o.energy_tolerance_nd = ENERGY_TOLERANCE_ND;
+        if self.wind.is_some() {
+            // Central differences of f evaluate the wind at the perturbed positions, so they
+            // carry the wind's second derivatives that the AD Jacobian leaves out (measured on
+            // pair 0: the first failed warm cycle moved from t = 13 s with AD to t = 49 s).
+            o.continuation.newton.jacobian = ascent_endo::JacobianMethod::FiniteDifference;
+        }
         o
     }
 
@@ -241,10 +253,11 @@ impl EndoSetup {
     }
 
     /// Cold solve (§5.4 guess, continuation, §6.1 secant) from an ECI state with `n_intervals`
-    /// mesh intervals, t_f started at [`Self::burnout_time_s`].
+    /// mesh intervals, t_f started at [`Self::burnout_time_s`] and, if that fails, at the
+    /// offsets [`COLD_FINAL_TIME_OFFSETS_S`] from it.
     ///
     /// # Errors
-    /// The endo solver's error.
+    /// The endo solver's error of the last attempt.
     pub fn solve_cold(
         &self,
         t_s: f64,
@@ -259,15 +272,30 @@ impl EndoSetup {
         let guess = self.vacuum_guess();
         let tf = self.burnout_time_s(t_s, mass_kg, propellant_kg);
         let opts = self.final_time_options(n_intervals);
-        solve_free_final_time(
-            &model,
-            &init,
-            &*self.terminal,
-            self.target_energy_nd,
-            tf,
-            Start::Cold(&guess),
-            &opts,
-        )
+        let mut last = None;
+        for dt in COLD_FINAL_TIME_OFFSETS_S {
+            let tf_guess = tf + dt;
+            if tf_guess <= t_s {
+                continue;
+            }
+            match solve_free_final_time(
+                &model,
+                &init,
+                &*self.terminal,
+                self.target_energy_nd,
+                tf_guess,
+                Start::Cold(&guess),
+                &opts,
+            ) {
+                Ok(s) => return Ok(s),
+                Err(e) => last = Some(e),
+            }
+        }
+        Err(last.unwrap_or(EndoError::InvalidParameter {
+            name: "cold-start final-time guess (s)",
+            value: tf,
+            allowed: "after the current time",
+        }))
     }
 
     /// Warm solve from `previous` (re-meshed onto [t_s, t_f], ε = 1, secant from its t_f).
@@ -301,6 +329,35 @@ impl EndoSetup {
     pub fn actual_wind(&self) -> Option<WindProfile> {
         self.wind.as_ref().map(|w| w.pair.actual.clone())
     }
+}
+
+/// Altitude step of the wind profile told to the guidance, m: the pair's smoothed `guidance`
+/// profile resampled every kilometre (and at its top). The profile is C¹ (monotone cubic
+/// Hermite) with second-derivative jumps at every grid point; the guidance's costate equations
+/// use its gradient and its AD Jacobian neglects the second derivatives, so on the library's
+/// 100 m grid Newton stalls and J(t_f) is too rough for the §6.1 secant (measured on pair 0:
+/// most warm cycles failed). The smoothed profile has no content below ≈ 3 km wavelength
+/// (`smoothing_pass_wavelength_m`), so a 1 km sampling keeps it.
+pub const GUIDANCE_WIND_STEP_M: f64 = 1000.0;
+
+/// `profile` resampled every `step_m` from its first to its last altitude.
+fn resample(profile: &WindProfile, step_m: f64) -> Result<WindProfile, ascent_models::ModelError> {
+    let Some(&lo) = profile.alt_m().first() else { return Ok(profile.clone()) };
+    let hi = profile.top_alt_m();
+    let mut grid = Vec::new();
+    let mut h = lo;
+    while h < hi - 1e-6 {
+        grid.push(h);
+        h += step_m;
+    }
+    grid.push(hi);
+    let (mut east, mut north) = (Vec::with_capacity(grid.len()), Vec::with_capacity(grid.len()));
+    for &h in &grid {
+        let w = profile.at_alt(h);
+        east.push(w.east_m_s);
+        north.push(w.north_m_s);
+    }
+    WindProfile::from_east_north(grid, east, north)
 }
 
 /// Whether a mission is flown by the endo guidance (an `EndoOnly` phase split).
@@ -374,7 +431,8 @@ pub fn endo_setup(
     let target_energy_nd = target_energy_nd(radius_m / l, speed_m_s / scales.speed_m_s());
     let guidance_wind: Arc<dyn WindField> = match &wind {
         Some(w) => Arc::new(ProfileWind {
-            profile: w.pair.guidance.clone(),
+            profile: resample(&w.pair.guidance, GUIDANCE_WIND_STEP_M)
+                .map_err(|e| SetupError::Endo { file: file.clone(), message: e.to_string() })?,
             pole_unit: north_p,
             surface_radius_m,
         }),
