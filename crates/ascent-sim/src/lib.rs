@@ -9,9 +9,9 @@
 //! | [`config`] | the RON file formats (sites, vehicles, aero tables, missions) as serde DTOs with `deny_unknown_fields` and a schema version, converted once into the validated domain types of `ascent-frames` / `ascent-models`; errors name the file, line, field and allowed range |
 //! | [`wind_library`] | the committed library of guidance/actual wind-profile pairs (`fixtures/winds/`) |
 //! | [`flight`] | the 100 Hz point-mass simulator (report §6.3, §11, §12): integer time, RK4 with exact event stepping (cut-off, staging, depletion, guidance cycles), gravity, thrust with back pressure, aerodynamics in the zero-sideslip frame, winds; the [`flight::Guidance`] seam; the trajectory recorder |
-//! | [`setup`] | mission → solver problem: arcs, masses and terminal conditions for `ascent-exo` |
-//! | [`guidance`] | the exo-atmospheric closed-loop guidance: warm-started 1 Hz cycles, primer-vector steering between cycles, exact ignition and cut-off scheduling, terminal hold, last-good-solution fallback |
-//! | [`run`] | `plan` (open loop) and `fly` (closed loop) as library calls shared by the CLI and `xtask` |
+//! | [`setup`] | mission → solver problem: arcs, masses and terminal conditions for `ascent-exo`; [`setup::endo`]: the endo model (vehicle phase, US-76, told wind, Q_α, 4 g), terminal set, J* and throttle law for `ascent-endo` |
+//! | [`guidance`] | the closed-loop guidances: exo (warm-started 1 Hz cycles, primer-vector steering between cycles, exact ignition and cut-off scheduling, terminal hold, last-good-solution fallback) and endo ([`guidance::EndoGuidance`]: vertical rise, cold then warm 1 Hz FD solves with mesh-shift retries, node-attitude polyline, per-step throttle law, exact cut-off, terminal hold) |
+//! | [`run`] | `plan` (open loop) and `fly` (closed loop) as library calls shared by the CLI and `xtask`, for exo and endo (`EndoOnly`) missions |
 //! | [`output`] | CSV tables, self-contained SVG figures (no font dependency), JSON summaries |
 //! | [`cli`] | the `ascent` command line: `check`, `plan`, `fly` |
 //!

@@ -5,10 +5,13 @@
 //! vertical), then at every guidance cycle (1 Hz) the whole remaining ascent to insertion is
 //! re-solved by `ascent-endo` from the navigation state, with the mission's 30 nodes:
 //! - **first cycle, cold**: the §5.4 vacuum guess, density continuation ε = 0 → 1 and the
-//!   final-time secant of §6.1 ([`ascent_endo::solve_free_final_time`] with [`Start::Cold`]);
+//!   final-time secant of §6.1 ([`ascent_endo::solve_free_final_time`] with `Start::Cold`,
+//!   t_f guesses from [`crate::setup::endo::COLD_FINAL_TIME_OFFSETS_S`]);
 //! - **later cycles, warm**: the previous solution re-meshed onto [t, t_f] (ε = 1 directly,
 //!   §5.4 last sentence) and the secant on t_f started from the previous t_f
-//!   ([`Start::Warm`]); if the warm solve fails, a cold solve is tried in the same cycle;
+//!   (`Start::Warm`); if the warm solve fails it is retried on a mesh with one more interval
+//!   ([`EndoGuidanceOptions::mesh_retries`], default 2), then a cold solve is tried in the
+//!   same cycle;
 //! - **model**: rebuilt every cycle from the current mass ([`EndoSetup::model`]): the q ≤ q_max
 //!   feedback throttles below the prescribed schedule, so the flown mass drifts from the one the
 //!   previous solution assumed;
@@ -34,6 +37,42 @@
 //! A failed cycle returns a [`GuidanceFailure`]: the simulator keeps flying the previous
 //! command (the last good solution's attitude polyline, cut-off and throttle law) and counts
 //! it; the next cycle warm-starts from the last good solution again.
+//!
+//! ## Measured (calm, X-33 surrogate, 30 nodes, 1 Hz, 100 Hz RK4; `cargo test -p ascent-sim
+//! --lib endo_tests -- --nocapture`, dev profile opt-level 2, 2-core machine under load)
+//! | mission | t_f (s) | m_f (kg) | Δr (m) | ΔV (m/s) | Δi (°) | cycles warm/cold/hold/failed | Newton iterations per warm cycle mean / max | wall per warm cycle mean / max |
+//! |---|---|---|---|---|---|---|---|---|
+//! | x33-i51.6 | 345.642 | 34,114.4 | +3.3e-4 | +0.0109 | 2.0e-6 | 330 / 1 / 10 / 0 | 4.11 / 19 | 9.5 / 219 ms |
+//! | x33-i28.5 | 342.761 | 34,672.0 | +4.0e-4 | +0.0109 | 2.3e-8 | 327 / 1 / 10 / 0 | 4.10 / 23 | 9.8 / 234 ms |
+//! | x33-i51.6-raan-104 (ΔΩ 1.5e-5°) | 347.532 | 33,792.5 | −5.5e-4 | +0.0105 | 1.2e-5 | 332 / 1 / 10 / 0 | 4.39 / 39 | 10.9 / 278 ms |
+//!
+//! (Load average 2.7–4.3 during the measurement; the wall times are indicative only, the
+//! criterion benches are the reference for speed.) The whole flight takes 3.4–4.4 s of wall
+//! time in the dev profile.
+//!
+//! The cold first cycle takes 58–65 Newton iterations (0.1–1.1 s); the q feedback holds q at
+//! 18,194 Pa from ≈ 56 to 80 s (η down to 0.84), the |qα| arc holds 626.7 Pa·rad, the 4 g limit
+//! holds 4.000 g (peak 4.0002 g: the throttle is held over each 10 ms step). The iteration
+//! counts are those of the successful solve of each cycle (a failed warm attempt before a
+//! mesh-shift retry, 3 cycles per flight, is in the wall time only). The systematic ΔV of
+//! +0.011 m/s comes from the terminal hold (open loop over the last 10 s on the 30-node
+//! solution): it is below the 0.5 m/s target, so the hold was not tuned further.
+//!
+//! ## Winds: NOT WORKING YET
+//! With a library wind pair (pair 0 of `fixtures/winds/ksc-february-114.ron`, the guidance told
+//! the smoothed profile, the vehicle flying the raw one, Q_α = 1671.32 Pa·rad) the closed loop
+//! fails: with the AD Jacobian and the library's 100 m profile grid, 153 of 413 cycles failed
+//! (the §6.1 secant stalls at |J − J*| ≈ 1e-4–1e-7, J(t_f) being rough), peak |qα| reached
+//! 5,629 Pa·rad while flying stale commands, and the vehicle still inserted (Δr −0.011 m,
+//! ΔV +0.009 m/s) after 589 s of wall time. With the FD Jacobian
+//! ([`crate::setup::endo::EndoSetup::final_time_options`]) and a 1 km told-profile grid
+//! ([`crate::setup::endo::GUIDANCE_WIND_STEP_M`]) the early cycles converge, but the predicted
+//! t_f climbs from 344 to 358 s between 41 and 55 s while the q feedback flies η ≈ 0.6–0.9, and
+//! from ≈ 56 s every warm start diverges (initial defects 10–500) and every cold start stalls.
+//! With perfect wind knowledge (the vehicle flying the told profile) the same flight has no
+//! failure to 62 s and t_f moves 341.8 → 344.0 s; removing the wind-rate term from the q
+//! feedback does not help. The cause is not found yet; the test
+//! `fly_x33_i51_6_wind_pair_inserts_on_target` is `#[ignore]`d until it is.
 
 use std::time::Instant;
 

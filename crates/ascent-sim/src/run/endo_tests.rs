@@ -57,6 +57,9 @@ fn print(r: &FlyReport) {
     let mean_it =
         warm.iter().map(|c| c.n_iterations as f64).sum::<f64>() / warm.len().max(1) as f64;
     let mean_wall = warm.iter().map(|c| c.wall_s).sum::<f64>() / warm.len().max(1) as f64;
+    let max_warm_it = warm.iter().map(|c| c.n_iterations).max().unwrap_or(0);
+    let max_warm_wall = warm.iter().map(|c| c.wall_s).fold(0.0, f64::max);
+    eprintln!("  warm cycles: max {max_warm_it} iterations, max {:.1} ms", max_warm_wall * 1e3);
     eprintln!(
         "{} wind {:?}: {:?} at {:.3} s, m_f {:.1} kg; dr {:?} m, dv {:?} m/s, di {:?} deg, dfpa {:?} deg; \
          cycles {} (warm {}, cold {}, hold {}, early {}, failed {}), iterations mean(warm) {mean_it:.2} max {}, \
