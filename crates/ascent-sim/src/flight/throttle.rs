@@ -145,11 +145,11 @@ mod tests {
         assert_eq!(law.throttle(&heavy), 1.0);
         let rising = ThrottleInputs {
             q_pa: 17_900.0,
-            q_rate: Some(ascent_endo::QRate { a_q_pa_s: 400.0, b_q_pa_s: 0.0 }),
+            q_rate: Some(ascent_endo::QRate { a_q_pa_s: 200.0, b_q_pa_s: 0.0 }),
             ..heavy
         };
         let eta = law.throttle(&rising);
-        assert!((17_900.0 + 400.0 * eta - 18_000.0).abs() < 1e-9, "eta {eta}");
+        assert!((17_900.0 + 200.0 * eta - 18_000.0).abs() < 1e-9, "eta {eta}");
         let fast = ThrottleInputs {
             q_rate: Some(ascent_endo::QRate { a_q_pa_s: 400.0, b_q_pa_s: 5000.0 }),
             ..rising
