@@ -71,7 +71,9 @@
 //! from ≈ 56 s every warm start diverges (initial defects 10–500) and every cold start stalls.
 //! With perfect wind knowledge (the vehicle flying the told profile) the same flight has no
 //! failure to 62 s and t_f moves 341.8 → 344.0 s; removing the wind-rate term from the q
-//! feedback does not help. The cause is not found yet; the test
+//! feedback does not help, and neither does removing the q limit altogether (t_f then climbs
+//! 345.7 → 384.7 s between 36 and 54 s and the cycles fail from 55 s): the runaway comes from
+//! the told/actual profile difference (3–5 m/s below 6 km for pair 0), not from the throttle. The cause is not found yet; the test
 //! `fly_x33_i51_6_wind_pair_inserts_on_target` is `#[ignore]`d until it is.
 
 use std::time::Instant;
