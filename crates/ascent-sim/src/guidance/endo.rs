@@ -73,7 +73,11 @@
 //! failure to 62 s and t_f moves 341.8 → 344.0 s; removing the wind-rate term from the q
 //! feedback does not help, and neither does removing the q limit altogether (t_f then climbs
 //! 345.7 → 384.7 s between 36 and 54 s and the cycles fail from 55 s): the runaway comes from
-//! the told/actual profile difference (3–5 m/s below 6 km for pair 0), not from the throttle. The cause is not found yet; the test
+//! the told/actual profile difference (3–5 m/s below 6 km for pair 0), not from the throttle.
+//! [`AttitudeLaw::FirstNode`] delays it (t_f 342.2 → 343.6 s from 31 to 47 s, then 343.9 →
+//! 379.8 s from 48 to 67 s, failures from 68 s): it looks like a guidance/vehicle feedback
+//! instability excited by the wind mismatch; next steps: log the predicted vs flown state per
+//! cycle, try more nodes and a smaller attitude-command bandwidth. The cause is not found yet; the test
 //! `fly_x33_i51_6_wind_pair_inserts_on_target` is `#[ignore]`d until it is.
 
 use std::time::Instant;
