@@ -124,7 +124,7 @@ fn fly_case40_enters_the_terminal_phase_when_convergence_is_lost() {
     let standard = fly(&mission("exo/case-40.ron"), &FlyOptions::standard()).unwrap();
     assert!(standard.inserted && standard.converged, "{:?}", standard.outcome);
     assert_eq!(standard.guidance.n_failures, 0);
-    let short_hold = FlyOptions { terminal_hold_s: 5.0, ..FlyOptions::standard() };
+    let short_hold = FlyOptions { terminal_hold_s: Some(5.0), ..FlyOptions::standard() };
     let r = fly(&mission("exo/case-40.ron"), &short_hold).unwrap();
     assert!(r.inserted && r.converged, "{:?}", r.outcome);
     assert_eq!(r.guidance.n_failures, 0);
