@@ -31,10 +31,10 @@ use ascent_modes::{FiveConstraint, FourConstraint};
 use nalgebra::Vector3;
 use std::sync::Arc;
 
-/// Launch mass, kg (vehicle fixture: dry 37,557 + propellant 102,369, [E] first estimate).
+/// Launch mass, kg (vehicle fixture: dry 31,000 + propellant 108,926; [E] from Table 1).
 pub const LAUNCH_MASS_KG: f64 = 139_926.0;
-/// Dry mass, kg (report Table 4 empty weight).
-pub const DRY_MASS_KG: f64 = 37_557.0;
+/// Dry mass, kg (vehicle fixture: the low end of the X-33's public dry + residuals, [C]).
+pub const DRY_MASS_KG: f64 = 31_000.0;
 /// Vacuum thrust of one XRS-2200 with the doubled I_sp ("Super X-33"), N — report Table 4 / 2.
 pub const THRUST_VAC_PER_ENGINE_NEWTON: f64 = 1_151_500.0;
 /// Number of engines.

@@ -98,6 +98,20 @@ pub fn text(r: &EndoVvRecord) -> String {
             m0.dry_mass_kg,
             below.join(", ")
         ));
+    } else {
+        let reserves: Vec<String> = ok
+            .iter()
+            .map(|m| format!("{} {:.0} kg", m.name, m.open_loop.m_f_kg - m.dry_mass_kg))
+            .collect();
+        s.push_str(&format!(
+            "4. **Propellant reserve.** The §6.2 problem, like the report's, prescribes m(t) and has \
+             no propellant bound; the vehicle's dry mass ({:.0} kg, the low end of the X-33's public \
+             dry + residuals, `fixtures/vehicles/x33-surrogate.ron`) only decides whether a flight \
+             can finish the burn. Propellant left at the open-loop insertion: {}. (Table 4's Super \
+             X-33 empty weight, 37,557 kg, used at first, left every mission 2.9–3.7 t short.)\n",
+            m0.dry_mass_kg,
+            reserves.join(", ")
+        ));
     }
     let mf = |n: &str| ok.iter().find(|m| m.name == n).map(|m| m.open_loop.m_f_kg);
     if let (Some(a), Some(b), Some(c)) =

@@ -266,9 +266,11 @@ impl EndoGuidance {
                 }
             }
         }
+        // A cold retry mid-flight starts the t_f search at the last good solution's t_f.
+        let hint = self.last.as_ref().map(Solution::final_time_s).filter(|&tf| tf > t_s);
         let s = self
             .setup
-            .solve_cold(t_s, r, v, m, status.core_propellant_kg, n)
+            .solve_cold(t_s, r, v, m, status.core_propellant_kg, n, hint)
             .map_err(endo_failure)?;
         Ok((s, CycleKind::Cold))
     }

@@ -118,7 +118,7 @@ pub fn plan_endo(
     let start = Instant::now();
     let n = setup.plan_nodes;
     let solution = setup
-        .solve_cold(fs.t_s, &fs.r_eci_m, &fs.v_eci_m_s, fs.mass_kg, propellant_kg, n)
+        .solve_cold(fs.t_s, &fs.r_eci_m, &fs.v_eci_m_s, fs.mass_kg, propellant_kg, n, None)
         .map_err(|source| RunError::EndoSolve { file: file.clone(), source })?;
     let wall_time_s = start.elapsed().as_secs_f64();
     let dcm_eci_p = setup.dcm_p_eci.transpose();

@@ -88,10 +88,14 @@ pub const NEWTON_ACCEPTABLE_ND: f64 = 1e-7;
 pub const ENERGY_TOLERANCE_ND: f64 = 1e-7;
 
 /// Offsets of the cold-start t_f guesses from [`EndoSetup::burnout_time_s`], s, tried in
-/// order until one converges: the §6.1 secant from a cold start is sensitive to its first t_f
-/// (measured: x33-i28.5 at t = 5 s fails from the burnout guess, 20 secant steps, and
-/// converges from the t = 6 s state).
-pub const COLD_FINAL_TIME_OFFSETS_S: [f64; 4] = [0.0, 10.0, -10.0, 20.0];
+/// order until one converges (after the caller's hint, if any): the §6.1 secant from a cold
+/// start is sensitive to its first t_f (measured on x33-i28.5, burnout ≈ 365 s, optimum
+/// 342.8 s: the list [0, +10, −10, +20] gave 6 failed cycles, this one none). Burnout is an
+/// upper bound of t_f when the mission
+/// enforces the propellant load, so the search goes down from it first; the positive offsets
+/// serve missions that do not (`enforce_last_stage_propellant: false`).
+pub const COLD_FINAL_TIME_OFFSETS_S: [f64; 8] =
+    [0.0, -10.0, -20.0, -30.0, -45.0, -60.0, 10.0, 20.0];
 
 /// The wind pair flown by an endo mission: the profile told to the guidance and the one the
 /// vehicle flies through (report §6.3).
@@ -253,8 +257,9 @@ impl EndoSetup {
     }
 
     /// Cold solve (§5.4 guess, continuation, §6.1 secant) from an ECI state with `n_intervals`
-    /// mesh intervals, t_f started at [`Self::burnout_time_s`] and, if that fails, at the
-    /// offsets [`COLD_FINAL_TIME_OFFSETS_S`] from it.
+    /// mesh intervals, t_f started at `tf_hint_s` (e.g. the last good solution's t_f, when a
+    /// warm start has failed mid-flight), then at [`Self::burnout_time_s`] and the offsets
+    /// [`COLD_FINAL_TIME_OFFSETS_S`] from it.
     ///
     /// # Errors
     /// The endo solver's error of the last attempt.
@@ -266,6 +271,7 @@ impl EndoSetup {
         mass_kg: f64,
         propellant_kg: f64,
         n_intervals: usize,
+        tf_hint_s: Option<f64>,
     ) -> Result<Solution, EndoError> {
         let model = self.model(t_s, mass_kg)?;
         let init = self.initial_state(t_s, r_eci_m, v_eci_m_s);
@@ -273,8 +279,9 @@ impl EndoSetup {
         let tf = self.burnout_time_s(t_s, mass_kg, propellant_kg);
         let opts = self.final_time_options(n_intervals);
         let mut last = None;
-        for dt in COLD_FINAL_TIME_OFFSETS_S {
-            let tf_guess = tf + dt;
+        let guesses =
+            tf_hint_s.into_iter().chain(COLD_FINAL_TIME_OFFSETS_S.iter().map(|dt| tf + dt));
+        for tf_guess in guesses {
             if tf_guess <= t_s {
                 continue;
             }
