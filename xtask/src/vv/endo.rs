@@ -1,4 +1,4 @@
-//! `cargo xtask vv endo [--check]`: the open-loop V&V of the endo-atmospheric guidance, report
+//! `cargo xtask vv endo [--check]`: the V&V of the endo-atmospheric guidance — open loop, report
 //! §6.2 Table 1. The three X-33 missions of `fixtures/missions/endo/` are built from their
 //! mission files ([`super::endo_model`]) and solved cold (the §5.4 vacuum guess, density
 //! continuation, the §6.1 secant on t_f) at the mission's `plan_nodes` (100) intervals, then
@@ -334,14 +334,17 @@ pub fn build() -> anyhow::Result<EndoVvRecord> {
             collocation: colloc.get(name).copied(),
         });
     }
-    let targets = targets(&missions);
     let launch_mass_study = launch_mass_study(&root, &missions[0])?;
+    let closed_loop_calm = super::endo_closed::table2(&root);
+    let mut targets = targets(&missions);
+    targets.push(closed_loop_target(&closed_loop_calm));
     Ok(EndoVvRecord {
         schema: SCHEMA,
         generated_by: "cargo xtask vv endo".into(),
         missions,
         targets,
         launch_mass_study,
+        closed_loop_calm,
         runtime_s: clock.elapsed().as_secs_f64(),
     })
 }
@@ -400,6 +403,30 @@ pub fn targets(ms: &[Mission]) -> Vec<TargetRow> {
         pass: Some(worst_qa <= 1.0 + PATH_TARGET && worst_acc <= 1.0 + PATH_TARGET),
     });
     t
+}
+
+/// The issue's closed-loop target over the calm flights of Table 2.
+pub fn closed_loop_target(rows: &[super::endo_closed::ClosedLoopRow]) -> TargetRow {
+    use super::endo_closed::{DI_TARGET_DEG, DR_TARGET_M, DV_TARGET_M_S};
+    let ok = rows.iter().filter(|r| r.meets_targets()).count();
+    let worst = |f: &dyn Fn(&super::endo_closed::ClosedLoopRow) -> f64| {
+        rows.iter().map(|r| f(r).abs()).fold(0.0, f64::max)
+    };
+    TargetRow {
+        requirement: format!(
+            "every closed-loop flight without wind reaches orbit with |Δr| < {DR_TARGET_M} m, \
+             |ΔV| < {DV_TARGET_M_S} m/s, |Δi| < {DI_TARGET_DEG:e}° and zero failed guidance cycles"
+        ),
+        measured: format!(
+            "{ok}/{} flights; max |Δr| {:.2e} m, |ΔV| {:.2e} m/s, |Δi| {:.1e}°, failed cycles {}",
+            rows.len(),
+            worst(&|r| r.d_r_m),
+            worst(&|r| r.d_v_m_s),
+            worst(&|r| r.d_i_deg),
+            rows.iter().map(|r| r.failed_cycles).sum::<usize>()
+        ),
+        pass: Some(ok == rows.len() && !rows.is_empty()),
+    }
 }
 
 /// The command.

@@ -30,7 +30,39 @@ pub fn drifts(committed: &EndoVvRecord, new: &EndoVvRecord) -> Vec<String> {
             None => out.push(format!("{}: not in the committed docs/vv/endo.json", n.name)),
         }
     }
+    for n in &new.closed_loop_calm {
+        let id = format!("{} closed loop", n.mission);
+        match committed.closed_loop_calm.iter().find(|c| c.mission == n.mission) {
+            Some(c) => closed_loop_drifts(c, n, &id, &mut out),
+            None => out.push(format!("{id}: not in the committed docs/vv/endo.json")),
+        }
+    }
     out
+}
+
+/// Closed-loop flights: the same outcome, t_f and m_f within the open-loop tolerances, no new
+/// failed cycles, insertion errors inside the targets.
+fn closed_loop_drifts(
+    c: &super::endo_closed::ClosedLoopRow,
+    n: &super::endo_closed::ClosedLoopRow,
+    id: &str,
+    out: &mut Vec<String>,
+) {
+    if c.inserted != n.inserted {
+        out.push(format!("{id}: inserted changed from {} to {}", c.inserted, n.inserted));
+        return;
+    }
+    close(out, id, "t_f (s)", c.t_f_s, n.t_f_s, TF_TOL_S);
+    close(out, id, "m_f (kg)", c.m_f_kg, n.m_f_kg, MF_TOL_KG);
+    if n.failed_cycles > c.failed_cycles {
+        out.push(format!(
+            "{id}: failed cycles grew from {} to {}",
+            c.failed_cycles, n.failed_cycles
+        ));
+    }
+    if c.meets_targets() && !n.meets_targets() {
+        out.push(format!("{id}: no longer meets the closed-loop insertion targets"));
+    }
 }
 
 fn close(out: &mut Vec<String>, id: &str, what: &str, old: f64, new: f64, tol: f64) {
@@ -163,6 +195,7 @@ mod tests {
             }],
             targets: vec![],
             launch_mass_study: None,
+            closed_loop_calm: Vec::new(),
             runtime_s: 1.0,
         }
     }

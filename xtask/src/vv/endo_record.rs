@@ -234,6 +234,9 @@ pub struct EndoVvRecord {
     pub targets: Vec<TargetRow>,
     /// Launch-mass sensitivity (None if a solve failed).
     pub launch_mass_study: Option<LaunchMassStudy>,
+    /// Table 2 (§6.3): closed loop without wind, one entry per mission.
+    #[serde(default)]
+    pub closed_loop_calm: Vec<super::endo_closed::ClosedLoopRow>,
     /// Wall time of the run, s (informative).
     pub runtime_s: f64,
 }

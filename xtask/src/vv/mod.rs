@@ -15,6 +15,7 @@ mod crosscheck;
 mod discussion;
 mod drift;
 mod endo;
+mod endo_closed;
 mod endo_discussion;
 mod endo_drift;
 mod endo_export;
