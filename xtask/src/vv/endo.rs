@@ -1,5 +1,5 @@
 //! `cargo xtask vv endo [--check]`: the V&V of the endo-atmospheric guidance — open loop, report
-//! §6.2 Table 1. The three X-33 missions of `fixtures/missions/endo/` are built from their
+//! §6.2 Table 1, and closed loop without wind, §6.3 Table 2 ([`super::endo_closed`]). The three X-33 missions of `fixtures/missions/endo/` are built from their
 //! mission files ([`super::endo_model`]) and solved cold (the §5.4 vacuum guess, density
 //! continuation, the §6.1 secant on t_f) at the mission's `plan_nodes` (100) intervals, then
 //! joined with the report's FD / SOCS / DIDO columns and the independent CasADi + IPOPT
