@@ -201,10 +201,11 @@ pub fn render(r: &EndoVvRecord) -> String {
         }
         let _ = writeln!(
             w,
-            "\nThe report's closed loop loses 445 kg (51.6°) against its own open loop, mostly to the \
-             q ≤ q_max throttle bucket, which the open-loop Table 1 problem does not have; the column \
-             \"Δm_f vs our Table 1\" is our counterpart. The systematic ΔV of about +0.011 m/s comes \
-             from the 10 s terminal hold (the last solution flown open loop)."
+            "\nThe report's closed loop ends 445 kg (51.6°) below its open-loop FD solution; its SOCS \
+             columns put 183 kg of that on the q ≤ q_max constraint (Table 1 vs Table 2 SOCS), which \
+             the open-loop Table 1 problem does not have. The column \"Δm_f vs our Table 1\" is our \
+             counterpart. The systematic ΔV of about +0.011 m/s comes from the 10 s terminal hold (the \
+             last solution flown open loop)."
         );
     }
 
