@@ -8,9 +8,12 @@
 //! held fixed during a dog-leg pass (so the system solved is one smooth function of z) and
 //! updated between passes from the converged trajectory; the passes stop when no ω changes by
 //! more than `omega_rel_tol` (relative). Because the unknowns are the physical state and
-//! costate at the nodes, the converged z of one pass is a near-solution of the next (2–4 passes,
-//! the later ones taking 1–3 iterations). The number of Milne panels of each burn
-//! ([`crate::burn`]) is refreshed the same way.
+//! costate at the nodes, the converged z of one pass is a near-solution of the next (cold: 4–7
+//! passes, the later ones taking 1–3 iterations; a warm cycle usually needs one, because the
+//! warm start re-predicts the ω of the arc in flight). The passes between the first and the
+//! last stop at a residual tolerance of 1e-4 × the last relative ω change: their system is
+//! about to change by that much. The number of Milne panels of each burn ([`crate::burn`]) is
+//! refreshed the same way.
 
 use crate::burn::{BurnModel, n_sub_for};
 use crate::coast::CoastModel;
@@ -118,14 +121,7 @@ impl<'p> Setup<'p> {
 
 /// ω_k from the mean of each arc's start and end radius at z (μ = 1: ω = r̄^(−3/2)).
 pub(crate) fn omegas_at(sys: &Shooting<'_>, z: &DVector<f64>) -> Result<Vec<f64>, ExoError> {
-    let ev = sys.evaluate(z, false)?;
-    Ok(ev
-        .iter()
-        .map(|e| {
-            let rbar = 0.5 * (block(&e.y0, 0).norm() + block(&e.map.y1, 0).norm());
-            rbar.powf(-1.5)
-        })
-        .collect())
+    Ok(sys.arc_radii(z)?.iter().map(|(a, b)| (0.5 * (a + b)).powf(-1.5)).collect())
 }
 
 pub(crate) fn validate(options: &SolverOptions) -> Result<(), ExoError> {
@@ -161,7 +157,13 @@ type Attempt = (f64, usize, DVector<f64>, Vec<f64>, ExoError);
 /// Iteration budget of each cold-start seed in the first round (see [`solve`]).
 const EXPLORE_ITERATIONS: usize = 60;
 
-/// Runs the ω-update passes from (z, ω) with the given dog-leg options.
+/// Residual tolerance of an intermediate ω pass relative to the last ω change (see [`passes`]).
+const LOOSE_PASS_FACTOR: f64 = 1e-4;
+
+/// Runs the ω-update passes from (z, ω) with the given dog-leg options. The first pass and the
+/// last (the one after which ω changes by at most `omega_rel_tol`) are solved to the full
+/// residual tolerance; the passes between, whose ω is about to change by `change` (relative),
+/// stop at max(tolerance, 1e-4·change).
 pub(crate) fn passes(
     setup: &Setup<'_>,
     mode: &dyn TerminalConditions,
@@ -182,11 +184,16 @@ pub(crate) fn passes(
     };
     let mut used = omegas.clone();
     let mut prev_step: Vec<f64> = Vec::new();
-    for _ in 0..options.max_passes {
+    // Residual tolerance of the current pass (loosened while ω is still moving, see below).
+    let mut pass_options = *dogleg_options;
+    for pass in 0..options.max_passes {
         let n = z.len();
         used.clone_from(&omegas);
+        if pass + 1 == options.max_passes {
+            pass_options.residual_tol = dogleg_options.residual_tol;
+        }
         let sys = Shooting::new(setup.r0, setup.v0, setup.arcs(&omegas, z[n - 1]), mode);
-        let rep = match dogleg::solve(&sys, &z, dogleg_options) {
+        let rep = match dogleg::solve(&sys, &z, &pass_options) {
             Ok(rep) => rep,
             Err(e) => return (Err(e), stats, None),
         };
@@ -204,6 +211,8 @@ pub(crate) fn passes(
             };
             return (Err(e), stats, Some((rep.z, used)));
         }
+        // A loose pass may still have met the full tolerance (Newton overshoots it).
+        let full_tol = rep.residual.amax() <= dogleg_options.residual_tol;
         z = rep.z;
         let new = match omegas_at(&sys, &z) {
             Ok(w) => w,
@@ -229,7 +238,16 @@ pub(crate) fn passes(
         }
         prev_step = step;
         if change <= options.omega_rel_tol && n_sub_old == n_sub_new {
-            return (Ok((z, used)), stats, None);
+            if full_tol {
+                return (Ok((z, used)), stats, None);
+            }
+            // ω has settled during a loose pass: one more pass at the full tolerance.
+            pass_options.residual_tol = dogleg_options.residual_tol;
+        } else {
+            // While ω still moves by `change`, the next system differs from this one by about
+            // that much; solving it below LOOSE_PASS_FACTOR·change is wasted work (the last
+            // pass, with ω settled, always runs at the full tolerance).
+            pass_options.residual_tol = dogleg_options.residual_tol.max(LOOSE_PASS_FACTOR * change);
         }
     }
     // The last pass converged but ω still moved: return the ω that z solves exactly.
@@ -329,8 +347,14 @@ pub fn solve(
     let mut best: Option<Attempt> = None;
     let mut last_error = None;
     for (seed, cand) in candidates.into_iter().take(options.max_attempts).enumerate() {
-        let (outcome, stats, last) =
-            passes(&setup, mode, cand.z, cand.omegas, options, &explore, seed);
+        let (z, omegas) = match cand.guess(&setup, mode) {
+            Ok(g) => g,
+            Err(e) => {
+                last_error = Some(e);
+                continue;
+            }
+        };
+        let (outcome, stats, last) = passes(&setup, mode, z, omegas, options, &explore, seed);
         let t = add(&stats);
         match outcome {
             Ok((z, omegas)) => return finish(z, omegas, stats, t),

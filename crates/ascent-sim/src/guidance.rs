@@ -1,5 +1,8 @@
 //! # Closed-loop exo-atmospheric guidance: [`ExoGuidance`]
 //!
+//! (The endo-atmospheric guidance is [`endo::EndoGuidance`]; it shares the cycle records and
+//! counters defined here, [`CycleRecord`] and [`GuidanceStats`].)
+//!
 //! The report's exo guidance in the loop (§7–8, §11): at every guidance cycle (1 Hz) the whole
 //! remaining burn/coast sequence is re-solved by `ascent-exo` from the navigation state, warm
 //! started from the previous cycle's solution ([`ascent_exo::solve_warm`]; a cold
@@ -32,13 +35,16 @@
 //! inserts within 0.1 mm either way, case 39 within 6 cm. Default [`DEFAULT_TERMINAL_HOLD_S`]
 //! = 10 s, the value the exo crate's own closed-loop harness uses.
 //!
-//! Where the degeneration starts depends on the target: case 40 (Mode 46, γ* = −2°) loses
-//! convergence at t_go ≈ 11 s. So the terminal phase also starts early when a final-burn solve
-//! fails with less than [`ExoGuidanceOptions::terminal_window_s`] (default
-//! [`DEFAULT_TERMINAL_WINDOW_S`] = 30 s) to go: that cycle is recorded as
-//! [`CycleKind::EarlyHold`] (counted in [`GuidanceStats::n_early_hold`], not as a failure —
-//! it returns a valid command, the held law) and the last good solution is flown to its
-//! cut-off. A failure earlier in the flight is a failure (counted, retried cold next cycle).
+//! Where the degeneration starts depends on the target: case 40 (Mode 46, γ* = −2°) lost
+//! convergence at t_go ≈ 11 s before the exo-speed changes of `ascent-exo` (LU steps, the ω of
+//! the arc in flight re-predicted by the warm start), and now loses it between t_go = 10 s and
+//! 5 s (test `fly_case40_enters_the_terminal_phase_when_convergence_is_lost`, 5 s hold). So the
+//! terminal phase also starts early when a final-burn solve fails with less than
+//! [`ExoGuidanceOptions::terminal_window_s`] (default [`DEFAULT_TERMINAL_WINDOW_S`] = 30 s) to
+//! go: that cycle is recorded as [`CycleKind::EarlyHold`] (counted in
+//! [`GuidanceStats::n_early_hold`], not as a failure — it returns a valid command, the held
+//! law) and the last good solution is flown to its cut-off. A failure earlier in the flight is
+//! a failure (counted, retried cold next cycle).
 //!
 //! ## Staging
 //! Each cycle rebuilds the problem from the simulator's discrete state ([`VehicleStatus`]):
@@ -555,6 +561,13 @@ impl Guidance for ExoGuidance {
         }
     }
 }
+
+pub mod endo;
+
+pub use endo::{
+    AttitudeLaw, DEFAULT_ENDO_TERMINAL_HOLD_S, DEFAULT_ENDO_TERMINAL_WINDOW_S, EndoGuidance,
+    EndoGuidanceOptions, VerticalRise, vertical_command,
+};
 
 #[cfg(test)]
 mod tests;
