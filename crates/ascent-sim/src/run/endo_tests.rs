@@ -159,3 +159,28 @@ fn endo_bad_inputs_are_typed_errors() {
     let bad_hold = FlyOptions { terminal_hold_s: Some(-1.0), ..FlyOptions::standard() };
     assert!(matches!(fly(&m, &bad_hold), Err(RunError::InvalidOption { .. })));
 }
+
+/// Diagnostic (ignored): pair `ASCENT_DIAG_PAIR` (default 0) with the guidance told exactly the
+/// profile the vehicle flies (`ASCENT_DIAG_PERFECT=smoothed|raw`), or the library pair.
+#[test]
+#[ignore = "diagnostic flight, prints per-cycle traces"]
+fn diag_wind_flight() {
+    let index: usize =
+        std::env::var("ASCENT_DIAG_PAIR").ok().and_then(|s| s.parse().ok()).unwrap_or(0);
+    let lib = crate::wind_library::load_library(&fixtures().join("winds/ksc-february-114.ron"))
+        .unwrap();
+    let pair = lib[index].clone();
+    let pair = match std::env::var("ASCENT_DIAG_PERFECT").as_deref() {
+        Ok("smoothed") => ascent_models::wind::WindPair::same(pair.guidance),
+        Ok("raw") => ascent_models::wind::WindPair::same(pair.actual),
+        _ => pair,
+    };
+    let m = std::env::var("ASCENT_DIAG_MISSION").unwrap_or_else(|_| "endo/x33-i51.6.ron".into());
+    let r = super::fly_endo::fly_endo_with_wind(
+        &mission(&m),
+        &FlyOptions::standard(),
+        Some(crate::setup::FlownWind { index, pair }),
+    )
+    .unwrap();
+    print(&r);
+}

@@ -84,8 +84,22 @@ fn load_pairs(mission: &MissionConfig, library: &Path) -> Result<Vec<WindPair>, 
 /// # Errors
 /// As [`super::fly`]; [`RunError::Wind`] for a wind pair that cannot be resolved.
 pub fn fly_endo(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, RunError> {
-    let wall = Instant::now();
     let wind = resolve_wind(mission, options)?;
+    fly_endo_with_wind(mission, options, wind)
+}
+
+/// [`fly_endo`] with the wind pair given directly (`None`: calm), e.g. a pair whose guidance
+/// and actual profiles are the same (perfect wind knowledge, §6.3); `options.wind_pair` and
+/// `options.wind_library` are ignored.
+///
+/// # Errors
+/// As [`fly_endo`].
+pub fn fly_endo_with_wind(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    wind: Option<FlownWind>,
+) -> Result<FlyReport, RunError> {
+    let wall = Instant::now();
     let wind_pair = wind.as_ref().map(|w| w.index);
     let setup = endo_setup(mission, wind)?;
     let file = mission.file.clone();
