@@ -31,7 +31,7 @@ mod tests;
 use std::path::PathBuf;
 
 pub use fly::{FlownArc, FlyOptions, FlyReport, PathLimits, fly};
-pub use fly_endo::{fly_endo, resolve_wind};
+pub use fly_endo::{fly_endo, fly_endo_with_wind, resolve_wind};
 pub use insertion::{Insertion, InsertionErrors, insertion_errors};
 pub use output::{
     FIGURE_FILE, GEODETIC_ALT_M, TRAJECTORY_FILE, write_atmospheric_outputs, write_outputs,

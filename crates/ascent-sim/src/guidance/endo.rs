@@ -82,7 +82,7 @@
 
 use std::time::Instant;
 
-use ascent_endo::{EndoError, Solution, WindField};
+use ascent_endo::{EndoError, Solution};
 use nalgebra::Vector3;
 
 use super::{CycleKind, CycleRecord, GuidanceStats};
@@ -91,6 +91,8 @@ use crate::flight::{
     VehicleStatus,
 };
 use crate::setup::EndoSetup;
+
+mod diag;
 
 /// Default terminal hold of the endo guidance, s (module doc; measured in the crate docs).
 pub const DEFAULT_ENDO_TERMINAL_HOLD_S: f64 = 10.0;
@@ -240,7 +242,7 @@ impl EndoGuidance {
         &self.setup
     }
 
-    fn n_intervals(&self) -> usize {
+    pub(super) fn n_intervals(&self) -> usize {
         self.options.nodes.unwrap_or(self.setup.nodes)
     }
 
@@ -325,85 +327,6 @@ impl EndoGuidance {
             wall_s: start.elapsed().as_secs_f64(),
         });
         cmd
-    }
-
-    /// Diagnostic line per solved cycle (env `ASCENT_ENDO_TRACE`): the previous solution's
-    /// prediction at `t_s` vs the navigation state, the new t_f, the first node's α and qα, and
-    /// the told vs actual wind at the vehicle.
-    fn trace(&self, t_s: f64, nav: &NavState, status: &VehicleStatus, sol: &Solution, kind: CycleKind) {
-        let r_p = self.setup.dcm_p_eci.apply(&nav.r_eci_m);
-        let v_p = self.setup.dcm_p_eci.apply(&nav.v_eci_m_s);
-        let (mut dr, mut dv, mut dspeed, mut dalt) = (f64::NAN, f64::NAN, f64::NAN, f64::NAN);
-        if let Some(prev) = &self.last
-            && let Some(w) = prev.nodes.windows(2).find(|w| w[0].time_s <= t_s && t_s <= w[1].time_s)
-        {
-            let (a, b) = (&w[0], &w[1]);
-            let h = b.time_s - a.time_s;
-            let s = (t_s - a.time_s) / h;
-            let (h00, h10, h01, h11) = (
-                2.0 * s.powi(3) - 3.0 * s * s + 1.0,
-                s.powi(3) - 2.0 * s * s + s,
-                -2.0 * s.powi(3) + 3.0 * s * s,
-                s.powi(3) - s * s,
-            );
-            let rp = a.position_m * h00 + a.velocity_m_s * (h10 * h) + b.position_m * h01
-                + b.velocity_m_s * (h11 * h);
-            let vp = a.velocity_m_s * (1.0 - s) + b.velocity_m_s * s;
-            dr = (r_p - rp).norm();
-            dv = (v_p - vp).norm();
-            dspeed = v_p.norm() - vp.norm();
-            dalt = r_p.norm() - rp.norm();
-        }
-        let told = self.setup.guidance_wind.wind(&r_p).velocity_m_s;
-        let actual = self.setup.wind.as_ref().map_or(Vector3::zeros(), |w| {
-            let pw = ascent_endo::ProfileWind {
-                profile: w.pair.actual.clone(),
-                pole_unit: self.setup.north_p,
-                surface_radius_m: self.setup.surface_radius_m,
-            };
-            pw.wind(&r_p).velocity_m_s
-        });
-        let n0 = &sol.nodes[0];
-        let n1 = &sol.nodes[1];
-        if std::env::var_os("ASCENT_ENDO_COLDCHECK").is_some() && (t_s as i64) % 3 == 0 {
-            let c = self.setup.solve_cold(
-                t_s,
-                &nav.r_eci_m,
-                &nav.v_eci_m_s,
-                nav.mass_kg,
-                status.core_propellant_kg,
-                self.n_intervals(),
-            );
-            match c {
-                Ok(c) => eprintln!(
-                    "COLDCHECK t {t_s:.0}: cold tf {:.3} (warm {:.3}), a0 {:.2} vs {:.2} deg, m_f {:.1} vs {:.1}",
-                    c.final_time_s(),
-                    sol.final_time_s(),
-                    c.nodes[0].alpha_rad.to_degrees(),
-                    n0.alpha_rad.to_degrees(),
-                    c.nodes.last().map_or(f64::NAN, |n| n.mass_kg),
-                    sol.nodes.last().map_or(f64::NAN, |n| n.mass_kg),
-                ),
-                Err(e) => eprintln!("COLDCHECK t {t_s:.0}: cold failed {e}"),
-            }
-        }
-        let lim = self.setup.q_alpha_limit_pa_rad.unwrap_or(f64::INFINITY);
-        eprintln!(
-            "TRACE t {t_s:.0} {kind:?} it {} E {:.1e} tf {:.3} | pred err |dr| {dr:.1} m dalt {dalt:.1} m |dv| {dv:.2} dspeed {dspeed:.3} m/s | alt {:.0} | a0 {:.2} deg qa0 {:.0}{} a1 {:.2} qa1 {:.0}{} q0 {:.0} | wind told-actual {:.2} m/s (told {:.1})",
-            sol.counters.newton_iterations,
-            sol.newton.residual_norm,
-            sol.final_time_s(),
-            r_p.norm() - self.setup.surface_radius_m,
-            n0.alpha_rad.to_degrees(),
-            n0.q_alpha_pa_rad,
-            if n0.q_alpha_pa_rad.abs() >= 0.999 * lim { "*" } else { "" },
-            n1.alpha_rad.to_degrees(),
-            n1.q_alpha_pa_rad,
-            if n1.q_alpha_pa_rad.abs() >= 0.999 * lim { "*" } else { "" },
-            n0.q_pa,
-            (told - actual).norm(),
-            told.norm(),
-        );
     }
 
     fn record(&mut self, rec: CycleRecord) {
