@@ -92,6 +92,8 @@ use crate::flight::{
 };
 use crate::setup::EndoSetup;
 
+mod diag;
+
 /// Default terminal hold of the endo guidance, s (module doc; measured in the crate docs).
 pub const DEFAULT_ENDO_TERMINAL_HOLD_S: f64 = 10.0;
 
@@ -240,7 +242,7 @@ impl EndoGuidance {
         &self.setup
     }
 
-    fn n_intervals(&self) -> usize {
+    pub(super) fn n_intervals(&self) -> usize {
         self.options.nodes.unwrap_or(self.setup.nodes)
     }
 
@@ -379,6 +381,9 @@ impl Guidance for EndoGuidance {
             Ok((s, k, c))
         }) {
             Ok((sol, kind, cmd)) => {
+                if std::env::var_os("ASCENT_ENDO_TRACE").is_some() {
+                    self.trace(t_s, nav, status, &sol, kind);
+                }
                 self.record(CycleRecord {
                     t_s,
                     kind,
@@ -392,6 +397,9 @@ impl Guidance for EndoGuidance {
                 Ok(cmd)
             }
             Err(failure) => {
+                if std::env::var_os("ASCENT_ENDO_TRACE").is_some() {
+                    eprintln!("TRACE t {t_s:.0} FAILED {failure:?}");
+                }
                 let n_it = match &failure {
                     GuidanceFailure::NotConverged { n_iterations, .. } => *n_iterations,
                     _ => 0,
