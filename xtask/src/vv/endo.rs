@@ -340,8 +340,11 @@ pub fn build() -> anyhow::Result<EndoVvRecord> {
     }
     let launch_mass_study = launch_mass_study(&root, &missions[0])?;
     let closed_loop_calm = super::endo_closed::table2(&root);
+    let closed_loop_winds = super::endo_closed::table3(&root);
     let mut targets = targets(&missions);
-    targets.push(closed_loop_target(&closed_loop_calm));
+    targets.push(closed_loop_target(&closed_loop_calm, "without wind"));
+    targets
+        .push(closed_loop_target(&closed_loop_winds, "through winds (Table 3, perfect knowledge)"));
     Ok(EndoVvRecord {
         schema: SCHEMA,
         generated_by: "cargo xtask vv endo".into(),
@@ -349,6 +352,7 @@ pub fn build() -> anyhow::Result<EndoVvRecord> {
         targets,
         launch_mass_study,
         closed_loop_calm,
+        closed_loop_winds,
         runtime_s: clock.elapsed().as_secs_f64(),
     })
 }
@@ -410,7 +414,7 @@ pub fn targets(ms: &[Mission]) -> Vec<TargetRow> {
 }
 
 /// The issue's closed-loop target over the calm flights of Table 2.
-pub fn closed_loop_target(rows: &[super::endo_closed::ClosedLoopRow]) -> TargetRow {
+pub fn closed_loop_target(rows: &[super::endo_closed::ClosedLoopRow], what: &str) -> TargetRow {
     use super::endo_closed::{DI_TARGET_DEG, DR_TARGET_M, DV_TARGET_M_S};
     let ok = rows.iter().filter(|r| r.meets_targets()).count();
     let worst = |f: &dyn Fn(&super::endo_closed::ClosedLoopRow) -> f64| {
@@ -418,7 +422,7 @@ pub fn closed_loop_target(rows: &[super::endo_closed::ClosedLoopRow]) -> TargetR
     };
     TargetRow {
         requirement: format!(
-            "every closed-loop flight without wind reaches orbit with |Δr| < {DR_TARGET_M} m, \
+            "every closed-loop flight {what} reaches orbit with |Δr| < {DR_TARGET_M} m, \
              |ΔV| < {DV_TARGET_M_S} m/s, |Δi| < {DI_TARGET_DEG:e}° and zero failed guidance cycles"
         ),
         measured: format!(

@@ -3,11 +3,20 @@
 //! by `ascent_sim::run::fly` of the mission files — the same code path as `ascent fly` — and
 //! compared with the report's FD closed-loop and SOCS open-loop (with q ≤ q_max) columns.
 //!
-//! The report's numbers are typed in from the report text (Table 2); the surrogate vehicle makes
-//! ours differ (Table 1 discussion in `docs/vv/endo.md`).
+//! Table 3 (closed loop with winds) flies [`TABLE3_PAIRS`] pairs of the committed wind library
+//! per mission in the report's setting: "the same smoothed wind profile was used in both the
+//! guidance solution and simulation of the launch vehicle dynamics" (§6.3, perfect wind
+//! information), |qα| ≤ 1671.32 N·rad/m² (eq. 19). The harder case the report mentions only in
+//! words — the guidance told the smoothed profile while the vehicle flies the raw one of about
+//! two hours later — is `ascent fly --wind-pair N`; see the `ascent-sim` endo guidance doc.
+//!
+//! The report's numbers are typed in from the report text (Tables 2–3); the surrogate vehicle
+//! makes ours differ (Table 1 discussion in `docs/vv/endo.md`).
 
+use ascent_models::wind::WindPair;
 use ascent_sim::config::load_mission_file;
-use ascent_sim::run::{FlyOptions, fly};
+use ascent_sim::run::{FlyOptions, fly, fly_endo_with_wind};
+use ascent_sim::setup::FlownWind;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -145,8 +154,15 @@ fn nan_row(mission: &str, wind_pair: Option<usize>, error: String) -> ClosedLoop
     }
 }
 
-/// Flies mission `name` (its file under `fixtures/missions/endo/`) in closed loop, calm or
-/// through library pair `wind_pair`.
+/// The wind library of Table 3.
+pub const WIND_LIBRARY: &str = "fixtures/winds/ksc-february-114.ron";
+
+/// The library pairs flown per mission in Table 3 (the report flies ten per mission).
+pub const TABLE3_PAIRS: std::ops::Range<usize> = 0..10;
+
+/// Flies mission `name` (its file under `fixtures/missions/endo/`) in closed loop, calm
+/// (`wind_pair = None`) or with perfect knowledge of the smoothed profile of library pair
+/// `wind_pair` (guidance and vehicle, §6.3).
 pub fn fly_mission(root: &Path, name: &str, wind_pair: Option<usize>) -> ClosedLoopRow {
     let clock = std::time::Instant::now();
     let path = root.join(super::endo::mission_path(name));
@@ -154,12 +170,22 @@ pub fn fly_mission(root: &Path, name: &str, wind_pair: Option<usize>) -> ClosedL
         Ok(m) => m,
         Err(e) => return nan_row(name, wind_pair, e.to_string()),
     };
-    let opts = FlyOptions {
-        wind_pair,
-        wind_library: wind_pair.map(|_| root.join("fixtures/winds/ksc-february-114.ron")),
-        ..FlyOptions::standard()
+    let opts = FlyOptions::standard();
+    let flown = match wind_pair {
+        None => fly(&mission, &opts),
+        Some(i) => {
+            let pair = match ascent_sim::wind_library::load_library(&root.join(WIND_LIBRARY)) {
+                Ok(pairs) => pairs.into_iter().nth(i),
+                Err(e) => return nan_row(name, wind_pair, e.to_string()),
+            };
+            let Some(pair) = pair else {
+                return nan_row(name, wind_pair, format!("no pair {i} in {WIND_LIBRARY}"));
+            };
+            let wind = FlownWind { index: i, pair: WindPair::same(pair.guidance) };
+            fly_endo_with_wind(&mission, &opts, Some(wind))
+        }
     };
-    let r = match fly(&mission, &opts) {
+    let r = match flown {
         Ok(r) => r,
         Err(e) => return nan_row(name, wind_pair, e.to_string()),
     };
@@ -214,6 +240,74 @@ pub fn table2(root: &Path) -> Vec<ClosedLoopRow> {
         })
         .collect()
 }
+
+/// Table 3: each mission through each of [`TABLE3_PAIRS`] with perfect wind knowledge.
+pub fn table3(root: &Path) -> Vec<ClosedLoopRow> {
+    let mut rows = Vec::new();
+    for (name, _) in TABLE2 {
+        for i in TABLE3_PAIRS {
+            let row = fly_mission(root, name, Some(i));
+            eprintln!(
+                "{name} closed loop (pair {i}): {} t_f {:.3} s, m_f {:.1} kg, Δr {:+.2e} m, ΔV {:+.2e} \
+                 m/s, peak |qα| {:.0}, {} failed, {:.1} s",
+                if row.inserted { "inserted" } else { "NOT inserted" },
+                row.t_f_s,
+                row.m_f_kg,
+                row.d_r_m,
+                row.d_v_m_s,
+                row.peak_q_alpha_pa_rad,
+                row.failed_cycles,
+                row.wall_s
+            );
+            rows.push(row);
+        }
+    }
+    rows
+}
+
+/// The report's Table 3 (min, mean, max over its ten flights per mission) of the quantities we
+/// compare: Δr (m), ΔV (m/s), max |qα| (N·rad/m²), m_f (kg), t_f (s), Δa (km), Δi (°), Δγ (°).
+pub const TABLE3: [(&str, [[f64; 3]; 8]); 3] = [
+    (
+        "x33-i51.6",
+        [
+            [-0.0165, 0.0128, 0.107],
+            [0.1531, 0.2290, 0.3007],
+            [919.4, 1268.3, 1608.3],
+            [38010.4, 38131.1, 38238.5],
+            [326.51, 328.66, 331.21],
+            [0.2581, 0.3856, 0.5063],
+            [2.4e-5, 4.6e-5, 5.9e-5],
+            [-3.3e-4, 1.2e-4, 1.7e-3],
+        ],
+    ),
+    (
+        "x33-i28.5",
+        [
+            [-0.0115, 0.0152, 0.112],
+            [0.1625, 0.2352, 0.3327],
+            [694.2, 1157.8, 1641.8],
+            [38507.2, 38626.3, 38785.4],
+            [322.68, 326.77, 329.51],
+            [0.2735, 0.3961, 0.5602],
+            [-1.9e-6, -4.2e-7, 5.7e-7],
+            [-2.6e-4, 1.3e-4, 1.5e-3],
+        ],
+    ),
+    (
+        "x33-i51.6-raan-104",
+        [
+            [-0.0145, 0.0484, 0.117],
+            [0.1583, 0.1909, 0.25388],
+            [1085.3, 1255.8, 1690.3],
+            [37789.4, 37948.9, 38065.3],
+            [327.29, 329.66, 333.19],
+            [0.2665, 0.3215, 0.4275],
+            [-5.8e-4, -2.4e-4, 7.9e-5],
+            [-3.0e-4, 6.4e-4, 1.7e-3],
+        ],
+    ),
+];
 
 /// The report's Table 2 row of mission `name`.
 pub fn report_row(name: &str) -> Option<Table2Row> {

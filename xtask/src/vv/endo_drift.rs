@@ -31,9 +31,18 @@ pub fn drifts(committed: &EndoVvRecord, new: &EndoVvRecord) -> Vec<String> {
             None => out.push(format!("{}: not in the committed docs/vv/endo.json", n.name)),
         }
     }
-    for n in &new.closed_loop_calm {
-        let id = format!("{} closed loop", n.mission);
-        match committed.closed_loop_calm.iter().find(|c| c.mission == n.mission) {
+    let keyed = |r: &super::endo_closed::ClosedLoopRow| (r.mission.clone(), r.wind_pair);
+    for n in new.closed_loop_calm.iter().chain(&new.closed_loop_winds) {
+        let id = match n.wind_pair {
+            None => format!("{} closed loop", n.mission),
+            Some(i) => format!("{} closed loop, wind pair {i}", n.mission),
+        };
+        let committed_row = committed
+            .closed_loop_calm
+            .iter()
+            .chain(&committed.closed_loop_winds)
+            .find(|c| keyed(c) == keyed(n));
+        match committed_row {
             Some(c) => closed_loop_drifts(c, n, &id, &mut out),
             None => out.push(format!("{id}: not in the committed docs/vv/endo.json")),
         }
@@ -207,6 +216,7 @@ mod tests {
             targets: vec![],
             launch_mass_study: None,
             closed_loop_calm: Vec::new(),
+            closed_loop_winds: Vec::new(),
             runtime_s: 1.0,
         }
     }

@@ -214,6 +214,10 @@ pub fn render(r: &EndoVvRecord) -> String {
         );
     }
 
+    if !r.closed_loop_winds.is_empty() {
+        table3(w, r);
+    }
+
     let _ = writeln!(
         w,
         "\n## Δv budget of our solutions\n\nFrom the start of guidance (t = 5 s) to insertion, \
@@ -239,4 +243,126 @@ pub fn render(r: &EndoVvRecord) -> String {
     }
     let _ = writeln!(w, "\n{}", super::endo_discussion::text(r));
     s
+}
+
+/// min / mean / max of the finite values of `xs` (None when there are none).
+fn stats(xs: impl Iterator<Item = f64>) -> Option<[f64; 3]> {
+    let v: Vec<f64> = xs.filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return None;
+    }
+    let min = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    Some([min, v.iter().sum::<f64>() / v.len() as f64, max])
+}
+
+/// A Table 3 row: label, accessor, decimals, index of the report's row.
+type Quantity<'a> =
+    (&'a str, &'a dyn Fn(&super::endo_closed::ClosedLoopRow) -> f64, usize, Option<usize>);
+
+fn table3(w: &mut String, r: &EndoVvRecord) {
+    use super::endo_closed::{ClosedLoopRow, TABLE3, TABLE3_PAIRS, WIND_LIBRARY};
+    let _ = writeln!(
+        w,
+        "\n## Table 3: closed loop with winds (§6.3)\n\nAs Table 2, through pairs {}–{} of \
+         `{WIND_LIBRARY}` per mission, in the report's setting: the same smoothed profile (the \
+         pair's `guidance` profile) in the guidance solution and in the simulated dynamics \
+         (\"perfect wind information\"), |qα| ≤ 1671.32 N·rad/m² (eq. 19). Our library is synthetic \
+         (`fixtures/winds/PROVENANCE.md`), so the pairs are not the report's. Min / mean / max over \
+         the flights that inserted; report values from its Table 3.\n",
+        TABLE3_PAIRS.start,
+        TABLE3_PAIRS.end - 1
+    );
+    let _ = writeln!(
+        w,
+        "| mission | quantity | ours min | ours mean | ours max | report min | report mean | report max |\n|---|---|---|---|---|---|---|---|"
+    );
+    for (name, rep) in TABLE3 {
+        let rows: Vec<&ClosedLoopRow> =
+            r.closed_loop_winds.iter().filter(|c| c.mission == name && c.inserted).collect();
+        let n_all = r.closed_loop_winds.iter().filter(|c| c.mission == name).count();
+        let q: [Quantity; 9] = [
+            ("Δr_f (m)", &|c| c.d_r_m, 4, Some(0)),
+            ("ΔV_f (m/s)", &|c| c.d_v_m_s, 4, Some(1)),
+            ("Δa (km)", &|c| c.d_a_m / 1e3, 4, Some(5)),
+            ("Δi (°)", &|c| c.d_i_deg, 7, Some(6)),
+            ("Δγ (°)", &|c| c.d_gamma_deg, 6, Some(7)),
+            ("max |qα| (N·rad/m²)", &|c| c.peak_q_alpha_pa_rad, 1, Some(2)),
+            ("max q (Pa)", &|c| c.peak_q_pa, 1, None),
+            ("m_f (kg)", &|c| c.m_f_kg, 1, Some(3)),
+            ("t_f (s)", &|c| c.t_f_s, 2, Some(4)),
+        ];
+        for (label, get, p, ri) in q {
+            let ours = stats(rows.iter().map(|c| get(c)));
+            let cellv = |i: usize| ours.map_or("—".into(), |o| f(o[i], p));
+            let repv = |i: usize| ri.map_or("—".into(), |k| f(rep[k][i], p));
+            let _ = writeln!(
+                w,
+                "| {name} | {} | {} | {} | {} | {} | {} | {} |",
+                cell(label),
+                cellv(0),
+                cellv(1),
+                cellv(2),
+                repv(0),
+                repv(1),
+                repv(2)
+            );
+        }
+        let failed: usize =
+            r.closed_loop_winds.iter().filter(|c| c.mission == name).map(|c| c.failed_cycles).sum();
+        let _ = writeln!(
+            w,
+            "| {name} | flights inserted / failed guidance cycles | {} / {n_all} | {failed} | | | | |",
+            rows.len()
+        );
+    }
+    let over: Vec<f64> = r
+        .closed_loop_winds
+        .iter()
+        .filter(|c| c.inserted)
+        .filter_map(|c| Some(c.peak_q_alpha_pa_rad / c.q_alpha_max_pa_rad?))
+        .collect();
+    if let Some(worst) = over.iter().copied().reduce(f64::max) {
+        let _ = writeln!(
+            w,
+            "\n**Peak |qα| over the flown trajectory exceeds the guidance's limit** in {} of {} flights, \
+             by up to {:+.1} % (the report: up to +1.1 %, \"essentially all within the specified \
+             range\"). Our peaks are taken at every 10 ms integration step of the flown trajectory. \
+             The cause is not yet isolated; candidates: the guidance enforces |qα| ≤ Q_α only at \
+             its 30 nodes and midpoints and the flown attitude is interpolated between node \
+             directions, and the guidance is told the profile resampled to a 1 km grid (setup doc) \
+             while the vehicle flies the original profile. Not yet addressed.",
+            over.iter().filter(|&&x| x > 1.0).count(),
+            over.len(),
+            (worst - 1.0) * 100.0
+        );
+    }
+    let _ = writeln!(
+        w,
+        "\nPer flight:\n\n| mission | pair | inserted | t_f (s) | m_f (kg) | Δr (m) | ΔV (m/s) | Δi (°) | ΔΩ (°) | peak \\|qα\\| | peak q (Pa) | cycles (cold) | failed | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for c in &r.closed_loop_winds {
+        let _ = writeln!(
+            w,
+            "| {} | {} | {} | {} | {} | {:+.1e} | {:+.1e} | {:+.1e} | {} | {} | {} | {} ({}) | {} | {} |",
+            c.mission,
+            c.wind_pair.map_or("—".into(), |i| i.to_string()),
+            if c.inserted { "yes" } else { "**no**" },
+            f(c.t_f_s, 2),
+            f(c.m_f_kg, 1),
+            c.d_r_m,
+            c.d_v_m_s,
+            c.d_i_deg,
+            c.d_raan_deg.map_or("—".into(), |x| format!("{x:+.1e}")),
+            f(c.peak_q_alpha_pa_rad, 1),
+            f(c.peak_q_pa, 1),
+            c.cycles,
+            c.cold_cycles,
+            c.failed_cycles,
+            f(c.wall_s, 1),
+        );
+        if let Some(e) = &c.error {
+            let _ = writeln!(w, "\n{} pair {:?}: **{}**\n", c.mission, c.wind_pair, cell(e));
+        }
+    }
 }

@@ -242,6 +242,9 @@ pub struct EndoVvRecord {
     /// Table 2 (§6.3): closed loop without wind, one entry per mission.
     #[serde(default)]
     pub closed_loop_calm: Vec<super::endo_closed::ClosedLoopRow>,
+    /// Table 3 (§6.3): closed loop with winds (perfect knowledge), ten pairs per mission.
+    #[serde(default)]
+    pub closed_loop_winds: Vec<super::endo_closed::ClosedLoopRow>,
     /// Wall time of the run, s (informative).
     pub runtime_s: f64,
 }

@@ -192,6 +192,7 @@ impl EndoGuidance {
                 nav.mass_kg,
                 status.core_propellant_kg,
                 self.n_intervals(),
+                None,
             );
             match c {
                 Ok(c) => eprintln!(
