@@ -58,27 +58,67 @@
 //! +0.011 m/s comes from the terminal hold (open loop over the last 10 s on the 30-node
 //! solution): it is below the 0.5 m/s target, so the hold was not tuned further.
 //!
-//! ## Winds: NOT WORKING YET
-//! With a library wind pair (pair 0 of `fixtures/winds/ksc-february-114.ron`, the guidance told
-//! the smoothed profile, the vehicle flying the raw one, Q_α = 1671.32 Pa·rad) the closed loop
-//! fails: with the AD Jacobian and the library's 100 m profile grid, 153 of 413 cycles failed
-//! (the §6.1 secant stalls at |J − J*| ≈ 1e-4–1e-7, J(t_f) being rough), peak |qα| reached
-//! 5,629 Pa·rad while flying stale commands, and the vehicle still inserted (Δr −0.011 m,
-//! ΔV +0.009 m/s) after 589 s of wall time. With the FD Jacobian
-//! ([`crate::setup::endo::EndoSetup::final_time_options`]) and a 1 km told-profile grid
-//! ([`crate::setup::endo::GUIDANCE_WIND_STEP_M`]) the early cycles converge, but the predicted
-//! t_f climbs from 344 to 358 s between 41 and 55 s while the q feedback flies η ≈ 0.6–0.9, and
-//! from ≈ 56 s every warm start diverges (initial defects 10–500) and every cold start stalls.
-//! With perfect wind knowledge (the vehicle flying the told profile) the same flight has no
-//! failure to 62 s and t_f moves 341.8 → 344.0 s; removing the wind-rate term from the q
-//! feedback does not help, and neither does removing the q limit altogether (t_f then climbs
-//! 345.7 → 384.7 s between 36 and 54 s and the cycles fail from 55 s): the runaway comes from
-//! the told/actual profile difference (3–5 m/s below 6 km for pair 0), not from the throttle.
-//! [`AttitudeLaw::FirstNode`] delays it (t_f 342.2 → 343.6 s from 31 to 47 s, then 343.9 →
-//! 379.8 s from 48 to 67 s, failures from 68 s): it looks like a guidance/vehicle feedback
-//! instability excited by the wind mismatch; next steps: log the predicted vs flown state per
-//! cycle, try more nodes and a smaller attitude-command bandwidth. The cause is not found yet; the test
-//! `fly_x33_i51_6_wind_pair_inserts_on_target` is `#[ignore]`d until it is.
+//! ## Winds
+//! **Perfect wind knowledge (the report's Table 3 setting, §6.3: "the same smoothed wind
+//! profile was used in both the guidance solution and simulation") works.** The guidance is
+//! told the pair's smoothed profile (resampled to 1 km, [`crate::setup::endo::GUIDANCE_WIND_STEP_M`],
+//! FD Jacobian, [`crate::setup::endo::EndoSetup::final_time_options`]) and the vehicle flies the
+//! same smoothed profile (library 100 m grid) with Q_α = 1671.32 Pa·rad (eq. 19); x33-i51.6,
+//! pairs of `fixtures/winds/ksc-february-114.ron` (`ASCENT_DIAG_PAIR=k ASCENT_DIAG_PERFECT=smoothed
+//! cargo test -p ascent-sim --lib diag_wind_flight -- --ignored --nocapture`):
+//!
+//! | pair | t_f (s) | m_f (kg) | Δr (m) | ΔV (m/s) | Δi (°) | failed cycles | peak \|qα\| (Pa·rad) | peak q (Pa) |
+//! |---|---|---|---|---|---|---|---|---|
+//! | 0 | 346.107 | 34,172.7 | −9.8e-4 | +0.0103 | 1.9e-6 | 0 / 342 | 1,712.0 | 18,195 |
+//! | 1 | 345.667 | 34,199.7 | +3.9e-4 | +0.0109 | 2.0e-6 | 0 / 341 | 1,782.1 | 18,195 |
+//! | 2 | 346.509 | 34,185.0 | −5.8e-5 | +0.0107 | 2.0e-6 | 0 / 342 | 1,800.2 | 18,195 |
+//!
+//!
+//! The other two missions, pair 0, perfect knowledge (`ASCENT_DIAG_MISSION=endo/x33-i28.5.ron`
+//! etc.): x33-i28.5 343.204 s, 34,740.5 kg, Δr −1.1e-3 m, ΔV +0.0104 m/s, Δi 2.5e-8°, 0 / 339
+//! failed, peak |qα| 1,716.2, q 18,195 Pa; x33-i51.6-raan-104 348.426 s, 33,850.9 kg, Δr
+//! −7.9e-4 m, ΔV +0.0104 m/s, Δi 1.2e-5°, 0 / 344 failed, peak |qα| 1,821.0 (+9.0 %), q 18,195 Pa.
+//!
+//! (calm: 345.642 s, 34,114.4 kg.) The |qα| peaks exceed the limit by 2.4–9.0 % (the report's
+//! Table 3: up to +1.1 %): the limit is enforced at the 30 nodes, 11 s apart, and the attitude
+//! polyline between them crosses the wind shear; on pair 2 the excess sits at the entry of the
+//! qα arc (≈ 22 s, 1,752) and where the q feedback throttles (55–58 s, 1,735).
+//! [`AttitudeLaw::FirstNode`] lowers the pair-2 peak to 1,752.2 (Δr +0.74 m, ΔV +0.040 m/s).
+//!
+//! **Told ≠ flown (guidance told the smoothed profile, vehicle flying the raw one 2 h later —
+//! the report's untabulated "correlated but not exactly the same" case) does not work**; pair
+//! 0: 0 failures to 47 s, then every cycle fails (the test
+//! `fly_x33_i51_6_wind_pair_inserts_on_target` is `#[ignore]`d). Measured with the per-cycle
+//! diagnostics of [`diag`] (`ASCENT_ENDO_TRACE=1`):
+//! - the solver is not the cause: with perfect knowledge the same pair flies to orbit with 0
+//!   failures (table above); every warm solution of the told ≠ flown flight is the one a cold
+//!   start finds from the same state (same t_f to 1 ms at 6, 9, …, 45 s); J(t_f) − J* is
+//!   monotone over t_f ± 18 s around the secant's root at 40 s (one root); no wind frame or
+//!   altitude mismatch (perfect knowledge: prediction errors 0.1–0.5 m along the whole flight);
+//! - the per-cycle prediction error stays small (|Δr| 0.2–0.7 m, |ΔV| 0.3–1.4 m/s per second,
+//!   like the perfect-knowledge flight), but from 24 s the first two nodes sit on the |qα|
+//!   limit, so the guidance cannot turn harder, while the flown α (relative to the *actual*
+//!   wind) differs from the planned one by ≈ ΔV_w/V_r (3–7 m/s at 100–150 m/s: 2–3°, a
+//!   fifth of α). The vehicle turns less than planned every cycle, in the same direction: its
+//!   Earth-relative flight-path angle falls 52.8° → 46.7° from 29 to 47 s where the
+//!   perfect-knowledge flight rises 54.9° → 62.0°. Each re-solve accepts the lower path; the
+//!   solution's qα-limited arc grows from 4 nodes (to 60 s) to 19 nodes (to 241 s: the plan
+//!   stays in the dense air), t_f climbs 342.0 → 370.4 s between 24 and 47 s and the predicted
+//!   m_f falls from 34,221 kg to below 31,400 kg. From 48 s the warm and cold solves fail;
+//! - near that branch the Newton iteration itself breaks down: at 40 s, warm-started from the
+//!   converged solution with the initial velocity moved by 0.1 m/s (any direction) or the
+//!   position by 1 m, Newton makes no progress at all (‖E‖ stays at the perturbation,
+//!   1.26e-5; FD and AD Jacobians alike), whereas from the perfect-knowledge state at 40 s
+//!   the same perturbations converge in 2–25 iterations (∂t_f/∂V_up = −0.046 s per m/s).
+//!
+//! So the told ≠ flown failure is a saturation of the only control (α at the |qα| bound)
+//! against a persistent wind error the guidance does not see, which drives the re-solved
+//! trajectories onto a degenerate, long-qα-arc branch where the Newton linearisation no
+//! longer holds. Not tried yet (next steps): an attitude law that flies the planned α about
+//! the sensed air-relative velocity (needs an air-data/wind estimate), or updating the told
+//! wind at the vehicle's altitude from the estimated wind; a q·α margin below the limit for
+//! the plan; the non-uniform mesh. The wind-rate term of the q feedback and the q limit are
+//! not the cause (measured earlier: without the q limit t_f climbs 345.7 → 384.7 s).
 
 use std::time::Instant;
 

@@ -94,7 +94,7 @@ fn print(r: &FlyReport) {
 /// (11 s apart) and the vehicle flies the linear attitude polyline between them through the
 /// wind shear. Measured with perfect wind knowledge on x33-i51.6 (pairs 0, 1, 2 of
 /// ksc-february-114): peaks 1,712.0 / 1,782.1 / 1,800.2 Pa·rad (+2.4 / +6.6 / +7.7 %); the
-/// report's Table 3 peaks reach 1,690.3 (+1.1 %).
+/// report's Table 3 peaks reach 1,690.3 (+1.1 %). Pair 0 on x33-i51.6-raan-104: 1,821.0 (+9.0 %).
 const Q_ALPHA_WIND_SLACK: f64 = 0.10;
 
 fn check(r: &FlyReport) {
