@@ -89,7 +89,7 @@
 //! the report's untabulated "correlated but not exactly the same" case) does not work**; pair
 //! 0: 0 failures to 47 s, then every cycle fails (the test
 //! `fly_x33_i51_6_wind_pair_inserts_on_target` is `#[ignore]`d). Measured with the per-cycle
-//! diagnostics of [`diag`] (`ASCENT_ENDO_TRACE=1`):
+//! diagnostics of `guidance/endo/diag.rs` (`ASCENT_ENDO_TRACE=1`):
 //! - the solver is not the cause: with perfect knowledge the same pair flies to orbit with 0
 //!   failures (table above); every warm solution of the told ≠ flown flight is the one a cold
 //!   start finds from the same state (same t_f to 1 ms at 6, 9, …, 45 s); J(t_f) − J* is
