@@ -83,7 +83,15 @@
 //! Table 3: up to +1.1 %): the limit is enforced at the 30 nodes, 11 s apart, and the attitude
 //! polyline between them crosses the wind shear; on pair 2 the excess sits at the entry of the
 //! qα arc (≈ 22 s, 1,752) and where the q feedback throttles (55–58 s, 1,735).
-//! [`AttitudeLaw::FirstNode`] lowers the pair-2 peak to 1,752.2 (Δr +0.74 m, ΔV +0.040 m/s).
+//! [`AttitudeLaw::FirstNode`] lowers the pair-2 peak to 1,752.2 (Δr +0.74 m, ΔV +0.040 m/s)
+//! but not the pair-3 one (1,807.7 vs 1,854.0; the 1 Hz samples exceed the limit at 37–42 s
+//! and 60–80 s with both laws alike), so most of the excess is not the polyline: it is the
+//! 1 km resampling of the told profile (up to ≈ 1–2 m/s from the flown smoothed profile at
+//! the shear peaks, δα ≈ ΔV_w/V_r). Flying the vehicle through the resampled profile itself
+//! (`ASCENT_DIAG_PERFECT=resampled`) lowers the peaks to 1,750.4 (pair 2) and 1,766.0 (pair 3,
+//! +5.7 %), with no 1 Hz sample above 1,690 (the rest is sub-second, not located yet). Pairs
+//! 3 and 4 (smoothed profile flown): 345.804 / 346.915 s, 34,218.4 / 34,156.0 kg, Δr +7.9e-4 /
+//! +1.0e-3 m, ΔV +0.011 m/s, 0 failed, peaks 1,854.0 / 1,819.6 Pa·rad (+10.9 / +8.9 %).
 //!
 //! **Told ≠ flown (guidance told the smoothed profile, vehicle flying the raw one 2 h later —
 //! the report's untabulated "correlated but not exactly the same" case) does not work**; pair

@@ -94,7 +94,9 @@ fn print(r: &FlyReport) {
 /// (11 s apart) and the vehicle flies the linear attitude polyline between them through the
 /// wind shear. Measured with perfect wind knowledge on x33-i51.6 (pairs 0, 1, 2 of
 /// ksc-february-114): peaks 1,712.0 / 1,782.1 / 1,800.2 Pa·rad (+2.4 / +6.6 / +7.7 %); the
-/// report's Table 3 peaks reach 1,690.3 (+1.1 %). Pair 0 on x33-i51.6-raan-104: 1,821.0 (+9.0 %).
+/// report's Table 3 peaks reach 1,690.3 (+1.1 %). Pair 0 on x33-i51.6-raan-104: 1,821.0
+/// (+9.0 %); pairs 3 and 4 on x33-i51.6: +10.9 / +8.9 % (the 1 km resampling of the told
+/// profile is most of it, guidance module doc). This test flies pair 0 only.
 const Q_ALPHA_WIND_SLACK: f64 = 0.10;
 
 fn check(r: &FlyReport) {
@@ -209,6 +211,10 @@ fn diag_wind_flight() {
         Ok("smoothed") => ascent_models::wind::WindPair::same(pair.guidance),
         Ok("raw") => ascent_models::wind::WindPair::same(pair.actual),
         Ok("calm") => ascent_models::wind::WindPair::calm(),
+        Ok("resampled") => ascent_models::wind::WindPair::same(
+            crate::setup::endo::resample(&pair.guidance, crate::setup::endo::GUIDANCE_WIND_STEP_M)
+                .unwrap(),
+        ),
         _ => pair,
     };
     let m = std::env::var("ASCENT_DIAG_MISSION").unwrap_or_else(|_| "endo/x33-i51.6.ron".into());

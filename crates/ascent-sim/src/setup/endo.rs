@@ -341,7 +341,10 @@ impl EndoSetup {
 pub const GUIDANCE_WIND_STEP_M: f64 = 1000.0;
 
 /// `profile` resampled every `step_m` from its first to its last altitude.
-fn resample(profile: &WindProfile, step_m: f64) -> Result<WindProfile, ascent_models::ModelError> {
+pub(crate) fn resample(
+    profile: &WindProfile,
+    step_m: f64,
+) -> Result<WindProfile, ascent_models::ModelError> {
     let Some(&lo) = profile.alt_m().first() else { return Ok(profile.clone()) };
     let hi = profile.top_alt_m();
     let mut grid = Vec::new();
