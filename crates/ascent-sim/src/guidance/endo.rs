@@ -112,7 +112,9 @@
 //!   perfect-knowledge flight rises 54.9° → 62.0°. Each re-solve accepts the lower path; the
 //!   solution's qα-limited arc grows from 4 nodes (to 60 s) to 19 nodes (to 241 s: the plan
 //!   stays in the dense air), t_f climbs 342.0 → 370.4 s between 24 and 47 s and the predicted
-//!   m_f falls from 34,221 kg to below 31,400 kg. From 48 s the warm and cold solves fail;
+//!   m_f falls from 34,221 kg to below 31,400 kg. From 48 s the warm and cold solves fail.
+//!   Not a mesh artefact: with 60 intervals (`ASCENT_DIAG_NODES=60`) the same happens (γ
+//!   52.5° → 47.1° from 29 to 45 s, the qα arc reaching 225 s, failures from 49 s);
 //! - near that branch the Newton iteration itself breaks down: at 40 s, warm-started from the
 //!   converged solution with the initial velocity moved by 0.1 m/s (any direction) or the
 //!   position by 1 m, Newton makes no progress at all (‖E‖ stays at the perturbation,

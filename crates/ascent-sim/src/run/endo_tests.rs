@@ -224,7 +224,11 @@ fn diag_wind_flight() {
     };
     let r = fly_endo_with_wind(
         &mission(&m),
-        &FlyOptions { endo_attitude: attitude, ..FlyOptions::standard() },
+        &FlyOptions {
+            endo_attitude: attitude,
+            endo_nodes: std::env::var("ASCENT_DIAG_NODES").ok().and_then(|s| s.parse().ok()),
+            ..FlyOptions::standard()
+        },
         Some(crate::setup::FlownWind { index, pair }),
     )
     .unwrap();

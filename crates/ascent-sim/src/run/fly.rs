@@ -40,6 +40,12 @@ pub struct FlyOptions {
     pub wind_library: Option<PathBuf>,
     /// Endo missions: the attitude command law ([`crate::guidance::AttitudeLaw`]).
     pub endo_attitude: crate::guidance::AttitudeLaw,
+    /// Endo missions: mesh intervals of the closed-loop solves (`None`: the mission's
+    /// `guidance.nodes`).
+    /// ```text
+    /// >= 2 if given
+    /// ```
+    pub endo_nodes: Option<usize>,
     /// Trajectory sample period, s (events are sampled too).
     /// ```text
     /// finite, > 0
@@ -62,6 +68,7 @@ impl FlyOptions {
             wind_pair: None,
             wind_library: None,
             endo_attitude: crate::guidance::AttitudeLaw::Nodes,
+            endo_nodes: None,
             sample_period_s: 1.0,
             max_flight_s: 3600.0,
         }
@@ -74,6 +81,11 @@ impl FlyOptions {
             && !(h.is_finite() && h >= 0.0)
         {
             return bad("terminal_hold_s", h, "finite, >= 0");
+        }
+        if let Some(n) = self.endo_nodes
+            && n < 2
+        {
+            return bad("endo_nodes", n as f64, ">= 2");
         }
         if !(self.sample_period_s.is_finite() && self.sample_period_s > 0.0) {
             return bad("sample_period_s", self.sample_period_s, "finite, > 0");

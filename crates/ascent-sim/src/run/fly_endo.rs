@@ -99,6 +99,7 @@ pub fn fly_endo_with_wind(
     options: &FlyOptions,
     wind: Option<FlownWind>,
 ) -> Result<FlyReport, RunError> {
+    options.validate()?;
     let wall = Instant::now();
     let wind_pair = wind.as_ref().map(|w| w.index);
     let setup = endo_setup(mission, wind)?;
@@ -137,6 +138,7 @@ pub fn fly_endo_with_wind(
             .terminal_hold_s
             .unwrap_or(crate::guidance::DEFAULT_ENDO_TERMINAL_HOLD_S),
         attitude: options.endo_attitude,
+        nodes: options.endo_nodes,
         ..EndoGuidanceOptions::standard()
     };
     let guidance_options = EndoGuidanceOptions {
