@@ -151,7 +151,8 @@ pub struct CycleRecord {
     pub wall_s: f64,
 }
 
-/// Counters of an [`ExoGuidance`] (deterministic except the wall-clock fields).
+/// Counters of an [`ExoGuidance`] or an [`EndoGuidance`] (deterministic except the wall-clock
+/// fields).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct GuidanceStats {
     /// Cycles called.
@@ -174,6 +175,27 @@ pub struct GuidanceStats {
     pub wall_total_s: f64,
     /// Longest cycle, wall-clock s.
     pub wall_max_s: f64,
+}
+
+impl GuidanceStats {
+    /// Adds one cycle's record to the counters (exo and endo guidances alike).
+    pub fn count(&mut self, rec: &CycleRecord) {
+        self.n_cycles += 1;
+        match rec.kind {
+            CycleKind::Warm => self.n_warm += 1,
+            CycleKind::Cold => self.n_cold += 1,
+            CycleKind::Hold => self.n_hold += 1,
+            CycleKind::EarlyHold => {
+                self.n_hold += 1;
+                self.n_early_hold += 1;
+            }
+            CycleKind::Failed => self.n_failures += 1,
+        }
+        self.n_iterations += rec.n_iterations;
+        self.max_iterations = self.max_iterations.max(rec.n_iterations);
+        self.wall_total_s += rec.wall_s;
+        self.wall_max_s = self.wall_max_s.max(rec.wall_s);
+    }
 }
 
 /// A solution and the instant its time 0 refers to.
@@ -466,22 +488,7 @@ impl ExoGuidance {
     }
 
     fn record(&mut self, rec: CycleRecord) {
-        let s = &mut self.stats;
-        s.n_cycles += 1;
-        match rec.kind {
-            CycleKind::Warm => s.n_warm += 1,
-            CycleKind::Cold => s.n_cold += 1,
-            CycleKind::Hold => s.n_hold += 1,
-            CycleKind::EarlyHold => {
-                s.n_hold += 1;
-                s.n_early_hold += 1;
-            }
-            CycleKind::Failed => s.n_failures += 1,
-        }
-        s.n_iterations += rec.n_iterations;
-        s.max_iterations = s.max_iterations.max(rec.n_iterations);
-        s.wall_total_s += rec.wall_s;
-        s.wall_max_s = s.wall_max_s.max(rec.wall_s);
+        self.stats.count(&rec);
         self.cycles.push(rec);
     }
 }

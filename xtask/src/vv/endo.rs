@@ -470,14 +470,7 @@ pub fn run(args: &[String]) -> anyhow::Result<()> {
         rec.missions.len(),
         rec.runtime_s
     );
-    for t in &rec.targets {
-        let p = match t.pass {
-            Some(true) => "PASS",
-            Some(false) => "FAIL",
-            None => "n/a ",
-        };
-        println!("  {p} {} — {}", t.requirement, t.measured);
-    }
+    TargetRow::print_all(&rec.targets);
     Ok(())
 }
 

@@ -215,16 +215,8 @@ pub struct LaunchMassStudy {
     pub no_back_pressure: Option<TfMf>,
 }
 
-/// A target of the issue as a pass/fail row.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct TargetRow {
-    /// What is required.
-    pub requirement: String,
-    /// What was measured.
-    pub measured: String,
-    /// Pass, fail, or None when it could not be evaluated (missing input).
-    pub pass: Option<bool>,
-}
+/// A target of the issue as a pass/fail row (the exo record's type; same JSON shape).
+pub use super::record::TargetRow;
 
 /// The whole `docs/vv/endo.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

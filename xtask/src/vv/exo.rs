@@ -215,14 +215,7 @@ pub fn run(args: &[String]) -> anyhow::Result<()> {
         rec.cases.len(),
         rec.runtime_s
     );
-    for t in &rec.targets {
-        let p = match t.pass {
-            Some(true) => "PASS",
-            Some(false) => "FAIL",
-            None => "n/a ",
-        };
-        println!("  {p} {} — {}", t.requirement, t.measured);
-    }
+    super::record::TargetRow::print_all(&rec.targets);
     Ok(())
 }
 

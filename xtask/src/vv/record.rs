@@ -228,6 +228,20 @@ pub struct TargetRow {
     pub pass: Option<bool>,
 }
 
+impl TargetRow {
+    /// Prints the rows, one `PASS|FAIL|n/a  requirement — measured` line each.
+    pub fn print_all(rows: &[TargetRow]) {
+        for t in rows {
+            let p = match t.pass {
+                Some(true) => "PASS",
+                Some(false) => "FAIL",
+                None => "n/a ",
+            };
+            println!("  {p} {} — {}", t.requirement, t.measured);
+        }
+    }
+}
+
 /// The whole `docs/vv/exo.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ExoVvRecord {

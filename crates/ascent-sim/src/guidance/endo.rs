@@ -382,22 +382,7 @@ impl EndoGuidance {
     }
 
     fn record(&mut self, rec: CycleRecord) {
-        let s = &mut self.stats;
-        s.n_cycles += 1;
-        match rec.kind {
-            CycleKind::Warm => s.n_warm += 1,
-            CycleKind::Cold => s.n_cold += 1,
-            CycleKind::Hold => s.n_hold += 1,
-            CycleKind::EarlyHold => {
-                s.n_hold += 1;
-                s.n_early_hold += 1;
-            }
-            CycleKind::Failed => s.n_failures += 1,
-        }
-        s.n_iterations += rec.n_iterations;
-        s.max_iterations = s.max_iterations.max(rec.n_iterations);
-        s.wall_total_s += rec.wall_s;
-        s.wall_max_s = s.wall_max_s.max(rec.wall_s);
+        self.stats.count(&rec);
         self.cycles.push(rec);
     }
 }
