@@ -13,10 +13,8 @@
 //! The report's numbers are typed in from the report text (Tables 2–3); the surrogate vehicle
 //! makes ours differ (Table 1 discussion in `docs/vv/endo.md`).
 
-use ascent_models::wind::WindPair;
 use ascent_sim::config::load_mission_file;
-use ascent_sim::run::{FlyOptions, fly, fly_endo_with_wind};
-use ascent_sim::setup::FlownWind;
+use ascent_sim::run::{FlyOptions, fly};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -170,21 +168,15 @@ pub fn fly_mission(root: &Path, name: &str, wind_pair: Option<usize>) -> ClosedL
         Ok(m) => m,
         Err(e) => return nan_row(name, wind_pair, e.to_string()),
     };
-    let opts = FlyOptions::standard();
-    let flown = match wind_pair {
-        None => fly(&mission, &opts),
-        Some(i) => {
-            let pair = match ascent_sim::wind_library::load_library(&root.join(WIND_LIBRARY)) {
-                Ok(pairs) => pairs.into_iter().nth(i),
-                Err(e) => return nan_row(name, wind_pair, e.to_string()),
-            };
-            let Some(pair) = pair else {
-                return nan_row(name, wind_pair, format!("no pair {i} in {WIND_LIBRARY}"));
-            };
-            let wind = FlownWind { index: i, pair: WindPair::same(pair.guidance) };
-            fly_endo_with_wind(&mission, &opts, Some(wind))
-        }
+    // Perfect wind knowledge (§6.3): the vehicle flies the smoothed profile the guidance is
+    // told, as `ascent fly --wind-pair N --perfect-wind`.
+    let opts = FlyOptions {
+        wind_pair,
+        wind_library: wind_pair.map(|_| root.join(WIND_LIBRARY)),
+        perfect_wind_knowledge: true,
+        ..FlyOptions::standard()
     };
+    let flown = fly(&mission, &opts);
     let r = match flown {
         Ok(r) => r,
         Err(e) => return nan_row(name, wind_pair, e.to_string()),

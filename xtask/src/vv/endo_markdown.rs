@@ -267,7 +267,8 @@ fn table3(w: &mut String, r: &EndoVvRecord) {
         "\n## Table 3: closed loop with winds (§6.3)\n\nAs Table 2, through pairs {}–{} of \
          `{WIND_LIBRARY}` per mission, in the report's setting: the same smoothed profile (the \
          pair's `guidance` profile) in the guidance solution and in the simulated dynamics \
-         (\"perfect wind information\"), |qα| ≤ 1671.32 N·rad/m² (eq. 19). Our library is synthetic \
+         (\"perfect wind information\"; one flight: `ascent fly MISSION --wind-pair N --perfect-wind`), \
+         |qα| ≤ 1671.32 N·rad/m² (eq. 19). Our library is synthetic \
          (`fixtures/winds/PROVENANCE.md`), so the pairs are not the report's. Min / mean / max over \
          the flights that inserted; report values from its Table 3.\n",
         TABLE3_PAIRS.start,

@@ -41,6 +41,10 @@ pub struct FlyArgs {
     /// The wind library of --wind-pair (default: the one the mission's `winds` names).
     #[arg(long, value_name = "FILE")]
     pub wind_library: Option<PathBuf>,
+    /// With a wind pair: the vehicle flies the smoothed profile the guidance is told (perfect
+    /// wind information, the report's Table 3 setting, §6.3).
+    #[arg(long)]
+    pub perfect_wind: bool,
 }
 
 /// The human summary of a flight.
@@ -132,6 +136,7 @@ pub fn execute(args: &FlyArgs) -> CliOutput {
         terminal_hold_s: args.hold,
         wind_pair: args.wind_pair,
         wind_library: args.wind_library.clone(),
+        perfect_wind_knowledge: args.perfect_wind,
         ..FlyOptions::standard()
     };
     let report = match fly(&mission, &options) {

@@ -38,6 +38,10 @@ pub struct FlyOptions {
     pub wind_pair: Option<usize>,
     /// The wind library of `wind_pair` (`None`: the library the mission's `winds` names).
     pub wind_library: Option<PathBuf>,
+    /// Endo missions with a wind pair: the vehicle flies the pair's smoothed `guidance` profile,
+    /// the one the guidance is told ("perfect wind information", the setting of the report's
+    /// Table 3, §6.3), instead of its raw `actual` profile.
+    pub perfect_wind_knowledge: bool,
     /// Endo missions: the attitude command law ([`crate::guidance::AttitudeLaw`]).
     pub endo_attitude: crate::guidance::AttitudeLaw,
     /// Endo missions: mesh intervals of the closed-loop solves (`None`: the mission's
@@ -67,6 +71,7 @@ impl FlyOptions {
             terminal_hold_s: None,
             wind_pair: None,
             wind_library: None,
+            perfect_wind_knowledge: false,
             endo_attitude: crate::guidance::AttitudeLaw::Nodes,
             endo_nodes: None,
             sample_period_s: 1.0,

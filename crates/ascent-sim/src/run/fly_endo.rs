@@ -23,7 +23,8 @@ use crate::guidance::{CycleKind, EndoGuidance, EndoGuidanceOptions};
 use crate::setup::{FlownWind, endo_setup};
 
 /// The wind pair an endo flight flies: `options.wind_pair` of `options.wind_library` (or of the
-/// mission's library), else the mission's `LibraryPair`, else calm.
+/// mission's library), else the mission's `LibraryPair`, else calm; with
+/// `options.perfect_wind_knowledge` the vehicle flies the profile the guidance is told.
 ///
 /// # Errors
 /// [`RunError::Wind`] when no library is known, it does not load, or the index is out of range.
@@ -71,6 +72,7 @@ pub fn resolve_wind(
             library.display()
         ),
     })?;
+    let pair = if options.perfect_wind_knowledge { WindPair::same(pair.guidance) } else { pair };
     Ok(Some(FlownWind { index, pair }))
 }
 

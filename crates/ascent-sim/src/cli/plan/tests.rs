@@ -80,6 +80,7 @@ fn fly_json_has_the_required_keys_and_out_writes_files() {
         hold: None,
         wind_pair: None,
         wind_library: None,
+        perfect_wind: false,
     };
     let out = fly_execute(&args);
     assert_eq!(out.code, EXIT_OK, "{out:?}");
@@ -112,6 +113,7 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         hold: Some(10.0),
         wind_pair: None,
         wind_library: None,
+        perfect_wind: false,
     });
     assert_eq!(endo.code, EXIT_INVALID, "{endo:?}");
     assert!(
@@ -127,6 +129,28 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         hold: Some(-1.0),
         wind_pair: None,
         wind_library: None,
+        perfect_wind: false,
     });
     assert_eq!(bad_hold.code, EXIT_INVALID, "{bad_hold:?}");
+}
+
+#[test]
+fn fly_perfect_wind_flies_a_library_pair_to_orbit() {
+    // The report's Table 3 setting from the command line: the vehicle flies the smoothed
+    // profile the guidance is told (pair 0 of the committed library).
+    let out = fly_execute(&FlyArgs {
+        mission: mission_path("endo/x33-i51.6.ron"),
+        json: true,
+        out: None,
+        j2: false,
+        hold: None,
+        wind_pair: Some(0),
+        wind_library: Some(mission_path("../winds/ksc-february-114.ron")),
+        perfect_wind: true,
+    });
+    assert_eq!(out.code, EXIT_OK, "{out:?}");
+    let v = json_of(&out);
+    assert_eq!(v["converged"], true);
+    assert_eq!(v["failed_cycles"], 0);
+    assert_eq!(v["wind_pair"], 0);
 }
