@@ -18,19 +18,6 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
 
-/// The state of `sol` at mission time `t_s` (linear interpolation between nodes).
-fn state_at(sol: &Solution, t_s: f64) -> InitialState {
-    let n = &sol.nodes;
-    let j = n.partition_point(|x| x.time_s <= t_s).clamp(1, n.len() - 1);
-    let (a, b) = (&n[j - 1], &n[j]);
-    let w = (t_s - a.time_s) / (b.time_s - a.time_s);
-    InitialState {
-        time_s: t_s,
-        position_m: a.position_m * (1.0 - w) + b.position_m * w,
-        velocity_m_s: a.velocity_m_s * (1.0 - w) + b.velocity_m_s * w,
-    }
-}
-
 fn solve(
     model: &EndoModel,
     tc: &(dyn TerminalConditions + Send + Sync),
@@ -66,10 +53,10 @@ fn bench(c: &mut Criterion) {
         let prev = if t_prev == init.time_s {
             cold30.clone()
         } else {
-            let s = state_at(&cold30, t_prev);
+            let s = cold30.interpolated_state(t_prev);
             solve(&model, tc.as_ref(), &s, cold30.final_time_s(), Start::Warm(&cold30), 30)
         };
-        let next = state_at(&prev, t_prev + 1.0);
+        let next = prev.interpolated_state(t_prev + 1.0);
         let check = solve(&model, tc.as_ref(), &next, prev.final_time_s(), Start::Warm(&prev), 30);
         eprintln!(
             "warm cycle at t = {:.0} s: {} Newton iterations, {} secant steps, t_f {:.3} s",

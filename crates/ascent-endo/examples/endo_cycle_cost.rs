@@ -22,19 +22,6 @@ use ascent_endo::{
 use ascent_modes::TerminalConditions;
 use std::hint::black_box;
 
-/// The state of `sol` at mission time `t_s` (linear interpolation between nodes).
-fn state_at(sol: &Solution, t_s: f64) -> InitialState {
-    let n = &sol.nodes;
-    let j = n.partition_point(|x| x.time_s <= t_s).clamp(1, n.len() - 1);
-    let (a, b) = (&n[j - 1], &n[j]);
-    let w = (t_s - a.time_s) / (b.time_s - a.time_s);
-    InitialState {
-        time_s: t_s,
-        position_m: a.position_m * (1.0 - w) + b.position_m * w,
-        velocity_m_s: a.velocity_m_s * (1.0 - w) + b.velocity_m_s * w,
-    }
-}
-
 fn solve(
     model: &EndoModel,
     tc: &(dyn TerminalConditions + Send + Sync),
@@ -66,10 +53,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let prev = if t_prev <= init.time_s {
         cold
     } else {
-        let s = state_at(&cold, t_prev);
+        let s = cold.interpolated_state(t_prev);
         solve(&model, tc.as_ref(), &s, cold.final_time_s(), Start::Warm(&cold))?
     };
-    let next = state_at(&prev, prev.nodes[0].time_s + 1.0);
+    let next = prev.interpolated_state(prev.nodes[0].time_s + 1.0);
     let sol = solve(&model, tc.as_ref(), &next, prev.final_time_s(), Start::Warm(&prev))?;
     let c = &sol.counters;
     println!(

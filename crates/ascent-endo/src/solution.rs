@@ -189,6 +189,21 @@ impl Solution {
         GuidanceCommand { one_b: n.one_b, throttle: n.throttle }
     }
 
+    /// The planned state at mission time `t_s`, linearly interpolated between the nodes
+    /// (clamped to the first and last interval), as an [`InitialState`] for the next solve
+    /// (benches and examples that stand in for a simulator).
+    pub fn interpolated_state(&self, t_s: f64) -> crate::continuation::InitialState {
+        let n = &self.nodes;
+        let j = n.partition_point(|x| x.time_s <= t_s).clamp(1, n.len().max(2) - 1);
+        let (a, b) = (&n[j - 1], &n[j]);
+        let w = (t_s - a.time_s) / (b.time_s - a.time_s);
+        crate::continuation::InitialState {
+            time_s: t_s,
+            position_m: a.position_m * (1.0 - w) + b.position_m * w,
+            velocity_m_s: a.velocity_m_s * (1.0 - w) + b.velocity_m_s * w,
+        }
+    }
+
     /// Final time t_f, s.
     pub fn final_time_s(&self) -> f64 {
         self.nodes.last().map_or(f64::NAN, |n| n.time_s)

@@ -543,10 +543,7 @@ impl Guidance for ExoGuidance {
                 Ok(cmd)
             }
             Err(failure) => {
-                let n_iterations = match &failure {
-                    GuidanceFailure::NotConverged { n_iterations, .. } => *n_iterations,
-                    _ => 0,
-                };
+                let n_iterations = failure.n_iterations();
                 if let Some(t_go) = t_go
                     && t_go < self.options.terminal_window_s
                 {

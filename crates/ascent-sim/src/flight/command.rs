@@ -355,6 +355,16 @@ pub enum GuidanceFailure {
     },
 }
 
+impl GuidanceFailure {
+    /// Solver iterations the failed cycle spent (0 when the failure is not a non-convergence).
+    pub fn n_iterations(&self) -> usize {
+        match self {
+            Self::NotConverged { n_iterations, .. } => *n_iterations,
+            _ => 0,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -435,10 +435,7 @@ impl Guidance for EndoGuidance {
                 if std::env::var_os("ASCENT_ENDO_TRACE").is_some() {
                     eprintln!("TRACE t {t_s:.0} FAILED {failure:?}");
                 }
-                let n_it = match &failure {
-                    GuidanceFailure::NotConverged { n_iterations, .. } => *n_iterations,
-                    _ => 0,
-                };
+                let n_it = failure.n_iterations();
                 if let Some(t_go) = t_go
                     && t_go < self.options.terminal_window_s
                 {

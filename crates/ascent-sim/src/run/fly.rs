@@ -231,11 +231,7 @@ pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, R
     let result = simulate(&spec, &mut guidance).map_err(flight_err)?;
     let inserted = result.outcome == FlightOutcome::Inserted;
     let cycles = guidance.cycles().to_vec();
-    let last_solve_ok = cycles
-        .iter()
-        .rev()
-        .find(|c| c.kind != CycleKind::Hold)
-        .is_some_and(|c| c.kind != CycleKind::Failed);
+    let last_solve_ok = last_solve_converged(&cycles);
     let fs = result.final_state;
     let insertion = Insertion::from_state(fs.r_eci_m, fs.v_eci_m_s);
     let has_coast: Vec<bool> =
@@ -339,4 +335,13 @@ pub(super) fn flown_arcs(events: &[FlightEvent], has_coast: &[bool]) -> Vec<Flow
         });
     }
     arcs
+}
+
+/// Whether the last guidance cycle that tried to solve (not a terminal-hold cycle) converged.
+pub(super) fn last_solve_converged(cycles: &[CycleRecord]) -> bool {
+    cycles
+        .iter()
+        .rev()
+        .find(|c| c.kind != CycleKind::Hold)
+        .is_some_and(|c| c.kind != CycleKind::Failed)
 }

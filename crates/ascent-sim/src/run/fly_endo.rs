@@ -12,15 +12,17 @@ use ascent_models::atmosphere::Us76;
 use ascent_models::wind::WindPair;
 
 use super::RunError;
-use super::fly::{FlyOptions, FlyReport, PathLimits, flown_arcs, sim_options};
+use super::fly::{
+    FlyOptions, FlyReport, PathLimits, flown_arcs, last_solve_converged, sim_options,
+};
 use super::insertion::{Insertion, insertion_errors};
 use crate::config::MissionConfig;
 use crate::config::settings::WindSelection;
 use crate::flight::{
     AltitudeModel, Environment, FlightOutcome, FlightSpec, InitialState, SimTime, simulate,
 };
-use crate::guidance::{CycleKind, EndoGuidance, EndoGuidanceOptions};
-use crate::setup::{FlownWind, endo_setup};
+use crate::guidance::{EndoGuidance, EndoGuidanceOptions};
+use crate::setup::{EndoSetup, FlownWind, endo_setup};
 
 /// The wind pair an endo flight flies: `options.wind_pair` of `options.wind_library` (or of the
 /// mission's library), else the mission's `LibraryPair`, else calm; with
@@ -113,50 +115,30 @@ pub fn fly_endo_with_wind(
             allowed: "false",
         });
     }
-    let mut environment = Environment::with_atmosphere(Box::new(Us76::new()));
-    environment.wind = setup.actual_wind();
-    environment.altitude = AltitudeModel::Spherical { radius_m: setup.surface_radius_m };
+    let environment = endo_environment(&setup);
     let (sim, _) = sim_options(mission, options, SimTime::ZERO)?;
     let limits = PathLimits {
         q_alpha_max_pa_rad: setup.q_alpha_limit_pa_rad,
         q_max_pa: setup.throttle_law.q_feedback.map(|q| q.q_max_pa),
         accel_max_m_s2: setup.throttle_law.accel_limit_m_s2,
     };
-    let spec = FlightSpec {
-        vehicle: &mission.model,
-        environment: &environment,
-        initial: InitialState {
-            time: SimTime::ZERO,
-            r_eci_m: setup.r_eci_m,
-            v_eci_m_s: setup.v_eci_m_s,
-            stage_index: 0,
-        },
-        options: sim,
-        frames: Some(setup.frames),
-        initial_command: None,
-    };
+    let spec = endo_flight_spec(mission, &environment, &setup, sim);
+    let standard = EndoGuidanceOptions::standard();
+    let terminal_hold_s =
+        options.terminal_hold_s.unwrap_or(crate::guidance::DEFAULT_ENDO_TERMINAL_HOLD_S);
     let guidance_options = EndoGuidanceOptions {
-        terminal_hold_s: options
-            .terminal_hold_s
-            .unwrap_or(crate::guidance::DEFAULT_ENDO_TERMINAL_HOLD_S),
+        terminal_hold_s,
+        terminal_window_s: standard.terminal_window_s.max(terminal_hold_s),
         attitude: options.endo_attitude,
         nodes: options.endo_nodes,
-        ..EndoGuidanceOptions::standard()
-    };
-    let guidance_options = EndoGuidanceOptions {
-        terminal_window_s: guidance_options.terminal_window_s.max(guidance_options.terminal_hold_s),
-        ..guidance_options
+        ..standard
     };
     let mut guidance = EndoGuidance::new(setup, guidance_options);
     let result = simulate(&spec, &mut guidance)
         .map_err(|source| RunError::Flight { file: file.clone(), source })?;
     let inserted = result.outcome == FlightOutcome::Inserted;
     let cycles = guidance.cycles().to_vec();
-    let last_solve_ok = cycles
-        .iter()
-        .rev()
-        .find(|c| c.kind != CycleKind::Hold)
-        .is_some_and(|c| c.kind != CycleKind::Failed);
+    let last_solve_ok = last_solve_converged(&cycles);
     let fs = result.final_state;
     let insertion = Insertion::from_state(fs.r_eci_m, fs.v_eci_m_s);
     Ok(FlyReport {
@@ -182,4 +164,35 @@ pub fn fly_endo_with_wind(
         trajectory: result.trajectory,
         wall_time_s: wall.elapsed().as_secs_f64(),
     })
+}
+
+/// The simulated environment of an endo flight: US-76, the wind the vehicle flies, altitude over
+/// the launch-site sphere (as the guidance models it).
+pub(super) fn endo_environment(setup: &EndoSetup) -> Environment {
+    let mut environment = Environment::with_atmosphere(Box::new(Us76::new()));
+    environment.wind = setup.actual_wind();
+    environment.altitude = AltitudeModel::Spherical { radius_m: setup.surface_radius_m };
+    environment
+}
+
+/// The flight of an endo mission from rest on the pad at lift-off.
+pub(super) fn endo_flight_spec<'a>(
+    mission: &'a MissionConfig,
+    environment: &'a Environment,
+    setup: &EndoSetup,
+    options: crate::flight::SimOptions,
+) -> FlightSpec<'a> {
+    FlightSpec {
+        vehicle: &mission.model,
+        environment,
+        initial: InitialState {
+            time: SimTime::ZERO,
+            r_eci_m: setup.r_eci_m,
+            v_eci_m_s: setup.v_eci_m_s,
+            stage_index: 0,
+        },
+        options,
+        frames: Some(setup.frames),
+        initial_command: None,
+    }
 }

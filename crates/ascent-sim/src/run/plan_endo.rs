@@ -10,7 +10,6 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use ascent_endo::{AlphaStatus, Solution, SolveCounters};
-use ascent_models::atmosphere::Us76;
 
 use super::RunError;
 use super::fly::{FlyOptions, PathLimits, sim_options};
@@ -18,7 +17,7 @@ use super::fly_endo::resolve_wind;
 use super::insertion::{Insertion, InsertionErrors, insertion_errors};
 use super::output::GEODETIC_ALT_M;
 use crate::config::MissionConfig;
-use crate::flight::{AltitudeModel, Environment, FlightSpec, InitialState, SimTime, simulate};
+use crate::flight::{SimTime, simulate};
 use crate::guidance::VerticalRise;
 use crate::output::{ArcKind, ArcSummary, Column, Command, OutputError, RunSummary, Table, names};
 use crate::setup::endo_setup;
@@ -87,25 +86,11 @@ pub fn plan_endo(
     let wind_pair = wind.as_ref().map(|w| w.index);
     let setup = endo_setup(mission, wind)?;
     let file = mission.file.clone();
-    let mut environment = Environment::with_atmosphere(Box::new(Us76::new()));
-    environment.wind = setup.actual_wind();
-    environment.altitude = AltitudeModel::Spherical { radius_m: setup.surface_radius_m };
+    let environment = super::fly_endo::endo_environment(&setup);
     let (mut sim, _) = sim_options(mission, options, SimTime::ZERO)?;
     let rise = SimTime::from_seconds(setup.vertical_rise_s).unwrap_or(SimTime::ZERO);
     sim.time_limit = rise.max(SimTime::from_ticks(1));
-    let spec = FlightSpec {
-        vehicle: &mission.model,
-        environment: &environment,
-        initial: InitialState {
-            time: SimTime::ZERO,
-            r_eci_m: setup.r_eci_m,
-            v_eci_m_s: setup.v_eci_m_s,
-            stage_index: 0,
-        },
-        options: sim,
-        frames: Some(setup.frames),
-        initial_command: None,
-    };
+    let spec = super::fly_endo::endo_flight_spec(mission, &environment, &setup, sim);
     let mut vertical = VerticalRise { law: setup.throttle_law };
     let rise_result = simulate(&spec, &mut vertical)
         .map_err(|source| RunError::Flight { file: file.clone(), source })?;
