@@ -1,9 +1,12 @@
-//! TEMPORARY (to be replaced at merge by `ascent_sim::setup::endo_setup`, being written on the
-//! endo-loop branch): an endo-atmospheric mission file → the open-loop problem of the endo
-//! solver, i.e. the [`EndoModel`], the §6.1 terminal conditions, the target energy J*, and the
-//! initial state after the mission's vertical rise.
+//! An endo-atmospheric mission file → the open-loop problem of Table 1: the [`EndoModel`],
+//! the §6.1 terminal conditions, the target energy J*, and the initial state after the
+//! mission's vertical rise, plus the vehicle [`Variant`]s of the sensitivity studies in
+//! `docs/vv/endo.md` (another launch mass, no back-pressure loss), which the closed-loop
+//! setup [`ascent_sim::setup::endo::endo_setup`] does not offer. The two builders are kept in
+//! agreement by the test `problem_agrees_with_the_closed_loop_setup` (frames, J*, r*, limits,
+//! the vehicle phase), so Table 1 and Tables 2–3 solve the same problem.
 //!
-//! What it assumes (the lead must check these against `endo_setup` when switching):
+//! What it assumes:
 //! - single-stage vehicle (the X-33 missions): one [`PhaseParams`] from stage 0, all its
 //!   liquid engine groups (one engine type), the stage's aero table, the mission's initial mass,
 //!   throttle 1 (§6.2: "the engine throttle is set at unity before the thrust acceleration
@@ -234,5 +237,40 @@ mod tests {
         assert!((p.initial.position_m - e.position_m).norm() < 1e-9);
         assert!((p.initial.velocity_m_s - e.velocity_m_s).norm() < 1e-9);
         assert!((p.r_star - ex::r_star()).abs() < 1e-15);
+    }
+
+    /// The open-loop problem of Table 1 and the closed-loop setup of Tables 2–3 (and of
+    /// `ascent plan`/`fly`) agree on everything they share, for the three §6.2 missions.
+    #[test]
+    fn problem_agrees_with_the_closed_loop_setup() {
+        for name in ["x33-i51.6", "x33-i28.5", "x33-i51.6-raan-104"] {
+            let m = mission(name);
+            let p = endo_problem(&m).unwrap();
+            let s = ascent_sim::setup::endo::endo_setup(&m, None).unwrap();
+            assert_eq!(s.target_energy_nd, p.target_energy_nd, "{name}: J*");
+            let l = s.scales.length_m();
+            assert!((s.target_radius_m / l - p.r_star).abs() < 1e-15, "{name}: r*");
+            assert!((s.dcm_p_eci.matrix() - p.t_ep).norm() < 1e-15, "{name}: T_EP");
+            assert!((s.north_p - p.north).norm() < 1e-15, "{name}: 1_N");
+            assert_eq!(s.surface_radius_m, p.surface_radius_m, "{name}: altitude sphere");
+            assert_eq!(s.q_alpha_limit_pa_rad, p.q_alpha_limit_pa_rad, "{name}: |qα| limit");
+            assert_eq!(s.plan_nodes, p.plan_nodes, "{name}: plan nodes");
+            let phase = &s.phase;
+            assert_eq!(phase.acceleration_limit_m_s2, p.accel_limit_m_s2, "{name}: 4 g");
+            assert_eq!(phase.throttle, 1.0, "{name}: throttle");
+            assert_eq!(phase.burn_time_s, None, "{name}: burn time");
+            let st = &m.model.stages()[0];
+            assert_eq!(&phase.aero, st.aero().unwrap(), "{name}: aero");
+            let exit = phase.engine.nozzle_exit_area_m2() * f64::from(phase.engine_count);
+            assert_eq!(exit, p.exit_area_m2, "{name}: exit area");
+            // Same dynamics: the guidance model at lift-off equals the problem's model on
+            // the mass schedule.
+            let model = s.model(0.0, p.launch_mass_kg).unwrap();
+            for t in [0.0, 100.0, 300.0] {
+                let a = model.phases()[0].mass_and_throttle(t);
+                let b = p.model.phases()[0].mass_and_throttle(t);
+                assert_eq!(a, b, "{name}: mass schedule at {t} s");
+            }
+        }
     }
 }
