@@ -26,13 +26,16 @@
 //!
 //! From a caller's guess ([`solve_from_guess`], [`ExoGuess`]): over 1000 seeded trials on the
 //! 41 cases with the initial primer and p_r each rotated by up to 60°, their magnitudes × [½, 2],
-//! the coast ± 100 % and the final burn ± 20 %, 89.6 % converge to the cold-start optimum from
-//! the guess alone and 98.2 % with the cold-start safeguard [`solve_guarded`] (target 99 %;
-//! `cargo xtask vv exo-robustness`, `docs/vv/exo-robustness.md`). The misses: 7.1 % do not
-//! converge (the dog-leg stalls), 1.8 % land on another extremal that passes every checked
-//! first-order condition (not detectable without a cold solve), 1.5 % on a falsely collapsed
-//! coast that the check flags.
-//!
+//! the coast ± 100 % and the final burn ± 20 %, 89.8 % converge to the cold-start optimum from
+//! the guess alone and 99.3 % with the safeguard [`solve_guarded`] (target 99 %;
+//! `cargo xtask vv exo-robustness`, `docs/vv/exo-robustness.md`): cold start when the guess's
+//! solve fails or its root fails the optimality check (9.5 % of the trials), and a cold-start
+//! comparison when its root's final burn lies outside the guess's stated accuracy (1.0 %).
+//! The raw misses: 7.0 % do not converge (the dog-leg stalls), 1.7 % land on another extremal
+//! that passes every checked first-order condition, 1.5 % on a falsely collapsed coast that the
+//! check flags; the 0.7 % the safeguard still misses are other extremals inside the guess's
+//! stated accuracy.
+
 //! ## Formulation (burn–coast–burn, M = 3 arcs, 32 unknowns)
 //! | block | unknowns z | size | residual s | equation |
 //! |---|---|---|---|---|
@@ -83,7 +86,8 @@
 //! - Entry points: [`solve`] (cold start), [`solve_warm`] (previous solution shifted in
 //!   time), [`solve_from_guess`] (an SI [`ExoGuess`]: initial primer, primer rate, coasts, final
 //!   burn; validated, [`GuessError`]), [`solve_guarded`] (guess first, cold start when the guess
-//!   fails or its root fails the optimality check; [`SolvePath`] records which).
+//!   fails or its root fails the optimality check, cold-start comparison when its root lies
+//!   outside the guess's stated accuracy; [`SolvePath`] records which).
 //! - Output: [`ExoSolution`] — arcs and durations, [`ExoSolution::thrust_direction`] at any
 //!   time, [`ExoSolution::state_at`], insertion state and mass, the costate at the initial time
 //!   for the endo/exo link ([`ExoSolution::initial_costate_nd`]), [`SolveStats`],
@@ -152,6 +156,6 @@ pub use optimality::{
     ArcOptimality, CoastBound, CoastSwitch, LawdenSign, Optimality, SWITCHING_ABS_TOL, Violation,
 };
 pub use problem::{ArcSpec, BurnDuration, ExoProblem};
-pub use safeguard::{GuardedSolution, GuessRejection, SolvePath, solve_guarded};
+pub use safeguard::{GuardedSolution, GuessRejection, MASS_TIE_KG, SolvePath, solve_guarded};
 pub use solution::{ArcKind, ArcSolution, ExoSolution, SolveStats, TrajectoryPoint};
 pub use solver::{SolverOptions, solve, solve_warm};

@@ -35,8 +35,23 @@
 //! the cold-start optima: with the linear-gravity costate of eq. (15) in the coast (§7.5, an
 //! isotropic gravity gradient −ω²I instead of the inverse-square (μ/r³)(3r̂r̂ᵀ − I)), the
 //! primer magnitude decreases through the ignition of all 38 V&V cases with an interior
-//! coast (it should increase), exceeding its ignition value by up to 38 % over a 330 s coast (table in `docs/vv/exo-robustness.md`). The excursions are reported
-//! ([`ArcOptimality`]) so that a model with Lawden's coast costate can later require them.
+//! coast (it should increase), exceeding its ignition value by up to 38 % over a 330 s coast
+//! (table in `docs/vv/exo-robustness.md`).
+//!
+//! The coast costate of eq. (15) is not the cause. With the costate *adjoint to the Kepler
+//! coast* (λ(t) = Φ(t₁, t)ᵀλ(t₁), the exact primer equation p̈_V = G(r)p_V with the
+//! inverse-square gradient; `optimality/kepler_coast.rs`, [`ArcOptimality::primer_ratio_max_kepler`])
+//! the excursion of the optima grows to 46 %: the primer's rate at ignition,
+//! d‖p_V‖/dt = −p̂_V·p_r, is the same in both (the costate is continuous there) and negative,
+//! so the violation is set by the final burn's linear-gravity costate and its transversality
+//! conditions, not by the coast model. Nor do these conditions separate the other extremals
+//! that the solve from a far guess finds (`docs/vv/exo-robustness.md`, "Every other root"): of
+//! the 17 in the 1000-trial study that pass the required checks, 6 violate the final burn's
+//! S̃ ≥ 0 grossly (min S̃ ≈ −0.36, against ≥ −0.049 at the 41 optima), the 11 others no more
+//! than the optima do (min S̃ ≥ −0.047, coast ratios 1.07–1.49, or no coast at all). A threshold
+//! between −0.049 and −0.36 would be a fudge on a 6-of-17 effect, so the excursions stay
+//! reported ([`ArcOptimality`]), for a model whose extremals satisfy them to require; the
+//! safeguard uses the guess's stated accuracy instead (`safeguard.rs`).
 //! Second-order (Jacobi, conjugate point) conditions are not checked: a root that passes is
 //! an extremal satisfying the first-order conditions above, not necessarily the global
 //! minimum.
@@ -56,6 +71,8 @@ pub const SWITCHING_ABS_TOL: f64 = 1e-6;
 const BOUND_REL_TOL: f64 = 1e-6;
 /// Simpson intervals per arc for the mass costate and the samples of S̃ (even).
 const INTERVALS: usize = 256;
+/// Samples of the Kepler-adjoint coast primer (`optimality/kepler_coast.rs`).
+const KEPLER_SAMPLES: usize = 32;
 
 /// The sign Lawden's interior condition asks of an arc's switching function (reported only,
 /// see the module doc of `optimality.rs`).
@@ -85,6 +102,10 @@ pub struct ArcOptimality {
     /// max ‖p_V‖ over the arc / ‖p_V‖ at the arc end (for a coast: at ignition; Lawden's
     /// condition is ≤ 1).
     pub primer_ratio_max: f64,
+    /// For a coast followed by a burn: the same ratio with the costate adjoint to the Kepler
+    /// coast (λ(t) = Φ(t₁, t)ᵀλ(t₁), `optimality/kepler_coast.rs`) instead of eq. (15); NaN
+    /// on burns (and if the Kepler propagation fails).
+    pub primer_ratio_max_kepler: f64,
 }
 
 /// Where a coast's duration lies in [0, t_max].
@@ -205,6 +226,7 @@ impl ExoSolution {
                 switching_start: f64::NAN,
                 switching_end: f64::NAN,
                 primer_ratio_max: f64::NAN,
+                primer_ratio_max_kepler: f64::NAN,
             };
             m
         ];
@@ -273,6 +295,13 @@ impl ExoSolution {
                 final_switching = s.last().copied().unwrap_or(f64::NAN);
             }
             let p_end = primer[INTERVALS];
+            let primer_ratio_max_kepler = match (&self.arcs_nd[k], self.starts.get(k + 1)) {
+                (NdArc::Coast(_), Some(y1)) => {
+                    kepler_coast::coast_primer_norms(y1, t, KEPLER_SAMPLES)
+                        .map_or(f64::NAN, |p| p.iter().copied().fold(0.0, f64::max) / p[0])
+                }
+                _ => f64::NAN,
+            };
             arcs[k] = ArcOptimality {
                 lawden,
                 switching_min: s.iter().copied().fold(f64::INFINITY, f64::min),
@@ -280,6 +309,7 @@ impl ExoSolution {
                 switching_start: s[0],
                 switching_end: s[s.len() - 1],
                 primer_ratio_max: primer.iter().copied().fold(0.0, f64::max) / p_end,
+                primer_ratio_max_kepler,
             };
         }
         let coasts = (0..m.saturating_sub(1))
@@ -306,6 +336,8 @@ impl ExoSolution {
         Optimality { kappa0, final_switching, coasts, arcs }
     }
 }
+
+mod kepler_coast;
 
 #[cfg(test)]
 mod tests;

@@ -15,9 +15,15 @@
 //!   optimal coasts under 60 s = 10 % of the 600 s bound, ± 60 s), clamped to [0, 600 s];
 //! - the final burn × U(0.8, 1.2) (± 20 %), capped at 99 % of burn-out.
 //!
-//! It then solves with [`solve_from_guess`] (*raw*: the guess only, with its one internal
-//! restart) and with [`solve_guarded`] (*safeguarded*: cold-start fallback when the raw result
-//! does not converge or fails the maximum-principle check, `optimality.rs`). A trial
+//! The guess states its accuracy, `final_burn_rel_uncertainty = Some(BURN_REL)`: true by
+//! construction (the optimum's burn × U(1 − BURN_REL, 1 + BURN_REL); the 99 % burn-out cap
+//! never binds, the longest optimal burn being 434 s of a 602 s burn-out).
+//!
+//! It then solves with [`solve_from_guess`] (*raw*: the guess only, with its internal repairs)
+//! and with [`solve_guarded`] (*safeguarded*: cold-start fallback when the raw result does not
+//! converge or fails the maximum-principle check, `optimality.rs`; and, when the raw root's
+//! final burn lies outside [t_guess/(1 + u), t_guess/(1 − u)], u = BURN_REL, a cold start run to
+//! compare, keeping the extremal with the larger final mass: `safeguard.rs`). A trial
 //! *succeeds* when the returned solution is the case's cold-start optimum: final burn within
 //! [`SAME_OPTIMUM_TOL_S`] and coast within [`SAME_OPTIMUM_TOL_S`] × 10.
 //!
@@ -28,8 +34,8 @@ mod donor;
 
 use super::cases::{self, Case, MAX_COAST_S};
 use ascent_exo::{
-    ExoError, ExoGuess, ExoSolution, SolvePath, SolverOptions, solve, solve_from_guess,
-    solve_guarded,
+    ExoError, ExoGuess, ExoSolution, GuessRejection, SolvePath, SolverOptions, solve,
+    solve_from_guess, solve_guarded,
 };
 use nalgebra::{Rotation3, Unit, Vector3};
 use rand::{RngExt, SeedableRng};
@@ -118,6 +124,14 @@ pub enum Outcome {
         coast_s: f64,
         /// S̃ at the final burn's ignition.
         switching_at_ignition: f64,
+        /// Final burn of that root, s.
+        final_burn_s: f64,
+        /// Minimum of S̃ over the final burn (Lawden: ≥ 0).
+        burn_switching_min: f64,
+        /// Max ‖p_V‖ over the coast / at ignition, eq. (15) costate (Lawden: ≤ 1; NaN: no coast).
+        coast_primer_ratio: f64,
+        /// The same with the Kepler-adjoint coast costate.
+        coast_primer_ratio_kepler: f64,
     },
     /// No solution.
     Failed {
@@ -139,8 +153,11 @@ pub struct Trial {
     pub raw: Outcome,
     /// With the cold-start fallback.
     pub guarded: Outcome,
-    /// Whether the safeguarded solve fell back to the cold start.
+    /// Whether the safeguarded solve returned the cold start's solution.
     pub fell_back: bool,
+    /// Whether the guess's root passed the check but lay outside the guess's stated
+    /// uncertainty, so that `solve_guarded` ran the cold start to compare (its step 2).
+    pub verified: bool,
 }
 
 /// Lawden's interior excursion of a solution ([`ascent_exo::Optimality::lawden_excursion`]).
@@ -174,6 +191,9 @@ pub fn classify(r: &Result<ExoSolution, ExoError>, reference: &ExoSolution) -> O
             {
                 Outcome::Success { iterations }
             } else {
+                let o = s.optimality();
+                let coast_arc =
+                    o.arcs.iter().find(|a| a.lawden == ascent_exo::LawdenSign::NonPositive);
                 Outcome::OtherRoot {
                     iterations,
                     burn_diff_s: d,
@@ -181,11 +201,12 @@ pub fn classify(r: &Result<ExoSolution, ExoError>, reference: &ExoSolution) -> O
                     violation: s.optimality().violations().first().map(|v| v.condition),
                     lawden: lawden_defect(s),
                     coast_s: coast(s),
-                    switching_at_ignition: s
-                        .optimality()
-                        .arcs
-                        .last()
-                        .map_or(f64::NAN, |a| a.switching_start),
+                    switching_at_ignition: o.arcs.last().map_or(f64::NAN, |a| a.switching_start),
+                    final_burn_s: s.final_burn_duration_s(),
+                    burn_switching_min: o.arcs.last().map_or(f64::NAN, |a| a.switching_min),
+                    coast_primer_ratio: coast_arc.map_or(f64::NAN, |a| a.primer_ratio_max),
+                    coast_primer_ratio_kepler: coast_arc
+                        .map_or(f64::NAN, |a| a.primer_ratio_max_kepler),
                 }
             }
         }
@@ -239,6 +260,9 @@ pub fn perturb(
             vec![coast_guess_s]
         },
         final_burn_s,
+        // The guess's burn is the optimum's × U(1 − BURN_REL, 1 + BURN_REL): the caller knows
+        // its accuracy, and says so (used by `solve_guarded`'s verification step).
+        final_burn_rel_uncertainty: Some(BURN_REL),
     };
     let pert = Perturbation {
         angle_v_deg,
@@ -298,6 +322,14 @@ pub fn study(o: &Options) -> anyhow::Result<Study> {
         let raw = classify(&solve_from_guess(&p, m.as_ref(), &guess, &opts), reference);
         let g = solve_guarded(&p, m.as_ref(), &guess, &opts);
         let fell_back = matches!(&g, Ok(s) if matches!(s.path, SolvePath::ColdStart { .. }));
+        let verified = matches!(
+            &g,
+            Ok(s) if matches!(
+                s.path,
+                SolvePath::GuessVerified { .. }
+                    | SolvePath::ColdStart { rejection: GuessRejection::WorseExtremal { .. } }
+            )
+        );
         let guarded = classify(&g.map(|s| s.solution), reference);
         trials.push(Trial {
             case: c.id,
@@ -306,6 +338,7 @@ pub fn study(o: &Options) -> anyhow::Result<Study> {
             raw,
             guarded,
             fell_back,
+            verified,
         });
     }
     let donor = donor::study(&refs, o.trials, o.seed)?;
@@ -334,10 +367,11 @@ fn pct(ts: &[&Trial], f: fn(&Trial) -> bool) -> String {
 fn row(w: &mut String, name: &str, ts: &[&Trial]) {
     let _ = writeln!(
         w,
-        "| {name} | {} | {} | {} |",
+        "| {name} | {} | {} | {} | {} |",
         pct(ts, |t| ok(&t.raw)),
         pct(ts, |t| ok(&t.guarded)),
-        pct(ts, |t| t.fell_back)
+        pct(ts, |t| t.fell_back),
+        pct(ts, |t| t.verified)
     );
 }
 
@@ -364,7 +398,8 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
         w,
         "**Raw (guess only, `solve_from_guess`): {n_raw}/{n} trials converged to the case's optimum \
          ({:.2} %; target ≥ {:.0} %: {}). Safeguarded (`solve_guarded`, cold-start fallback when the \
-         guess fails or its root fails the optimality check): {n_guarded}/{n} ({:.2} %: {}).** \
+         guess fails or its root fails the optimality check, cold-start comparison when its root lies \
+         outside the guess's stated accuracy): {n_guarded}/{n} ({:.2} %: {}).** \
          Reference cold solves that failed (excluded): {}.\n",
         100.0 * n_raw as f64 / n as f64,
         100.0 * TARGET_SUCCESS,
@@ -389,16 +424,23 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
          s(z) − (1 − λ)s(z₀)), all from the guess alone. *Safeguarded* is `solve_guarded`: the raw \
          result is accepted only if it converged and passes `ExoSolution::optimality` (κ₀ > 0 and \
          the sign of the switching function at a coast on its bound); otherwise the cold start \
-         (`solve`) is returned. A raw root that passes the check but is another extremal than the \
-         cold start's is *not* caught: it counts as a safeguarded failure.\n",
+         (`solve`) is returned. The guess states its accuracy (`final_burn_rel_uncertainty` = \
+         {BURN_REL}, true by construction: its final burn is the optimum's × U({:.1}, {:.1})); a raw root \
+         that passes the check but whose final burn lies outside [t_guess/(1 + {BURN_REL}), t_guess/(1 − {BURN_REL})] \
+         cannot be the optimum the guess approximates, so the cold start is run as well and the \
+         extremal with the larger final mass is returned (*cold start run to verify*). A raw root \
+         that passes the check, lies inside that range and is another extremal than the cold \
+         start's is *not* caught: it counts as a safeguarded failure.\n",
         st.refs.len(),
         1.0 - BURN_REL,
         1.0 + BURN_REL,
-        10.0 * SAME_OPTIMUM_TOL_S
+        10.0 * SAME_OPTIMUM_TOL_S,
+        1.0 - BURN_REL,
+        1.0 + BURN_REL,
     );
     let _ = writeln!(
         w,
-        "## Success rate by perturbation size\n\n| subset | raw | safeguarded | fell back to cold |\n|---|---|---|---|"
+        "## Success rate by perturbation size\n\n| subset | raw | safeguarded | returned the cold start | cold start run to verify |\n|---|---|---|---|---|"
     );
     row(w, "all", &all);
     let bins = [(0.0, 15.0), (15.0, 30.0), (30.0, 45.0), (45.0, 60.01)];
@@ -463,7 +505,7 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
     }
     let _ = writeln!(
         w,
-        "\n## By mode\n\n| mode | raw | safeguarded | fell back to cold |\n|---|---|---|---|"
+        "\n## By mode\n\n| mode | raw | safeguarded | returned the cold start | cold start run to verify |\n|---|---|---|---|---|"
     );
     for mode in [31, 43, 41, 51, 46] {
         let sub: Vec<&Trial> = all.iter().copied().filter(|t| t.mode == mode).collect();
@@ -539,28 +581,64 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
     if misses.len() > 40 {
         let _ = writeln!(w, "\n({} more not listed.)", misses.len() - 40);
     }
+    let ref_opt: Vec<ascent_exo::Optimality> =
+        st.refs.iter().map(|(_, r)| r.optimality()).collect();
+    let ref_coast = |f: fn(&ascent_exo::ArcOptimality) -> f64| {
+        ref_opt
+            .iter()
+            .flat_map(|o| o.arcs.iter().filter(|a| a.lawden == ascent_exo::LawdenSign::NonPositive))
+            .map(f)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let ref_c15 = ref_coast(|a| a.primer_ratio_max);
+    let ref_ck = ref_coast(|a| a.primer_ratio_max_kepler);
+    let ref_burn_min = ref_opt
+        .iter()
+        .filter_map(|o| o.arcs.last().map(|a| a.switching_min))
+        .fold(f64::INFINITY, f64::min);
     let _ = writeln!(
         w,
-        "\n### Every other root of the raw solve\n\n| case | mode | Δ final burn (s) | coast: root / optimum (s) | κ₀ | S̃ at ignition | Lawden excursion | check |\n|---|---|---|---|---|---|---|---|"
+        "\n### Every other root of the raw solve\n\nLawden columns (reported, not required: `optimality.rs`): the final burn's min S̃ \
+         (≥ 0 for Lawden; the {} optima reach {ref_burn_min:+.3}) and the coast's max ‖p_V‖/‖p_V(ignition)‖ (≤ 1 for \
+         Lawden; the optima reach {ref_c15:.3} with the eq. (15) costate, {ref_ck:.3} with the Kepler-adjoint one). \
+         *Burn / guess* is the root's final burn over the guess's; outside [1/(1 + {BURN_REL}), \
+         1/(1 − {BURN_REL})] = [{:.3}, {:.3}] `solve_guarded` compares it with the cold start.\n\n\
+         | case | mode | Δ final burn (s) | burn / guess | coast: root / optimum (s) | κ₀ | S̃ at ignition | final burn min S̃ | coast primer ratio eq. (15) / Kepler | check | safeguarded |\n|---|---|---|---|---|---|---|---|---|---|---|",
+        st.refs.len(),
+        1.0 / (1.0 + BURN_REL),
+        1.0 / (1.0 - BURN_REL)
     );
     for t in trials {
         if let Outcome::OtherRoot {
             burn_diff_s,
             kappa0,
             violation,
-            lawden,
             coast_s,
             switching_at_ignition,
+            final_burn_s,
+            burn_switching_min,
+            coast_primer_ratio,
+            coast_primer_ratio_kepler,
             ..
         } = &t.raw
         {
+            let guess_burn = (final_burn_s - burn_diff_s) * t.pert.burn_factor;
+            let ratio = |x: f64| if x.is_nan() { "—".to_string() } else { format!("{x:.3}") };
             let _ = writeln!(
                 w,
-                "| {} | {} | {burn_diff_s:+.3} | {coast_s:.1} / {:.1} | {kappa0:.3} | {switching_at_ignition:+.2e} | {lawden:+.2e} | {} |",
+                "| {} | {} | {burn_diff_s:+.3} | {:.3} | {coast_s:.1} / {:.1} | {kappa0:.3} | {switching_at_ignition:+.2e} | {burn_switching_min:+.2e} | {} / {} | {} | {} |",
                 t.case,
                 t.mode,
+                final_burn_s / guess_burn,
                 t.pert.coast_opt_s,
-                violation.unwrap_or("passes")
+                ratio(*coast_primer_ratio),
+                ratio(*coast_primer_ratio_kepler),
+                violation.unwrap_or("passes"),
+                match (&t.guarded, t.fell_back) {
+                    (Outcome::Success { .. }, true) => "optimum (cold start)",
+                    (Outcome::Success { .. }, false) => "optimum",
+                    _ => "**other root**",
+                }
             );
         }
     }
@@ -594,7 +672,7 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
         "\n## The optimality check on the 41 references\n\nκ₀ (§8 Property 1), the model defect \
          S̃(τ_f) = −H₀(τ_f)/κ₀ (Property 2 under linear gravity), and the largest wrong-sign excursion of \
          the switching function beyond it (final burn: −min S̃; coast: max S̃; `optimality.rs`).\n\n\
-         | case | κ₀ | S̃(τ_f) | final burn min S̃ | coast max S̃ | coast max ‖p_V‖/‖p_V(ignition)‖ | coast (s) | passes |\n|---|---|---|---|---|---|---|---|"
+         | case | κ₀ | S̃(τ_f) | final burn min S̃ | coast max S̃ | coast max ‖p_V‖/‖p_V(ignition)‖, eq. (15) / Kepler adjoint | coast (s) | passes |\n|---|---|---|---|---|---|---|---|"
     );
     for (c, r) in &st.refs {
         let o = r.optimality();
@@ -602,7 +680,9 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
             .arcs
             .iter()
             .find(|a| a.lawden == ascent_exo::LawdenSign::NonPositive)
-            .map_or("—".into(), |a| format!("{:.5}", a.primer_ratio_max));
+            .map_or("—".into(), |a| {
+                format!("{:.5} / {:.5}", a.primer_ratio_max, a.primer_ratio_max_kepler)
+            });
         let coast_max = o
             .arcs
             .iter()
@@ -693,6 +773,46 @@ mod tests {
             let o = s.optimality();
             assert!(o.is_satisfied(), "case {}: {:?}", c.id, o.violations());
         }
+    }
+
+    #[test]
+    fn a_genuine_other_extremal_outside_the_guess_s_accuracy_is_replaced_by_the_cold_optimum() {
+        // Trial 2 of the committed study (seed 20261213; trials 0, 1, 2 are cases 1, 2, 3):
+        // case 3's guess leads the dog-leg to an extremal that passes every first-order check
+        // but burns 183 s longer than the optimum (`docs/vv/exo-robustness.md`).
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(20261213);
+        let mut last = None;
+        for c in cases::select(&[1, 2, 3]).unwrap() {
+            let p = c.problem().unwrap();
+            let m = c.target.mode().unwrap();
+            let s = solve(&p, m.as_ref(), &SolverOptions::standard()).unwrap();
+            let (g, _) = perturb(&s, burn_out_s(&s), &mut rng);
+            last = Some((p, m, s, g));
+        }
+        let (p, m, reference, guess) = last.unwrap();
+        let opts = SolverOptions::standard();
+        let raw = solve_from_guess(&p, m.as_ref(), &guess, &opts).unwrap();
+        assert!(raw.optimality().is_satisfied(), "{:?}", raw.optimality().violations());
+        let longer = raw.final_burn_duration_s() - reference.final_burn_duration_s();
+        assert!(longer > 100.0, "{longer}");
+        assert!(raw.final_burn_duration_s() > guess.final_burn_s / (1.0 - BURN_REL));
+        // Lawden's final-burn condition, reported only, is grossly violated on this one.
+        assert!(raw.optimality().arcs.last().unwrap().switching_min < -0.3);
+        let g = solve_guarded(&p, m.as_ref(), &guess, &opts).unwrap();
+        match &g.path {
+            SolvePath::ColdStart {
+                rejection: GuessRejection::WorseExtremal { final_burn_s, .. },
+            } => {
+                assert_eq!(*final_burn_s, raw.final_burn_duration_s());
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(matches!(classify(&Ok(g.solution), &reference), Outcome::Success { .. }));
+        // Without the stated accuracy the safeguard cannot tell: it returns the other extremal.
+        let blind = ExoGuess { final_burn_rel_uncertainty: None, ..guess };
+        let g = solve_guarded(&p, m.as_ref(), &blind, &opts).unwrap();
+        assert_eq!(g.path, SolvePath::Guess);
+        assert_eq!(g.solution.final_burn_duration_s(), raw.final_burn_duration_s());
     }
 
     #[test]

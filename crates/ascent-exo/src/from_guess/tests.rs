@@ -71,6 +71,15 @@ fn invalid_guesses_are_typed_errors_naming_field_and_range() {
         ("primer_eci", 1, -f64::INFINITY, f64::INFINITY)
     );
     assert_eq!(range(check(&|g| g.primer_rate_eci_per_s.z = f64::NAN)).0, "primer_rate_eci_per_s");
+    for u in [-0.1, 1.0, f64::NAN] {
+        assert_eq!(
+            range(check(&|g| g.final_burn_rel_uncertainty = Some(u))),
+            ("final_burn_rel_uncertainty", 0, 0.0, 1.0)
+        );
+    }
+    let mut g = good.clone();
+    g.final_burn_rel_uncertainty = Some(0.0);
+    assert_eq!(validate_guess(&p, &g), Ok(()));
     // solve_from_guess and the guarded solve reject the same way, without a fallback.
     let (p, m) = case9();
     let mut bad = good.clone();
@@ -123,6 +132,7 @@ fn guarded_solve_takes_the_guess_path_from_a_good_guess_and_falls_back_when_it_f
         primer_rate_eci_per_s: Vector3::zeros(),
         coast_durations_s: vec![500.0],
         final_burn_s: 30.0,
+        final_burn_rel_uncertainty: None,
     };
     let short =
         SolverOptions { dogleg: crate::DoglegOptions { max_iterations: 5, ..opts.dogleg }, ..opts };
@@ -140,6 +150,33 @@ fn guarded_solve_takes_the_guess_path_from_a_good_guess_and_falls_back_when_it_f
         (Err(_), Err(_)) => {}
         (g, c) => panic!("{g:?} vs {c:?}"),
     }
+}
+
+#[test]
+fn a_root_outside_the_guess_s_stated_uncertainty_is_compared_with_the_cold_start() {
+    // Case 9's optimum as the guess but with the final burn guessed at 0.7 × the optimum's.
+    // Its solve returns the optimum (t_opt = t_guess/0.7).
+    let (p, m, s) = case9_solution();
+    let opts = SolverOptions::standard();
+    let mut g = s.to_guess();
+    g.final_burn_s *= 0.7;
+    let raw = solve_from_guess(&p, &m, &g, &opts).unwrap();
+    assert!((raw.final_burn_duration_s() - s.final_burn_duration_s()).abs() < 1e-6);
+    // Stated uncertainty 35 %: the optimum lies in [t/1.35, t/0.65], no verification.
+    g.final_burn_rel_uncertainty = Some(0.35);
+    let r = solve_guarded(&p, &m, &g, &opts).unwrap();
+    assert_eq!(r.path, SolvePath::Guess);
+    // Stated 10 %: t_opt = t/0.7 > t/0.9, so the cold start is run; it finds the same
+    // extremal (final masses within MASS_TIE_KG), and the guess's root is kept.
+    g.final_burn_rel_uncertainty = Some(0.1);
+    let r = solve_guarded(&p, &m, &g, &opts).unwrap();
+    match r.path {
+        SolvePath::GuessVerified { cold_final_mass_kg: Some(cold) } => {
+            assert!((cold - raw.final_mass_kg()).abs() < crate::safeguard::MASS_TIE_KG);
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(r.solution, raw);
 }
 
 #[test]
@@ -188,6 +225,7 @@ proptest! {
             primer_rate_eci_per_s: -pr / (pv.norm() * s.units.time_s),
             coast_durations_s: vec![g0.coast_durations_s[0] * (1.0 + coast)],
             final_burn_s: g0.final_burn_s * (1.0 + burn),
+            final_burn_rel_uncertainty: None,
         };
         let r = solve_from_guess(&p, &m, &g, &SolverOptions::standard()).unwrap();
         prop_assert!((r.final_burn_duration_s() - s.final_burn_duration_s()).abs() < 1e-3);
