@@ -153,7 +153,8 @@ pub use dogleg::{DoglegOptions, DoglegReport, NonlinearSystem, Termination};
 pub use error::{ArcSequenceError, ExoError, GuessError};
 pub use from_guess::{ExoGuess, solve_from_guess, validate_guess};
 pub use optimality::{
-    ArcOptimality, CoastBound, CoastSwitch, LawdenSign, Optimality, SWITCHING_ABS_TOL, Violation,
+    ArcOptimality, CoastBound, CoastCurvature, CoastSwitch, LawdenSign, Optimality,
+    SWITCHING_ABS_TOL, Violation,
 };
 pub use problem::{ArcSpec, BurnDuration, ExoProblem};
 pub use safeguard::{GuardedSolution, GuessRejection, MASS_TIE_KG, SolvePath, solve_guarded};

@@ -40,7 +40,7 @@
 //!
 //! The coast costate of eq. (15) is not the cause. With the costate *adjoint to the Kepler
 //! coast* (λ(t) = Φ(t₁, t)ᵀλ(t₁), the exact primer equation p̈_V = G(r)p_V with the
-//! inverse-square gradient; `optimality/kepler_coast.rs`, [`ArcOptimality::primer_ratio_max_kepler`])
+//! inverse-square gradient; `optimality/kepler_coast.rs`, [`ExoSolution::coast_primer_ratio_kepler`])
 //! the excursion of the optima grows to 46 %: the primer's rate at ignition,
 //! d‖p_V‖/dt = −p̂_V·p_r, is the same in both (the costate is continuous there) and negative,
 //! so the violation is set by the final burn's linear-gravity costate and its transversality
@@ -71,8 +71,6 @@ pub const SWITCHING_ABS_TOL: f64 = 1e-6;
 const BOUND_REL_TOL: f64 = 1e-6;
 /// Simpson intervals per arc for the mass costate and the samples of S̃ (even).
 const INTERVALS: usize = 256;
-/// Samples of the Kepler-adjoint coast primer (`optimality/kepler_coast.rs`).
-const KEPLER_SAMPLES: usize = 32;
 
 /// The sign Lawden's interior condition asks of an arc's switching function (reported only,
 /// see the module doc of `optimality.rs`).
@@ -102,10 +100,6 @@ pub struct ArcOptimality {
     /// max ‖p_V‖ over the arc / ‖p_V‖ at the arc end (for a coast: at ignition; Lawden's
     /// condition is ≤ 1).
     pub primer_ratio_max: f64,
-    /// For a coast followed by a burn: the same ratio with the costate adjoint to the Kepler
-    /// coast (λ(t) = Φ(t₁, t)ᵀλ(t₁), `optimality/kepler_coast.rs`) instead of eq. (15); NaN
-    /// on burns (and if the Kepler propagation fails).
-    pub primer_ratio_max_kepler: f64,
 }
 
 /// Where a coast's duration lies in [0, t_max].
@@ -226,7 +220,6 @@ impl ExoSolution {
                 switching_start: f64::NAN,
                 switching_end: f64::NAN,
                 primer_ratio_max: f64::NAN,
-                primer_ratio_max_kepler: f64::NAN,
             };
             m
         ];
@@ -295,13 +288,6 @@ impl ExoSolution {
                 final_switching = s.last().copied().unwrap_or(f64::NAN);
             }
             let p_end = primer[INTERVALS];
-            let primer_ratio_max_kepler = match (&self.arcs_nd[k], self.starts.get(k + 1)) {
-                (NdArc::Coast(_), Some(y1)) => {
-                    kepler_coast::coast_primer_norms(y1, t, KEPLER_SAMPLES)
-                        .map_or(f64::NAN, |p| p.iter().copied().fold(0.0, f64::max) / p[0])
-                }
-                _ => f64::NAN,
-            };
             arcs[k] = ArcOptimality {
                 lawden,
                 switching_min: s.iter().copied().fold(f64::INFINITY, f64::min),
@@ -309,7 +295,6 @@ impl ExoSolution {
                 switching_start: s[0],
                 switching_end: s[s.len() - 1],
                 primer_ratio_max: primer.iter().copied().fold(0.0, f64::max) / p_end,
-                primer_ratio_max_kepler,
             };
         }
         let coasts = (0..m.saturating_sub(1))
@@ -337,7 +322,9 @@ impl ExoSolution {
     }
 }
 
+mod coast_curvature;
 mod kepler_coast;
+pub use coast_curvature::CoastCurvature;
 
 #[cfg(test)]
 mod tests;

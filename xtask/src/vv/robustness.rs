@@ -132,6 +132,8 @@ pub enum Outcome {
         coast_primer_ratio: f64,
         /// The same with the Kepler-adjoint coast costate.
         coast_primer_ratio_kepler: f64,
+        /// The reduced cost along the coast ([`curvature`]; filled by [`study`]).
+        coast_curvature: Curvature,
     },
     /// No solution.
     Failed {
@@ -158,6 +160,46 @@ pub struct Trial {
     /// Whether the guess's root passed the check but lay outside the guess's stated
     /// uncertainty, so that `solve_guarded` ran the cold start to compare (its step 2).
     pub verified: bool,
+}
+
+/// The coast primer ratio with the Kepler-adjoint costate of the first coast before a burn
+/// ([`ExoSolution::coast_primer_ratio_kepler`]); NaN without one.
+fn kepler_ratio(s: &ExoSolution) -> f64 {
+    s.coast_primer_ratio_kepler().first().map_or(f64::NAN, |c| c.1)
+}
+
+/// Coast step of the frozen-coast neighbours ([`ExoSolution::coast_curvature`]), s.
+pub const CURVATURE_STEP_S: f64 = 10.0;
+
+/// The reduced cost along a solution's coast.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Curvature {
+    /// No coast interior by more than the step.
+    NoCoast,
+    /// A frozen-coast neighbour did not converge.
+    Failed,
+    /// The neighbours.
+    Along(ascent_exo::CoastCurvature),
+}
+
+impl Curvature {
+    fn cell(&self) -> String {
+        match self {
+            Curvature::NoCoast => "—".into(),
+            Curvature::Failed => "neighbour not converged".into(),
+            Curvature::Along(c) => {
+                format!("{:+.1e} / {:+.1e}", c.slope(), c.second_difference_s())
+            }
+        }
+    }
+}
+
+/// The first interior coast's frozen-coast neighbours at ± [`CURVATURE_STEP_S`].
+pub fn curvature(s: &ExoSolution, mode: &dyn ascent_modes::TerminalConditions) -> Curvature {
+    match s.coast_curvature(mode, CURVATURE_STEP_S, &SolverOptions::standard()) {
+        Ok(v) => v.first().map_or(Curvature::NoCoast, |c| Curvature::Along(*c)),
+        Err(_) => Curvature::Failed,
+    }
 }
 
 /// Lawden's interior excursion of a solution ([`ascent_exo::Optimality::lawden_excursion`]).
@@ -205,8 +247,8 @@ pub fn classify(r: &Result<ExoSolution, ExoError>, reference: &ExoSolution) -> O
                     final_burn_s: s.final_burn_duration_s(),
                     burn_switching_min: o.arcs.last().map_or(f64::NAN, |a| a.switching_min),
                     coast_primer_ratio: coast_arc.map_or(f64::NAN, |a| a.primer_ratio_max),
-                    coast_primer_ratio_kepler: coast_arc
-                        .map_or(f64::NAN, |a| a.primer_ratio_max_kepler),
+                    coast_primer_ratio_kepler: kepler_ratio(s),
+                    coast_curvature: Curvature::NoCoast,
                 }
             }
         }
@@ -292,6 +334,8 @@ pub struct Study {
     pub refs: Vec<(Case, ExoSolution)>,
     /// Cases whose cold solve failed.
     pub unsolved: Vec<u32>,
+    /// The reduced cost along each reference's coast (same order as `refs`).
+    pub ref_curvature: Vec<Curvature>,
     /// Prescribed trials.
     pub trials: Vec<Trial>,
     /// Donor trials.
@@ -319,7 +363,11 @@ pub fn study(o: &Options) -> anyhow::Result<Study> {
         let (guess, pert) = perturb(reference, burn_out_s(reference), &mut rng);
         let p = c.problem()?;
         let m = c.target.mode()?;
-        let raw = classify(&solve_from_guess(&p, m.as_ref(), &guess, &opts), reference);
+        let raw_r = solve_from_guess(&p, m.as_ref(), &guess, &opts);
+        let mut raw = classify(&raw_r, reference);
+        if let (Outcome::OtherRoot { coast_curvature, .. }, Ok(s)) = (&mut raw, &raw_r) {
+            *coast_curvature = curvature(s, m.as_ref());
+        }
         let g = solve_guarded(&p, m.as_ref(), &guess, &opts);
         let fell_back = matches!(&g, Ok(s) if matches!(s.path, SolvePath::ColdStart { .. }));
         let verified = matches!(
@@ -342,7 +390,11 @@ pub fn study(o: &Options) -> anyhow::Result<Study> {
         });
     }
     let donor = donor::study(&refs, o.trials, o.seed)?;
-    Ok(Study { refs, unsolved, trials, donor })
+    let mut ref_curvature = Vec::with_capacity(refs.len());
+    for (c, r) in &refs {
+        ref_curvature.push(curvature(r, c.target.mode()?.as_ref()));
+    }
+    Ok(Study { refs, unsolved, ref_curvature, trials, donor })
 }
 
 fn quantiles(mut xs: Vec<f64>) -> String {
@@ -591,7 +643,12 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
             .fold(f64::NEG_INFINITY, f64::max)
     };
     let ref_c15 = ref_coast(|a| a.primer_ratio_max);
-    let ref_ck = ref_coast(|a| a.primer_ratio_max_kepler);
+    let ref_ck = st
+        .refs
+        .iter()
+        .map(|(_, r)| kepler_ratio(r))
+        .filter(|x| !x.is_nan())
+        .fold(f64::NEG_INFINITY, f64::max);
     let ref_burn_min = ref_opt
         .iter()
         .filter_map(|o| o.arcs.last().map(|a| a.switching_min))
@@ -603,7 +660,7 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
          Lawden; the optima reach {ref_c15:.3} with the eq. (15) costate, {ref_ck:.3} with the Kepler-adjoint one). \
          *Burn / guess* is the root's final burn over the guess's; outside [1/(1 + {BURN_REL}), \
          1/(1 − {BURN_REL})] = [{:.3}, {:.3}] `solve_guarded` compares it with the cold start.\n\n\
-         | case | mode | Δ final burn (s) | burn / guess | coast: root / optimum (s) | κ₀ | S̃ at ignition | final burn min S̃ | coast primer ratio eq. (15) / Kepler | check | safeguarded |\n|---|---|---|---|---|---|---|---|---|---|---|",
+         | case | mode | Δ final burn (s) | burn / guess | coast: root / optimum (s) | κ₀ | S̃ at ignition | final burn min S̃ | coast primer ratio eq. (15) / Kepler | coast slope / 2nd diff. (s) | check | safeguarded |\n|---|---|---|---|---|---|---|---|---|---|---|---|",
         st.refs.len(),
         1.0 / (1.0 + BURN_REL),
         1.0 / (1.0 - BURN_REL)
@@ -619,6 +676,7 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
             burn_switching_min,
             coast_primer_ratio,
             coast_primer_ratio_kepler,
+            coast_curvature,
             ..
         } = &t.raw
         {
@@ -626,13 +684,14 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
             let ratio = |x: f64| if x.is_nan() { "—".to_string() } else { format!("{x:.3}") };
             let _ = writeln!(
                 w,
-                "| {} | {} | {burn_diff_s:+.3} | {:.3} | {coast_s:.1} / {:.1} | {kappa0:.3} | {switching_at_ignition:+.2e} | {burn_switching_min:+.2e} | {} / {} | {} | {} |",
+                "| {} | {} | {burn_diff_s:+.3} | {:.3} | {coast_s:.1} / {:.1} | {kappa0:.3} | {switching_at_ignition:+.2e} | {burn_switching_min:+.2e} | {} / {} | {} | {} | {} |",
                 t.case,
                 t.mode,
                 final_burn_s / guess_burn,
                 t.pert.coast_opt_s,
                 ratio(*coast_primer_ratio),
                 ratio(*coast_primer_ratio_kepler),
+                coast_curvature.cell(),
                 violation.unwrap_or("passes"),
                 match (&t.guarded, t.fell_back) {
                     (Outcome::Success { .. }, true) => "optimum (cold start)",
@@ -671,17 +730,35 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
         w,
         "\n## The optimality check on the 41 references\n\nκ₀ (§8 Property 1), the model defect \
          S̃(τ_f) = −H₀(τ_f)/κ₀ (Property 2 under linear gravity), and the largest wrong-sign excursion of \
-         the switching function beyond it (final burn: −min S̃; coast: max S̃; `optimality.rs`).\n\n\
-         | case | κ₀ | S̃(τ_f) | final burn min S̃ | coast max S̃ | coast max ‖p_V‖/‖p_V(ignition)‖, eq. (15) / Kepler adjoint | coast (s) | passes |\n|---|---|---|---|---|---|---|---|"
+         the switching function beyond it (final burn: −min S̃; coast: max S̃; `optimality.rs`). \
+         *Along the coast*: the final burns of the extremals with the coast frozen at t_c ± {CURVATURE_STEP_S} s \
+         (`ExoSolution::coast_curvature`): their second difference (> 0: a minimum along the coast), \
+         slope d t_f/d t_c (0 if eq. (37) were exact stationarity of the hybrid Kepler-state / eq. (15)-costate \
+         coast) and the implied offset of the coast to the reduced-cost minimum, with its saving \
+         ≈ slope²/(2 × curvature) in final burn.\n\n\
+         | case | κ₀ | S̃(τ_f) | final burn min S̃ | coast max S̃ | coast max ‖p_V‖/‖p_V(ignition)‖, eq. (15) / Kepler adjoint | coast (s) | along the coast: 2nd diff. (s), slope, offset (s), saving (ms) | passes |\n|---|---|---|---|---|---|---|---|---|"
     );
-    for (c, r) in &st.refs {
+    for ((c, r), curv) in st.refs.iter().zip(&st.ref_curvature) {
         let o = r.optimality();
+        let along = match curv {
+            Curvature::Along(k) => {
+                let d2 = k.second_difference_s();
+                let saving_ms = 1e3 * k.slope().powi(2)
+                    / (2.0 * d2 / (k.step_s * k.step_s)).max(f64::MIN_POSITIVE);
+                format!(
+                    "{d2:+.3e}, {:+.1e}, {:+.1}, {saving_ms:.1}",
+                    k.slope(),
+                    k.offset_to_minimum_s()
+                )
+            }
+            other => other.cell(),
+        };
         let coast_ratio = o
             .arcs
             .iter()
             .find(|a| a.lawden == ascent_exo::LawdenSign::NonPositive)
             .map_or("—".into(), |a| {
-                format!("{:.5} / {:.5}", a.primer_ratio_max, a.primer_ratio_max_kepler)
+                format!("{:.5} / {:.5}", a.primer_ratio_max, kepler_ratio(r))
             });
         let coast_max = o
             .arcs
@@ -691,7 +768,7 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
         let burn_min = o.arcs.last().map_or(f64::NAN, |a| a.switching_min);
         let _ = writeln!(
             w,
-            "| {} | {:.4} | {:+.2e} | {burn_min:+.2e} | {coast_max} | {coast_ratio} | {:.1} | {} |",
+            "| {} | {:.4} | {:+.2e} | {burn_min:+.2e} | {coast_max} | {coast_ratio} | {:.1} | {along} | {} |",
             c.id,
             o.kappa0,
             o.final_switching,

@@ -13,7 +13,31 @@
 use crate::error::ExoError;
 use crate::kepler;
 use crate::node::{Y, block};
+use crate::shooting::NdArc;
+use crate::solution::ExoSolution;
 use nalgebra::Vector6;
+
+/// Samples of the Kepler-adjoint coast primer per coast.
+const SAMPLES: usize = 32;
+
+impl ExoSolution {
+    /// For every coast followed by a burn, in flight order: (arc index, max ‖p_V‖ over the
+    /// coast / ‖p_V‖ at ignition) with the costate adjoint to the Kepler coast (module doc of
+    /// `optimality/kepler_coast.rs`; Lawden's condition asks ≤ 1). The eq. (15) counterpart is
+    /// [`crate::ArcOptimality::primer_ratio_max`]. Reported, not required; 32 Kepler
+    /// propagations with their state-transition matrix per coast, so not part of
+    /// [`ExoSolution::optimality`]. NaN if a propagation fails.
+    pub fn coast_primer_ratio_kepler(&self) -> Vec<(usize, f64)> {
+        (0..self.arcs_nd.len().saturating_sub(1))
+            .filter(|&k| matches!(self.arcs_nd[k], NdArc::Coast(_)))
+            .map(|k| {
+                let ratio = coast_primer_norms(&self.starts[k + 1], self.durations_nd[k], SAMPLES)
+                    .map_or(f64::NAN, |p| p.iter().copied().fold(0.0, f64::max) / p[0]);
+                (k, ratio)
+            })
+            .collect()
+    }
+}
 
 /// ‖p_V‖ at `samples + 1` equally spaced times t₁ − j·t/samples (j = 0 … samples) before the
 /// ignition node `y_ignition`, over a coast of duration `t` (non-dimensional), with the

@@ -26,6 +26,13 @@ fn case9_optimum_satisfies_every_condition_and_switches_at_ignition() {
     // costate (module doc): on case 9 the coast primer exceeds its ignition value by 0.05 %.
     assert!(o.arcs[1].primer_ratio_max > 1.0 && o.arcs[1].primer_ratio_max < 1.001);
     assert!(o.lawden_excursion() > 0.0 && o.lawden_excursion() < 1e-3);
+    // With the Kepler-adjoint coast costate the primer still exceeds its ignition value, by
+    // about as much (the primer's rate at ignition is the same in both: module doc).
+    let kepler = s.coast_primer_ratio_kepler();
+    assert_eq!(kepler.len(), 1);
+    assert_eq!(kepler[0].0, 1);
+    assert!(kepler[0].1 > 1.0 && kepler[0].1 < 1.001, "{}", kepler[0].1);
+    assert!((kepler[0].1 - o.arcs[1].primer_ratio_max).abs() > 1e-7);
     // S̃(τ_f) from the mass-costate quadrature equals −H₀(τ_f)/κ₀ from the final node (H is
     // conserved on the final burn's linear-gravity arc): two independent computations.
     let y = s.final_node;
