@@ -13,9 +13,10 @@
 //!   (rad/s), its component along it the primer magnitude's logarithmic rate;
 //! - `coast_durations_s`: one per coast of the problem, in [0, its `max_duration_s`];
 //! - `final_burn_s`: the final (free) burn, in (0, burn-out), burn-out = its start mass / ṁ;
-//! - `final_burn_rel_uncertainty`: optionally, the caller's bound u on the guess's relative
-//!   final-burn error, |t_guess − t_opt| ≤ u·t_opt, in [0, 1). [`solve_from_guess`] ignores it;
-//!   [`crate::solve_guarded`] compares a root outside what it allows with the cold start.
+//! - `accuracy`: optionally, the caller's bounds on the guess's error ([`GuessAccuracy`]:
+//!   final burn, initial primer direction, primer-rate direction and magnitude).
+//!   [`solve_from_guess`] ignores it; [`crate::solve_guarded`] compares a root the bounds
+//!   exclude with the cold start's extremal.
 //!
 //! # What [`solve_from_guess`] does
 //! 1. validates the guess against the problem ([`crate::GuessError`], field and range named);
@@ -86,11 +87,11 @@ pub struct ExoGuess {
     pub coast_durations_s: Vec<f64>,
     /// Duration of the final (free) burn, s, in (0, burn-out) (exclusive).
     pub final_burn_s: f64,
-    /// The caller's bound u on the relative error of `final_burn_s`, |t_guess − t_opt| ≤
-    /// u·t_opt, in [0, 1); `None`: unknown. Only [`crate::solve_guarded`] uses it (its module
-    /// doc): a root whose final burn lies outside [t_guess/(1 + u), t_guess/(1 − u)] is not the
-    /// optimum the guess approximates, and is compared with the cold start's.
-    pub final_burn_rel_uncertainty: Option<f64>,
+    /// The caller's bounds on this guess's error with respect to the optimum; `None`:
+    /// unknown. Only [`crate::solve_guarded`] uses it (its module doc): a root the bounds
+    /// exclude ([`GuessAccuracy::admits`]) is not the optimum the guess approximates, and is
+    /// compared with the cold start's.
+    pub accuracy: Option<GuessAccuracy>,
 }
 
 impl ExoSolution {
@@ -103,7 +104,7 @@ impl ExoSolution {
             primer_rate_eci_per_s: -p_r / (p_v.norm() * self.units.time_s),
             coast_durations_s: self.coast_durations_s(),
             final_burn_s: self.final_burn_duration_s(),
-            final_burn_rel_uncertainty: None,
+            accuracy: None,
         }
     }
 }
@@ -159,13 +160,10 @@ pub fn validate_guess(problem: &ExoProblem, guess: &ExoGuess) -> Result<(), ExoE
     if !(t.is_finite() && t > 0.0 && t < burn_out_s) {
         return Err(out_of_range("final_burn_s", 0, t, 0.0, burn_out_s));
     }
-    if let Some(u) = guess.final_burn_rel_uncertainty
-        && !(u.is_finite() && (0.0..1.0).contains(&u))
-    {
-        // Upper bound exclusive: t_guess/(1 − u) must be finite.
-        return Err(out_of_range("final_burn_rel_uncertainty", 0, u, 0.0, 1.0));
+    match &guess.accuracy {
+        Some(a) => a.validate(),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// The unknowns z (nodes forward-filled) and ω per arc for a costate (p_r, p_V) up to scale and
@@ -428,6 +426,9 @@ fn refill(
     }
     filled_z(setup, mode, &block(&y0, 2), &block(&y0, 3), &coasts, t_f, omega_rel_tol)
 }
+
+mod accuracy;
+pub use accuracy::GuessAccuracy;
 
 #[cfg(test)]
 pub(crate) mod tests;

@@ -151,7 +151,7 @@ mod units;
 
 pub use dogleg::{DoglegOptions, DoglegReport, NonlinearSystem, Termination};
 pub use error::{ArcSequenceError, ExoError, GuessError};
-pub use from_guess::{ExoGuess, solve_from_guess, validate_guess};
+pub use from_guess::{ExoGuess, GuessAccuracy, solve_from_guess, validate_guess};
 pub use optimality::{
     ArcOptimality, CoastBound, CoastCurvature, CoastSwitch, LawdenSign, Optimality,
     SWITCHING_ABS_TOL, Violation,

@@ -12,15 +12,17 @@
 //! 1. solve from the guess ([`crate::solve_from_guess`]); if it converges and
 //!    [`crate::Optimality::is_satisfied`], return it ([`SolvePath::Guess`]) — unless step 2
 //!    applies;
-//! 2. *verification*, only when the guess states its accuracy
-//!    ([`ExoGuess::final_burn_rel_uncertainty`] = u: |t_guess − t_opt| ≤ u·t_opt): a root whose
-//!    final burn t lies outside [t_guess/(1 + u), t_guess/(1 − u)] cannot be the optimum the
-//!    guess approximates — the dog-leg left the guess's basin and found another extremal, about
-//!    whose quality the guess says nothing. Then the cold start is run too and the extremal with
-//!    the larger final mass (the propellant cost J of §7.3 eq. (9); larger by more than
-//!    [`MASS_TIE_KG`]) is kept: the cold one ([`SolvePath::ColdStart`],
-//!    [`GuessRejection::WorseExtremal`]) or the guess's ([`SolvePath::GuessVerified`], also when
-//!    the cold start fails or its root fails the check);
+//! 2. *verification*, only when the guess states its accuracy ([`ExoGuess::accuracy`],
+//!    [`crate::GuessAccuracy`]: bounds on its final burn, initial primer direction, primer-rate
+//!    direction and magnitude with respect to the optimum): a root the bounds exclude
+//!    ([`crate::GuessAccuracy::admits`]) cannot be the optimum the guess approximates — the
+//!    dog-leg left the guess's basin and found another extremal, about whose quality the guess
+//!    says nothing. Then the cold start is run too and the extremal with the larger final mass
+//!    (the propellant cost J of §7.3 eq. (9); larger by more than [`MASS_TIE_KG`]) is kept: the
+//!    cold one ([`SolvePath::ColdStart`], [`GuessRejection::WorseExtremal`]) or the guess's
+//!    ([`SolvePath::GuessVerified`], also when the cold start fails or its root fails the
+//!    check). A root the bounds admit is returned without a cold start, so this costs nothing
+//!    when the guess is as good as its caller says;
 //! 3. otherwise (the guess's solve failed or its root fails the check) run the cold start
 //!    ([`crate::solve`]), which needs no guess; if it converges and passes the check, return it
 //!    ([`SolvePath::ColdStart`], carrying why the guess was rejected);
@@ -28,17 +30,19 @@
 //!    cold start's error if it does not converge. The caller keeps flying the last good
 //!    solution (common brief: "a guidance cycle that fails to converge reports it").
 //!
-//! Why a burn-length test and not a sharper optimality test: the other extremals that the
-//! guess's solve finds and that pass every first-order check are 86–183 s longer in the final
-//! burn than the optimum (`docs/vv/exo-robustness.md`, 1000 perturbed trials), but Lawden's
-//! interior conditions cannot tell them apart under the report's linear-gravity model: the
-//! optima themselves violate them by up to 0.05 in S̃ on the final burn and 38 % (eq. 15) or
-//! 46 % (with the exact Kepler-adjoint coast costate) in coast primer magnitude, as much as most
-//! of those extremals do (`optimality.rs`). The guess's own burn is the one piece of prior
-//! knowledge that separates them, and it costs nothing when the root is where the guess said.
+//! Why the guess's stated accuracy and not a sharper optimality test: the other extremals that
+//! the guess's solve finds and that pass every first-order check burn 85–183 s longer than the
+//! optimum (`docs/vv/exo-robustness.md`, 1000 perturbed trials), but no local test tells them
+//! apart under the report's model: Lawden's interior conditions fail at the optima themselves
+//! by up to 0.05 in S̃ on the final burn and 38 % (eq. 15) or 46 % (with the exact
+//! Kepler-adjoint coast costate) in coast primer magnitude, as much as most of those extremals
+//! do; where measurable they are minima along their coast as the optima are
+//! ([`ExoSolution::coast_curvature`]), and their shooting Jacobians are as well conditioned
+//! (`optimality.rs`). They are other local extremals; only a comparison can rank them, and the
+//! guess's own accuracy is the prior knowledge that says when one is needed.
 //!
 //! What the safeguard cannot do: a root from the guess that passes every first-order condition,
-//! lies inside the guess's stated uncertainty (or the guess states none) and is a different
+//! lies inside the guess's stated accuracy (or the guess states none) and is a different
 //! local extremal than the cold start's is returned as is: telling it apart would need a cold
 //! solve every cycle, which defeats the purpose. `docs/vv/exo-robustness.md` reports how often
 //! that happens (raw and safeguarded rates separately) and how often step 2 runs the cold start.
@@ -69,9 +73,9 @@ pub enum GuessRejection {
         /// Dog-leg iterations spent on the guess.
         n_iterations: usize,
     },
-    /// It converged to an extremal passing the check whose final burn lies outside the guess's
-    /// stated uncertainty, and the cold start's extremal has a larger final mass (step 2 of
-    /// the module doc).
+    /// It converged to an extremal passing the check that the guess's stated accuracy
+    /// excludes, and the cold start's extremal has a larger final mass (step 2 of the module
+    /// doc).
     WorseExtremal {
         /// Final burn of the guess's root, s.
         final_burn_s: f64,
@@ -85,12 +89,12 @@ pub enum GuessRejection {
 /// Which path produced a [`GuardedSolution`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum SolvePath {
-    /// The solve from the guess, accepted (its final burn within the guess's stated
-    /// uncertainty, or none stated).
+    /// The solve from the guess, accepted (admitted by the guess's stated accuracy, or none
+    /// stated).
     Guess,
-    /// The solve from the guess, kept after the comparison of step 2 (module doc): its final
-    /// burn was outside the guess's stated uncertainty, and the cold start did not find an
-    /// extremal with a larger final mass.
+    /// The solve from the guess, kept after the comparison of step 2 (module doc): the guess's
+    /// stated accuracy excluded it, and the cold start did not find an extremal with a larger
+    /// final mass.
     GuessVerified {
         /// Final mass of the cold start's extremal, kg; `None` if the cold start failed or
         /// its root failed the check.
@@ -123,7 +127,7 @@ pub fn solve_guarded(
 ) -> Result<GuardedSolution, ExoError> {
     let rejection = match solve_from_guess(problem, mode, guess, options) {
         Ok(sol) => match sol.optimality().violations().first() {
-            None if !outside_uncertainty(guess, &sol) => {
+            None if !outside_accuracy(guess, &sol) => {
                 return Ok(GuardedSolution { solution: sol, path: SolvePath::Guess });
             }
             None => return Ok(compare_with_cold(problem, mode, options, sol)),
@@ -138,13 +142,9 @@ pub fn solve_guarded(
     Ok(GuardedSolution { solution: cold, path: SolvePath::ColdStart { rejection } })
 }
 
-/// Whether the root's final burn lies outside [t_guess/(1 + u), t_guess/(1 − u)], the range
-/// of optima consistent with the guess's stated uncertainty u (false when none is stated).
-fn outside_uncertainty(guess: &ExoGuess, sol: &ExoSolution) -> bool {
-    guess.final_burn_rel_uncertainty.is_some_and(|u| {
-        let t = sol.final_burn_duration_s();
-        t < guess.final_burn_s / (1.0 + u) || t > guess.final_burn_s / (1.0 - u)
-    })
+/// Whether the guess's stated accuracy excludes the root (false when none is stated).
+fn outside_accuracy(guess: &ExoGuess, sol: &ExoSolution) -> bool {
+    guess.accuracy.is_some_and(|a| !a.admits(guess, sol))
 }
 
 /// The cold start, converged and passing the optimality check, or the error.
@@ -165,7 +165,7 @@ fn checked_cold(
 }
 
 /// Step 2 of the module doc: the guess's extremal `sol` (passing the check, outside the
-/// guess's uncertainty) against the cold start's; the larger final mass is kept.
+/// guess's stated accuracy) against the cold start's; the larger final mass is kept.
 fn compare_with_cold(
     problem: &ExoProblem,
     mode: &dyn TerminalConditions,

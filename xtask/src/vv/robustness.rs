@@ -15,15 +15,16 @@
 //!   optimal coasts under 60 s = 10 % of the 600 s bound, ± 60 s), clamped to [0, 600 s];
 //! - the final burn × U(0.8, 1.2) (± 20 %), capped at 99 % of burn-out.
 //!
-//! The guess states its accuracy, `final_burn_rel_uncertainty = Some(BURN_REL)`: true by
-//! construction (the optimum's burn × U(1 − BURN_REL, 1 + BURN_REL); the 99 % burn-out cap
-//! never binds, the longest optimal burn being 434 s of a 602 s burn-out).
+//! The guess states its accuracy ([`stated_accuracy`]: the perturbation's own bounds on the
+//! final burn, the primer and primer-rate directions and the rate's magnitude), true by
+//! construction (the 99 % burn-out cap never binds, the longest optimal burn being 434 s of a
+//! 602 s burn-out).
 //!
 //! It then solves with [`solve_from_guess`] (*raw*: the guess only, with its internal repairs)
 //! and with [`solve_guarded`] (*safeguarded*: cold-start fallback when the raw result does not
-//! converge or fails the maximum-principle check, `optimality.rs`; and, when the raw root's
-//! final burn lies outside [t_guess/(1 + u), t_guess/(1 − u)], u = BURN_REL, a cold start run to
-//! compare, keeping the extremal with the larger final mass: `safeguard.rs`). A trial
+//! converge or fails the maximum-principle check, `optimality.rs`; and, when the stated
+//! accuracy excludes the raw root, a cold start run to compare, keeping the extremal with the
+//! larger final mass: `safeguard.rs`). A trial
 //! *succeeds* when the returned solution is the case's cold-start optimum: final burn within
 //! [`SAME_OPTIMUM_TOL_S`] and coast within [`SAME_OPTIMUM_TOL_S`] × 10.
 //!
@@ -34,8 +35,8 @@ mod donor;
 
 use super::cases::{self, Case, MAX_COAST_S};
 use ascent_exo::{
-    ExoError, ExoGuess, ExoSolution, GuessRejection, SolvePath, SolverOptions, solve,
-    solve_from_guess, solve_guarded,
+    ExoError, ExoGuess, ExoSolution, GuessAccuracy, GuessRejection, SolvePath, SolverOptions,
+    solve, solve_from_guess, solve_guarded,
 };
 use nalgebra::{Rotation3, Unit, Vector3};
 use rand::{RngExt, SeedableRng};
@@ -302,9 +303,9 @@ pub fn perturb(
             vec![coast_guess_s]
         },
         final_burn_s,
-        // The guess's burn is the optimum's × U(1 − BURN_REL, 1 + BURN_REL): the caller knows
-        // its accuracy, and says so (used by `solve_guarded`'s verification step).
-        final_burn_rel_uncertainty: Some(BURN_REL),
+        // The caller knows how it perturbed the optimum, and says so (used by
+        // `solve_guarded`'s verification step): true bounds by construction.
+        accuracy: Some(stated_accuracy()),
     };
     let pert = Perturbation {
         angle_v_deg,
@@ -317,6 +318,19 @@ pub fn perturb(
         burn_factor: final_burn_s / g.final_burn_s,
     };
     (guess, pert)
+}
+
+/// What each perturbed guess states about its error: exactly the perturbation's bounds (final
+/// burn ± [`BURN_REL`]; p_V and the primer rate −p_r/‖p_V‖ turned by ≤ [`MAX_ANGLE_DEG`]; the
+/// rate's magnitude × [1/MAG², MAG²]). The coast's bound (± max(t_c, 60 s) about the unknown
+/// optimum) is not expressible in [`GuessAccuracy`] and is not stated.
+pub fn stated_accuracy() -> GuessAccuracy {
+    GuessAccuracy {
+        final_burn_rel: BURN_REL,
+        primer_angle_rad: MAX_ANGLE_DEG.to_radians(),
+        primer_rate_angle_rad: MAX_ANGLE_DEG.to_radians(),
+        primer_rate_norm_factor: MAG * MAG,
+    }
 }
 
 /// Burn-out time of the final burn of case `c`, s.
@@ -450,8 +464,8 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
         w,
         "**Raw (guess only, `solve_from_guess`): {n_raw}/{n} trials converged to the case's optimum \
          ({:.2} %; target ≥ {:.0} %: {}). Safeguarded (`solve_guarded`, cold-start fallback when the \
-         guess fails or its root fails the optimality check, cold-start comparison when its root lies \
-         outside the guess's stated accuracy): {n_guarded}/{n} ({:.2} %: {}).** \
+         guess fails or its root fails the optimality check, cold-start comparison when the guess's \
+         stated accuracy excludes its root): {n_guarded}/{n} ({:.2} %: {}).** \
          Reference cold solves that failed (excluded): {}.\n",
         100.0 * n_raw as f64 / n as f64,
         100.0 * TARGET_SUCCESS,
@@ -476,19 +490,20 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
          s(z) − (1 − λ)s(z₀)), all from the guess alone. *Safeguarded* is `solve_guarded`: the raw \
          result is accepted only if it converged and passes `ExoSolution::optimality` (κ₀ > 0 and \
          the sign of the switching function at a coast on its bound); otherwise the cold start \
-         (`solve`) is returned. The guess states its accuracy (`final_burn_rel_uncertainty` = \
-         {BURN_REL}, true by construction: its final burn is the optimum's × U({:.1}, {:.1})); a raw root \
-         that passes the check but whose final burn lies outside [t_guess/(1 + {BURN_REL}), t_guess/(1 − {BURN_REL})] \
+         (`solve`) is returned. The guess states its accuracy (`GuessAccuracy`: final burn ± \
+         {BURN_REL}, p_V and primer rate within {MAX_ANGLE_DEG:.0}°, rate magnitude × [1/{}, {}]; true by \
+         construction, the coast's bound is not stated); a raw root that passes the check but that \
+         these bounds exclude (e.g. a final burn outside [t_guess/(1 + {BURN_REL}), t_guess/(1 − {BURN_REL})]) \
          cannot be the optimum the guess approximates, so the cold start is run as well and the \
          extremal with the larger final mass is returned (*cold start run to verify*). A raw root \
-         that passes the check, lies inside that range and is another extremal than the cold \
+         that passes the check, is admitted by those bounds and is another extremal than the cold \
          start's is *not* caught: it counts as a safeguarded failure.\n",
         st.refs.len(),
         1.0 - BURN_REL,
         1.0 + BURN_REL,
         10.0 * SAME_OPTIMUM_TOL_S,
-        1.0 - BURN_REL,
-        1.0 + BURN_REL,
+        MAG * MAG,
+        MAG * MAG,
     );
     let _ = writeln!(
         w,
@@ -555,6 +570,17 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
             .collect();
         row(w, name, &sub);
     }
+    let verified: Vec<&Trial> = trials.iter().filter(|t| t.verified).collect();
+    let _ = writeln!(
+        w,
+        "\n*Cold start run to verify* (step 2 of `safeguard.rs`): {} trials; in {} of them the raw root was \
+         the optimum (the comparison only cost a cold solve), in {} another extremal that the comparison \
+         replaced by the optimum, in {} another extremal kept (the cold start not better).",
+        verified.len(),
+        verified.iter().filter(|t| ok(&t.raw)).count(),
+        verified.iter().filter(|t| !ok(&t.raw) && ok(&t.guarded)).count(),
+        verified.iter().filter(|t| !ok(&t.raw) && !ok(&t.guarded)).count(),
+    );
     let _ = writeln!(
         w,
         "\n## By mode\n\n| mode | raw | safeguarded | returned the cold start | cold start run to verify |\n|---|---|---|---|---|"
@@ -873,6 +899,8 @@ mod tests {
         let longer = raw.final_burn_duration_s() - reference.final_burn_duration_s();
         assert!(longer > 100.0, "{longer}");
         assert!(raw.final_burn_duration_s() > guess.final_burn_s / (1.0 - BURN_REL));
+        assert!(!stated_accuracy().admits(&guess, &raw));
+        assert!(stated_accuracy().admits(&guess, &reference));
         // Lawden's final-burn condition, reported only, is grossly violated on this one.
         assert!(raw.optimality().arcs.last().unwrap().switching_min < -0.3);
         let g = solve_guarded(&p, m.as_ref(), &guess, &opts).unwrap();
@@ -886,7 +914,7 @@ mod tests {
         }
         assert!(matches!(classify(&Ok(g.solution), &reference), Outcome::Success { .. }));
         // Without the stated accuracy the safeguard cannot tell: it returns the other extremal.
-        let blind = ExoGuess { final_burn_rel_uncertainty: None, ..guess };
+        let blind = ExoGuess { accuracy: None, ..guess };
         let g = solve_guarded(&p, m.as_ref(), &blind, &opts).unwrap();
         assert_eq!(g.path, SolvePath::Guess);
         assert_eq!(g.solution.final_burn_duration_s(), raw.final_burn_duration_s());

@@ -71,14 +71,46 @@ fn invalid_guesses_are_typed_errors_naming_field_and_range() {
         ("primer_eci", 1, -f64::INFINITY, f64::INFINITY)
     );
     assert_eq!(range(check(&|g| g.primer_rate_eci_per_s.z = f64::NAN)).0, "primer_rate_eci_per_s");
-    for u in [-0.1, 1.0, f64::NAN] {
-        assert_eq!(
-            range(check(&|g| g.final_burn_rel_uncertainty = Some(u))),
-            ("final_burn_rel_uncertainty", 0, 0.0, 1.0)
-        );
+    let pi = std::f64::consts::PI;
+    let none = GuessAccuracy::none();
+    for (acc, field, min, max) in [
+        (
+            GuessAccuracy { final_burn_rel: -0.1, ..none },
+            "accuracy.final_burn_rel",
+            0.0,
+            f64::INFINITY,
+        ),
+        (
+            GuessAccuracy { final_burn_rel: f64::NAN, ..none },
+            "accuracy.final_burn_rel",
+            0.0,
+            f64::INFINITY,
+        ),
+        (GuessAccuracy { primer_angle_rad: 4.0, ..none }, "accuracy.primer_angle_rad", 0.0, pi),
+        (
+            GuessAccuracy { primer_rate_angle_rad: -1.0, ..none },
+            "accuracy.primer_rate_angle_rad",
+            0.0,
+            pi,
+        ),
+        (
+            GuessAccuracy { primer_rate_norm_factor: 0.5, ..none },
+            "accuracy.primer_rate_norm_factor",
+            1.0,
+            f64::INFINITY,
+        ),
+    ] {
+        assert_eq!(range(check(&|g| g.accuracy = Some(acc))), (field, 0, min, max));
     }
     let mut g = good.clone();
-    g.final_burn_rel_uncertainty = Some(0.0);
+    g.accuracy = Some(none);
+    assert_eq!(validate_guess(&p, &g), Ok(()));
+    g.accuracy = Some(GuessAccuracy {
+        final_burn_rel: 0.0,
+        primer_angle_rad: 0.0,
+        primer_rate_angle_rad: 0.0,
+        primer_rate_norm_factor: 1.0,
+    });
     assert_eq!(validate_guess(&p, &g), Ok(()));
     // solve_from_guess and the guarded solve reject the same way, without a fallback.
     let (p, m) = case9();
@@ -132,7 +164,7 @@ fn guarded_solve_takes_the_guess_path_from_a_good_guess_and_falls_back_when_it_f
         primer_rate_eci_per_s: Vector3::zeros(),
         coast_durations_s: vec![500.0],
         final_burn_s: 30.0,
-        final_burn_rel_uncertainty: None,
+        accuracy: None,
     };
     let short =
         SolverOptions { dogleg: crate::DoglegOptions { max_iterations: 5, ..opts.dogleg }, ..opts };
@@ -153,30 +185,57 @@ fn guarded_solve_takes_the_guess_path_from_a_good_guess_and_falls_back_when_it_f
 }
 
 #[test]
-fn a_root_outside_the_guess_s_stated_uncertainty_is_compared_with_the_cold_start() {
-    // Case 9's optimum as the guess but with the final burn guessed at 0.7 × the optimum's.
-    // Its solve returns the optimum (t_opt = t_guess/0.7).
+fn a_root_the_guess_s_stated_accuracy_excludes_is_compared_with_the_cold_start() {
+    // Case 9's optimum as the guess but with the final burn guessed at 0.7 × the optimum's and
+    // the initial primer turned by 10°. Its solve returns the optimum (t_opt = t_guess/0.7).
     let (p, m, s) = case9_solution();
     let opts = SolverOptions::standard();
     let mut g = s.to_guess();
     g.final_burn_s *= 0.7;
+    g.primer_eci = rotate(&g.primer_eci, 10f64.to_radians(), 0.3);
     let raw = solve_from_guess(&p, &m, &g, &opts).unwrap();
     assert!((raw.final_burn_duration_s() - s.final_burn_duration_s()).abs() < 1e-6);
-    // Stated uncertainty 35 %: the optimum lies in [t/1.35, t/0.65], no verification.
-    g.final_burn_rel_uncertainty = Some(0.35);
-    let r = solve_guarded(&p, &m, &g, &opts).unwrap();
-    assert_eq!(r.path, SolvePath::Guess);
-    // Stated 10 %: t_opt = t/0.7 > t/0.9, so the cold start is run; it finds the same
-    // extremal (final masses within MASS_TIE_KG), and the guess's root is kept.
-    g.final_burn_rel_uncertainty = Some(0.1);
-    let r = solve_guarded(&p, &m, &g, &opts).unwrap();
-    match r.path {
-        SolvePath::GuessVerified { cold_final_mass_kg: Some(cold) } => {
-            assert!((cold - raw.final_mass_kg()).abs() < crate::safeguard::MASS_TIE_KG);
+    let none = GuessAccuracy::none();
+    let true_bounds = GuessAccuracy {
+        final_burn_rel: 0.35,
+        primer_angle_rad: 11f64.to_radians(),
+        // The solve from the altered guess returns the optimum's rate to ≈ 1e-6 relative.
+        primer_rate_angle_rad: 1e-4,
+        primer_rate_norm_factor: 1.0 + 1e-4,
+    };
+    assert!(true_bounds.admits(&g, &raw));
+    assert!(none.admits(&g, &raw));
+    // Bounds the optimum satisfies: accepted without a cold start.
+    g.accuracy = Some(true_bounds);
+    assert_eq!(solve_guarded(&p, &m, &g, &opts).unwrap().path, SolvePath::Guess);
+    // Each bound, made false on its own, excludes the root: the cold start is run; it finds
+    // the same extremal (final masses within MASS_TIE_KG), and the guess's root is kept.
+    for wrong in [
+        GuessAccuracy { final_burn_rel: 0.1, ..true_bounds },
+        GuessAccuracy { primer_angle_rad: 9f64.to_radians(), ..true_bounds },
+        GuessAccuracy { final_burn_rel: 2.0, primer_angle_rad: 9f64.to_radians(), ..none },
+    ] {
+        assert!(!wrong.admits(&g, &raw), "{wrong:?}");
+        g.accuracy = Some(wrong);
+        let r = solve_guarded(&p, &m, &g, &opts).unwrap();
+        match r.path {
+            SolvePath::GuessVerified { cold_final_mass_kg: Some(cold) } => {
+                assert!((cold - raw.final_mass_kg()).abs() < crate::safeguard::MASS_TIE_KG);
+            }
+            other => panic!("{other:?}"),
         }
-        other => panic!("{other:?}"),
+        assert_eq!(r.solution, raw);
     }
-    assert_eq!(r.solution, raw);
+    // The rate bounds: the guess's rate is the optimum's; a root with a rate turned or scaled
+    // is excluded (checked on a guess built from the root with its rate altered).
+    let mut h = raw.to_guess();
+    h.primer_rate_eci_per_s = rotate(&h.primer_rate_eci_per_s, 2e-3, 1.0);
+    assert!(!true_bounds.admits(&h, &raw));
+    assert!(GuessAccuracy { primer_rate_angle_rad: 3e-3, ..true_bounds }.admits(&h, &raw));
+    let mut h = raw.to_guess();
+    h.primer_rate_eci_per_s *= 1.01;
+    assert!(!true_bounds.admits(&h, &raw));
+    assert!(GuessAccuracy { primer_rate_norm_factor: 1.02, ..true_bounds }.admits(&h, &raw));
 }
 
 #[test]
@@ -225,7 +284,7 @@ proptest! {
             primer_rate_eci_per_s: -pr / (pv.norm() * s.units.time_s),
             coast_durations_s: vec![g0.coast_durations_s[0] * (1.0 + coast)],
             final_burn_s: g0.final_burn_s * (1.0 + burn),
-            final_burn_rel_uncertainty: None,
+            accuracy: None,
         };
         let r = solve_from_guess(&p, &m, &g, &SolverOptions::standard()).unwrap();
         prop_assert!((r.final_burn_duration_s() - s.final_burn_duration_s()).abs() < 1e-3);
