@@ -52,9 +52,18 @@
 //! between −0.049 and −0.36 would be a fudge on a 6-of-17 effect, so the excursions stay
 //! reported ([`ArcOptimality`]), for a model whose extremals satisfy them to require; the
 //! safeguard uses the guess's stated accuracy instead (`safeguard.rs`).
-//! Second-order (Jacobi, conjugate point) conditions are not checked: a root that passes is
-//! an extremal satisfying the first-order conditions above, not necessarily the global
-//! minimum.
+//!
+//! # Along the coast (reported, `optimality/coast_curvature.rs`)
+//! [`ExoSolution::coast_curvature`] re-solves with the coast frozen at t_c ± δ (δ = 10 s in the
+//! V&V page): the second difference of the final burn is positive at all 38 optima with an
+//! interior coast (minima along the coast), and at the other extremals where it can be
+//! measured in the committed page and in that of `--seed 1` but one (case 2 with a 426 s
+//! coast, seed 1), so a second-order test in that direction does not reject them. Its slope
+//! shows that eq. (37) is only approximately stationarity of the hybrid coast (Kepler state,
+//! eq. 15 costate): at the optima d t_f/d t_c reaches ±1e-2 s/s, the reduced-cost minimum lying
+//! up to ≈ 19 s of coast away and < 0.1 s of final burn (≈ 0.8 kg) cheaper. The full
+//! second-order (Jacobi, conjugate point) conditions are not checked: a root that passes is an
+//! extremal satisfying the first-order conditions above, not necessarily the global minimum.
 //!
 //! # Tolerance
 //! At an interior switch S̃ = 0 to ≈ 1e-9; the sign tests use [`SWITCHING_ABS_TOL`] = 1e-6.

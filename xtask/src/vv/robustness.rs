@@ -30,6 +30,24 @@
 //!
 //! The earlier donor-based study (warm starts from other cases' solutions) is kept as a second
 //! table (`robustness/donor.rs`).
+//!
+//! # Measured (how much the committed seed's numbers depend on the seed)
+//! `cargo xtask vv exo-robustness --trials 1000 --seed S` for S = 20261213 (committed), 1, 2, 3,
+//! 4, 5: raw 898, 895, 889, 893, 887, 889; safeguarded 993, 989, 990, 990, 991, 994 of 1000.
+//! Pooled over the 6000 trials: raw 89.2 %, safeguarded 99.1 % (binomial standard error
+//! 0.12 points): the target holds on the pooled sample and on five of the six seeds, the
+//! committed one being the second best. Without the verification step (`accuracy: None`:
+//! fallback on failure or a failed check only) the same six seeds give 983, 973, 967, 972,
+//! 967, 979 (97.3 %); with a final-burn bound alone, 993, 985, 986, 990, 989, 988 (98.85 %).
+//! Every one of the 53 remaining misses is a root that passes the checks, is admitted by the
+//! stated bounds and is another local extremal (interior or collapsed coast, final burn
+//! 85–170 s longer than the optimum's).
+//!
+//! Tried for the raw rate and dropped (same seeds 20261213 / 1, raw successes): the dog-leg's
+//! initial radius factor 1 or 0.1 instead of 100 (901 / 899, 894 / 893, with about as many
+//! other roots); the homotopy before the plain dog-leg (881 / 885); geodesic acceleration
+//! (Transtrum & Sethna 2012) on the dog-leg step, a finite-difference second directional
+//! derivative (898 / 895, fewer iterations but one more residual each).
 
 mod donor;
 
