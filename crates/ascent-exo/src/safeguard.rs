@@ -1,14 +1,15 @@
 //! The safeguard policy for guidance use, [`solve_guarded`]: solve from the caller's guess,
-//! accept the result only if it passes the maximum-principle check, otherwise fall back to
-//! the cold start, and record which path produced the answer.
+//! accept the result only if it passes the maximum-principle check (and, when the guess states
+//! its accuracy, only if that accuracy admits it), otherwise fall back to or compare with the
+//! cold start, and record which path produced the answer.
 //!
 //! # Policy, and why
 //! A guidance cycle has a good guess almost always (the previous cycle, a pre-flight plan), and
-//! solving from it is far cheaper than a cold start (a warm 1 Hz cycle: 76 µs against 14 ms,
-//! `docs/benchmarks.md`), so it is tried first. What the guess can
-//! produce that is *worse than no answer* is a converged root that is not a minimum-propellant
-//! extremal (κ₀ ≤ 0, or a switching function of the wrong sign: `optimality.rs`); flying it
-//! would steer confidently along a wrong primer. So:
+//! solving from it is far cheaper than a cold start (a warm 1 Hz cycle ≈ 105 k instructions,
+//! 13–19 µs, against ≈ 3.5 M, 0.43–0.73 ms: `docs/benchmarks.md`), so it is tried first. What
+//! the guess can produce that is *worse than no answer* is a converged root that is not a
+//! minimum-propellant extremal (κ₀ ≤ 0, or a switching function of the wrong sign:
+//! `optimality.rs`); flying it would steer confidently along a wrong primer. So:
 //! 1. solve from the guess ([`crate::solve_from_guess`]); if it converges and
 //!    [`crate::Optimality::is_satisfied`], return it ([`SolvePath::Guess`]) — unless step 2
 //!    applies;

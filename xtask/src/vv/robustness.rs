@@ -613,7 +613,8 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
     let _ = writeln!(
         w,
         "\n## Iterations\n\nDog-leg iterations summed over the ω passes (min / 10 % / median / 90 % / max): \
-         raw successes {}; safeguarded trials that fell back (guess + cold) {}. A cold solve \
+         raw successes {}; safeguarded trials that returned the cold start, the cold solve's own \
+         iterations (the guess's attempt comes on top) {}. A cold solve \
          alone takes 14–27 (79–194 for cases 4, 20, 40, 41), a 1 Hz warm cycle ≈ 5.\n",
         quantiles(its(|t| match t.raw {
             Outcome::Success { iterations } => Some(iterations),
