@@ -49,7 +49,7 @@
 //! Without the coast reopening a 205-trial pilot (`--trials 205 --seed 1`) converged to the
 //! optimum in 54 % of the trials, most misses being falsely collapsed coasts; with it the 1000
 //! trials of `docs/vv/exo-robustness.md` reach 89.2 %, and the homotopy adds 0.4 points (89.6 %;
-//! 89.8 % in the current page, where `solve_guarded` reaches 99.3 %).
+//! 89.8 % in the current page, where `solve_guarded` reaches 99.4 %).
 //! Tried on `--trials 205 --seed 3` (182/205 with the above) and dropped for no gain: an initial
 //! trust radius of 1 or 0.1 instead of 100 (184, 181), a 5× iteration budget on the restart
 //! (182: the iterations that ran out stall instead), re-seeding the coast at ¼ and ½ of its bound

@@ -27,16 +27,15 @@
 //! From a caller's guess ([`solve_from_guess`], [`ExoGuess`]): over 1000 seeded trials on the
 //! 41 cases with the initial primer and p_r each rotated by up to 60°, their magnitudes × [½, 2],
 //! the coast ± 100 % and the final burn ± 20 %, 89.8 % converge to the cold-start optimum from
-//! the guess alone and 99.3 % with the safeguard [`solve_guarded`] (target 99 %;
+//! the guess alone and 99.4 % with the safeguard [`solve_guarded`] (target 99 %;
 //! `cargo xtask vv exo-robustness`, `docs/vv/exo-robustness.md`; over six seeds, 6000 trials:
-//! 89.2 % and 99.1 %, the safeguarded rate 98.9–99.4 % per seed, 97.3 % without the
-//! accuracy test). The safeguard runs the cold
-//! start when the guess's solve fails or its root fails the optimality check (9.5 % of the
-//! trials), or when the guess's stated accuracy ([`GuessAccuracy`]) excludes its root (1.0 %,
-//! never on a trial whose root was the optimum). The raw misses: 7.0 % do not converge (the
-//! dog-leg stalls), 1.7 % land on another extremal that passes every checked first-order
-//! condition, 1.5 % on a falsely collapsed coast that the check flags; the 0.7 % the
-//! safeguard still misses are other local extremals (87–119 s longer final burns) that the
+//! 89.2 % and 99.35 %, every seed ≥ 99.0 %, 97.3 % without the accuracy test). The safeguard
+//! runs the cold start when the guess's solve fails or its root fails the optimality check
+//! (9.6 % of the trials), or when the guess's stated accuracy ([`GuessAccuracy`]) excludes its
+//! root (1.1 %, never on a trial whose root was the optimum). The raw misses: 7.0 % do not
+//! converge (the dog-leg stalls), 1.7 % land on another extremal that passes every checked
+//! first-order condition, 1.5 % on a falsely collapsed coast that the check flags; the 0.6 %
+//! the safeguard still misses are other local extremals (final burns 85–151 s longer) that the
 //! stated accuracy admits.
 
 //! ## Formulation (burn–coast–burn, M = 3 arcs, 32 unknowns)

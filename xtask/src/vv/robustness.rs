@@ -16,7 +16,7 @@
 //! - the final burn × U(0.8, 1.2) (± 20 %), capped at 99 % of burn-out.
 //!
 //! The guess states its accuracy ([`stated_accuracy`]: the perturbation's own bounds on the
-//! final burn, the primer and primer-rate directions and the rate's magnitude), true by
+//! final burn, the primer and primer-rate directions, the rate's magnitude and the coast), true by
 //! construction (the 99 % burn-out cap never binds, the longest optimal burn being 434 s of a
 //! 602 s burn-out).
 //!
@@ -33,15 +33,17 @@
 //!
 //! # Measured (how much the committed seed's numbers depend on the seed)
 //! `cargo xtask vv exo-robustness --trials 1000 --seed S` for S = 20261213 (committed), 1, 2, 3,
-//! 4, 5: raw 898, 895, 889, 893, 887, 889; safeguarded 993, 989, 990, 990, 991, 994 of 1000.
-//! Pooled over the 6000 trials: raw 89.2 %, safeguarded 99.1 % (binomial standard error
-//! 0.12 points): the target holds on the pooled sample and on five of the six seeds, the
-//! committed one being the second best. Without the verification step (`accuracy: None`:
-//! fallback on failure or a failed check only) the same six seeds give 983, 973, 967, 972,
-//! 967, 979 (97.3 %); with a final-burn bound alone, 993, 985, 986, 990, 989, 988 (98.85 %).
-//! Every one of the 53 remaining misses is a root that passes the checks, is admitted by the
-//! stated bounds and is another local extremal (interior or collapsed coast, final burn
-//! 85–170 s longer than the optimum's).
+//! 4, 5: raw 898, 895, 889, 893, 887, 889; safeguarded 994, 990, 994, 994, 993, 996 of 1000.
+//! Pooled over the 6000 trials: raw 89.2 %, safeguarded 99.35 % (binomial standard error 0.10
+//! points), every seed ≥ 99.0 %. The cold start ran to verify in 1.1–2.7 % of the trials, never
+//! one whose raw root was the optimum (the stated bounds hold for it by construction). The
+//! same six seeds without the verification step (`accuracy: None`: fallback on failure or a
+//! failed check only) give 983, 973, 967, 972, 967, 979 (97.3 %); with the final-burn bound
+//! alone 993, 985, 986, 990, 989, 988 (98.85 %); adding the primer and rate bounds 993, 989,
+//! 990, 990, 991, 994 (99.1 %); the coast bound makes the numbers above. Every one of the 39
+//! remaining misses is a root that passes the checks, is admitted by all the stated bounds and
+//! is another local extremal: 37 with an interior coast, 2 collapsed, final burns 85–151 s
+//! longer than the optimum's, mostly cases 14, 6, 3 and 11 (long optimal coasts).
 //!
 //! Tried for the raw rate and dropped (same seeds 20261213 / 1, raw successes): the dog-leg's
 //! initial radius factor 1 or 0.1 instead of 100 (901 / 899, 894 / 893, with about as many
@@ -340,14 +342,16 @@ pub fn perturb(
 
 /// What each perturbed guess states about its error: exactly the perturbation's bounds (final
 /// burn ± [`BURN_REL`]; p_V and the primer rate −p_r/‖p_V‖ turned by ≤ [`MAX_ANGLE_DEG`]; the
-/// rate's magnitude × [1/MAG², MAG²]). The coast's bound (± max(t_c, 60 s) about the unknown
-/// optimum) is not expressible in [`GuessAccuracy`] and is not stated.
+/// rate's magnitude × [1/MAG², MAG²]; the coast within max(t_c, [`COAST_AMPLITUDE_FLOOR_S`]) of
+/// the optimum's t_c, the clamp to [0, 600 s] only bringing it closer).
 pub fn stated_accuracy() -> GuessAccuracy {
     GuessAccuracy {
         final_burn_rel: BURN_REL,
         primer_angle_rad: MAX_ANGLE_DEG.to_radians(),
         primer_rate_angle_rad: MAX_ANGLE_DEG.to_radians(),
         primer_rate_norm_factor: MAG * MAG,
+        coast_rel: 1.0,
+        coast_floor_s: COAST_AMPLITUDE_FLOOR_S,
     }
 }
 
@@ -509,8 +513,8 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
          result is accepted only if it converged and passes `ExoSolution::optimality` (κ₀ > 0 and \
          the sign of the switching function at a coast on its bound); otherwise the cold start \
          (`solve`) is returned. The guess states its accuracy (`GuessAccuracy`: final burn ± \
-         {BURN_REL}, p_V and primer rate within {MAX_ANGLE_DEG:.0}°, rate magnitude × [1/{}, {}]; true by \
-         construction, the coast's bound is not stated); a raw root that passes the check but that \
+         {BURN_REL}, p_V and primer rate within {MAX_ANGLE_DEG:.0}°, rate magnitude × [1/{}, {}], coast within \
+         max(t_c, {COAST_AMPLITUDE_FLOOR_S:.0} s) of the optimum's; true by construction); a raw root that passes the check but that \
          these bounds exclude (e.g. a final burn outside [t_guess/(1 + {BURN_REL}), t_guess/(1 − {BURN_REL})]) \
          cannot be the optimum the guess approximates, so the cold start is run as well and the \
          extremal with the larger final mass is returned (*cold start run to verify*). A raw root \

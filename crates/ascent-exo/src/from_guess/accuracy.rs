@@ -4,8 +4,8 @@
 //! stated accuracy excludes is not the optimum the guess approximates, so it is compared with
 //! the cold start's extremal.
 //!
-//! Each bound has a value meaning "no bound" (u = ∞, angle = π, factor = ∞), so a caller
-//! states only what it knows ([`GuessAccuracy::none`] and struct update syntax).
+//! Each bound has a value meaning "no bound" (u = ∞, angle = π, factor = ∞, coast floor = ∞),
+//! so a caller states only what it knows ([`GuessAccuracy::none`] and struct update syntax).
 
 use super::{ExoGuess, out_of_range};
 use crate::error::ExoError;
@@ -26,6 +26,10 @@ pub struct GuessAccuracy {
     pub primer_rate_angle_rad: f64,
     /// f with ‖rate_guess‖/‖rate_opt‖ in [1/f, f] for the primer rate, in [1, ∞].
     pub primer_rate_norm_factor: f64,
+    /// c with |t_guess − t_opt| ≤ max(c·t_opt, `coast_floor_s`) for every coast, in [0, ∞].
+    pub coast_rel: f64,
+    /// The absolute floor of the coast bound, s, in [0, ∞] (∞: no bound on the coasts).
+    pub coast_floor_s: f64,
 }
 
 impl GuessAccuracy {
@@ -36,6 +40,8 @@ impl GuessAccuracy {
             primer_angle_rad: std::f64::consts::PI,
             primer_rate_angle_rad: std::f64::consts::PI,
             primer_rate_norm_factor: f64::INFINITY,
+            coast_rel: f64::INFINITY,
+            coast_floor_s: f64::INFINITY,
         }
     }
 
@@ -48,6 +54,8 @@ impl GuessAccuracy {
             ("accuracy.primer_angle_rad", self.primer_angle_rad, 0.0, pi),
             ("accuracy.primer_rate_angle_rad", self.primer_rate_angle_rad, 0.0, pi),
             ("accuracy.primer_rate_norm_factor", self.primer_rate_norm_factor, 1.0, inf),
+            ("accuracy.coast_rel", self.coast_rel, 0.0, inf),
+            ("accuracy.coast_floor_s", self.coast_floor_s, 0.0, inf),
         ];
         for (field, value, min, max) in checks {
             if !(min..=max).contains(&value) {
@@ -58,9 +66,9 @@ impl GuessAccuracy {
     }
 
     /// Whether `root` could be the optimum that `guess` approximates with this accuracy:
-    /// its final burn, initial primer direction, primer-rate direction and magnitude are all
-    /// within the stated bounds of the guess's. An angle involving a zero vector is not
-    /// tested (undefined).
+    /// its final burn, initial primer direction, primer-rate direction and magnitude and its
+    /// coasts are all within the stated bounds of the guess's. An angle involving a zero
+    /// vector is not tested (undefined).
     pub fn admits(&self, guess: &ExoGuess, root: &ExoSolution) -> bool {
         let t = root.final_burn_duration_s();
         let u = self.final_burn_rel;
@@ -75,7 +83,13 @@ impl GuessAccuracy {
         let f = self.primer_rate_norm_factor;
         let norm_ok =
             rate_g == 0.0 || rate_r == 0.0 || (rate_g <= f * rate_r && rate_r <= f * rate_g);
+        let coast_ok = guess.coast_durations_s.iter().zip(&r.coast_durations_s).all(|(g, t)| {
+            // c·t with c = ∞ and t = 0 would be NaN: a zero coast leaves the floor alone.
+            let rel = if *t > 0.0 { self.coast_rel * t } else { 0.0 };
+            (g - t).abs() <= rel.max(self.coast_floor_s)
+        });
         burn_ok
+            && coast_ok
             && angle_ok(&guess.primer_eci, &r.primer_eci, self.primer_angle_rad)
             && angle_ok(
                 &guess.primer_rate_eci_per_s,

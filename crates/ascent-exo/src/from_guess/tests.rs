@@ -87,6 +87,13 @@ fn invalid_guesses_are_typed_errors_naming_field_and_range() {
             f64::INFINITY,
         ),
         (GuessAccuracy { primer_angle_rad: 4.0, ..none }, "accuracy.primer_angle_rad", 0.0, pi),
+        (GuessAccuracy { coast_rel: -1.0, ..none }, "accuracy.coast_rel", 0.0, f64::INFINITY),
+        (
+            GuessAccuracy { coast_floor_s: f64::NAN, ..none },
+            "accuracy.coast_floor_s",
+            0.0,
+            f64::INFINITY,
+        ),
         (
             GuessAccuracy { primer_rate_angle_rad: -1.0, ..none },
             "accuracy.primer_rate_angle_rad",
@@ -110,6 +117,8 @@ fn invalid_guesses_are_typed_errors_naming_field_and_range() {
         primer_angle_rad: 0.0,
         primer_rate_angle_rad: 0.0,
         primer_rate_norm_factor: 1.0,
+        coast_rel: 0.0,
+        coast_floor_s: 0.0,
     });
     assert_eq!(validate_guess(&p, &g), Ok(()));
     // solve_from_guess and the guarded solve reject the same way, without a fallback.
@@ -202,6 +211,8 @@ fn a_root_the_guess_s_stated_accuracy_excludes_is_compared_with_the_cold_start()
         // The solve from the altered guess returns the optimum's rate to ≈ 1e-6 relative.
         primer_rate_angle_rad: 1e-4,
         primer_rate_norm_factor: 1.0 + 1e-4,
+        coast_rel: 0.0,
+        coast_floor_s: 1e-3,
     };
     assert!(true_bounds.admits(&g, &raw));
     assert!(none.admits(&g, &raw));
@@ -236,6 +247,14 @@ fn a_root_the_guess_s_stated_accuracy_excludes_is_compared_with_the_cold_start()
     h.primer_rate_eci_per_s *= 1.01;
     assert!(!true_bounds.admits(&h, &raw));
     assert!(GuessAccuracy { primer_rate_norm_factor: 1.02, ..true_bounds }.admits(&h, &raw));
+    // The coast bound max(c·t, floor), t the root's coast (43 s): a guess 30 s off.
+    let mut h = raw.to_guess();
+    h.coast_durations_s[0] += 30.0;
+    assert!(!true_bounds.admits(&h, &raw));
+    assert!(GuessAccuracy { coast_floor_s: 31.0, ..true_bounds }.admits(&h, &raw));
+    assert!(GuessAccuracy { coast_rel: 0.75, ..true_bounds }.admits(&h, &raw));
+    assert!(!GuessAccuracy { coast_rel: 0.6, ..true_bounds }.admits(&h, &raw));
+    assert!(GuessAccuracy::none().admits(&h, &raw));
 }
 
 #[test]
