@@ -488,7 +488,9 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
          ({:.2} %; target ≥ {:.0} %: {}). Safeguarded (`solve_guarded`, cold-start fallback when the \
          guess fails or its root fails the optimality check, cold-start comparison when the guess's \
          stated accuracy excludes its root): {n_guarded}/{n} ({:.2} %: {}).** \
-         Reference cold solves that failed (excluded): {}.\n",
+         Reference cold solves that failed (excluded): {}. How much these rates depend on the seed \
+         (six seeds, 6000 trials) and on each part of the safeguard: the *Measured* section of \
+         `xtask/src/vv/robustness.rs`.\n",
         100.0 * n_raw as f64 / n as f64,
         100.0 * TARGET_SUCCESS,
         verdict(n_raw),
