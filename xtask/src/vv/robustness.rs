@@ -883,6 +883,8 @@ mod tests {
             assert!((0.8 - 1e-12..=1.2 + 1e-12).contains(&pert.burn_factor));
             assert!((0.0..=MAX_COAST_S).contains(&g.coast_durations_s[0]));
             assert_eq!(ascent_exo::validate_guess(&p, &g), Ok(()));
+            // The stated accuracy is true: it admits the optimum the guess was made from.
+            assert!(stated_accuracy().admits(&g, &s), "{pert:?}");
         }
         // Same seed, same draws.
         let a = perturb(&s, 600.0, &mut rand_pcg::Pcg64Mcg::seed_from_u64(5));
