@@ -12,7 +12,11 @@
 //!   the costate's scale: its component across the primer is the thrust direction's turn rate
 //!   (rad/s), its component along it the primer magnitude's logarithmic rate;
 //! - `coast_durations_s`: one per coast of the problem, in [0, its `max_duration_s`];
-//! - `final_burn_s`: the final (free) burn, in (0, burn-out), burn-out = its start mass / ṁ.
+//! - `final_burn_s`: the final (free) burn, in (0, burn-out), burn-out = its start mass / ṁ;
+//! - `accuracy`: optionally, the caller's bounds on the guess's error ([`GuessAccuracy`]:
+//!   final burn, initial primer direction, primer-rate direction and magnitude).
+//!   [`solve_from_guess`] ignores it; [`crate::solve_guarded`] compares a root the bounds
+//!   exclude with the cold start's extremal.
 //!
 //! # What [`solve_from_guess`] does
 //! 1. validates the guess against the problem ([`crate::GuessError`], field and range named);
@@ -44,7 +48,8 @@
 //! # Measured effect (`cargo xtask vv exo-robustness`, prescribed perturbations ≤ 60°)
 //! Without the coast reopening a 205-trial pilot (`--trials 205 --seed 1`) converged to the
 //! optimum in 54 % of the trials, most misses being falsely collapsed coasts; with it the 1000
-//! trials of `docs/vv/exo-robustness.md` reach 89.2 %, and the homotopy adds 0.4 points (89.6 %).
+//! trials of `docs/vv/exo-robustness.md` reach 89.2 %, and the homotopy adds 0.4 points (89.6 %;
+//! 89.8 % in the current page, where `solve_guarded` reaches 99.4 %).
 //! Tried on `--trials 205 --seed 3` (182/205 with the above) and dropped for no gain: an initial
 //! trust radius of 1 or 0.1 instead of 100 (184, 181), a 5× iteration budget on the restart
 //! (182: the iterations that ran out stall instead), re-seeding the coast at ¼ and ½ of its bound
@@ -83,6 +88,11 @@ pub struct ExoGuess {
     pub coast_durations_s: Vec<f64>,
     /// Duration of the final (free) burn, s, in (0, burn-out) (exclusive).
     pub final_burn_s: f64,
+    /// The caller's bounds on this guess's error with respect to the optimum; `None`:
+    /// unknown. Only [`crate::solve_guarded`] uses it (its module doc): a root the bounds
+    /// exclude ([`GuessAccuracy::admits`]) is not the optimum the guess approximates, and is
+    /// compared with the cold start's.
+    pub accuracy: Option<GuessAccuracy>,
 }
 
 impl ExoSolution {
@@ -95,6 +105,7 @@ impl ExoSolution {
             primer_rate_eci_per_s: -p_r / (p_v.norm() * self.units.time_s),
             coast_durations_s: self.coast_durations_s(),
             final_burn_s: self.final_burn_duration_s(),
+            accuracy: None,
         }
     }
 }
@@ -150,7 +161,10 @@ pub fn validate_guess(problem: &ExoProblem, guess: &ExoGuess) -> Result<(), ExoE
     if !(t.is_finite() && t > 0.0 && t < burn_out_s) {
         return Err(out_of_range("final_burn_s", 0, t, 0.0, burn_out_s));
     }
-    Ok(())
+    match &guess.accuracy {
+        Some(a) => a.validate(),
+        None => Ok(()),
+    }
 }
 
 /// The unknowns z (nodes forward-filled) and ω per arc for a costate (p_r, p_V) up to scale and
@@ -413,6 +427,9 @@ fn refill(
     }
     filled_z(setup, mode, &block(&y0, 2), &block(&y0, 3), &coasts, t_f, omega_rel_tol)
 }
+
+mod accuracy;
+pub use accuracy::GuessAccuracy;
 
 #[cfg(test)]
 pub(crate) mod tests;

@@ -35,11 +35,35 @@
 //! the cold-start optima: with the linear-gravity costate of eq. (15) in the coast (§7.5, an
 //! isotropic gravity gradient −ω²I instead of the inverse-square (μ/r³)(3r̂r̂ᵀ − I)), the
 //! primer magnitude decreases through the ignition of all 38 V&V cases with an interior
-//! coast (it should increase), exceeding its ignition value by up to 38 % over a 330 s coast (table in `docs/vv/exo-robustness.md`). The excursions are reported
-//! ([`ArcOptimality`]) so that a model with Lawden's coast costate can later require them.
-//! Second-order (Jacobi, conjugate point) conditions are not checked: a root that passes is
-//! an extremal satisfying the first-order conditions above, not necessarily the global
-//! minimum.
+//! coast (it should increase), exceeding its ignition value by up to 38 % over a 330 s coast
+//! (table in `docs/vv/exo-robustness.md`).
+//!
+//! The coast costate of eq. (15) is not the cause. With the costate *adjoint to the Kepler
+//! coast* (λ(t) = Φ(t₁, t)ᵀλ(t₁), the exact primer equation p̈_V = G(r)p_V with the
+//! inverse-square gradient; `optimality/kepler_coast.rs`, [`ExoSolution::coast_primer_ratio_kepler`])
+//! the excursion of the optima grows to 46 %: the primer's rate at ignition,
+//! d‖p_V‖/dt = −p̂_V·p_r, is the same in both (the costate is continuous there) and negative,
+//! so the violation is set by the final burn's linear-gravity costate and its transversality
+//! conditions, not by the coast model. Nor do these conditions separate the other extremals
+//! that the solve from a far guess finds (`docs/vv/exo-robustness.md`, "Every other root"): of
+//! the 17 in the 1000-trial study that pass the required checks, 6 violate the final burn's
+//! S̃ ≥ 0 grossly (min S̃ ≈ −0.36, against ≥ −0.049 at the 41 optima), the 11 others no more
+//! than the optima do (min S̃ ≥ −0.047, coast ratios 1.07–1.49, or no coast at all). A threshold
+//! between −0.049 and −0.36 would be a fudge on a 6-of-17 effect, so the excursions stay
+//! reported ([`ArcOptimality`]), for a model whose extremals satisfy them to require; the
+//! safeguard uses the guess's stated accuracy instead (`safeguard.rs`).
+//!
+//! # Along the coast (reported, `optimality/coast_curvature.rs`)
+//! [`ExoSolution::coast_curvature`] re-solves with the coast frozen at t_c ± δ (δ = 10 s in the
+//! V&V page): the second difference of the final burn is positive at all 38 optima with an
+//! interior coast (minima along the coast), and at the other extremals where it can be
+//! measured in the committed page and in that of `--seed 1` but one (case 2 with a 426 s
+//! coast, seed 1), so a second-order test in that direction does not reject them. Its slope
+//! shows that eq. (37) is only approximately stationarity of the hybrid coast (Kepler state,
+//! eq. 15 costate): at the optima d t_f/d t_c reaches ±1e-2 s/s, the reduced-cost minimum lying
+//! up to ≈ 19 s of coast away and < 0.1 s of final burn (≈ 0.8 kg) cheaper. The full
+//! second-order (Jacobi, conjugate point) conditions are not checked: a root that passes is an
+//! extremal satisfying the first-order conditions above, not necessarily the global minimum.
 //!
 //! # Tolerance
 //! At an interior switch S̃ = 0 to ≈ 1e-9; the sign tests use [`SWITCHING_ABS_TOL`] = 1e-6.
@@ -306,6 +330,10 @@ impl ExoSolution {
         Optimality { kappa0, final_switching, coasts, arcs }
     }
 }
+
+mod coast_curvature;
+mod kepler_coast;
+pub use coast_curvature::CoastCurvature;
 
 #[cfg(test)]
 mod tests;

@@ -15,21 +15,48 @@
 //!   optimal coasts under 60 s = 10 % of the 600 s bound, ± 60 s), clamped to [0, 600 s];
 //! - the final burn × U(0.8, 1.2) (± 20 %), capped at 99 % of burn-out.
 //!
-//! It then solves with [`solve_from_guess`] (*raw*: the guess only, with its one internal
-//! restart) and with [`solve_guarded`] (*safeguarded*: cold-start fallback when the raw result
-//! does not converge or fails the maximum-principle check, `optimality.rs`). A trial
+//! The guess states its accuracy ([`stated_accuracy`]: the perturbation's own bounds on the
+//! final burn, the primer and primer-rate directions, the rate's magnitude and the coast), true by
+//! construction (the 99 % burn-out cap never binds, the longest optimal burn being 434 s of a
+//! 602 s burn-out).
+//!
+//! It then solves with [`solve_from_guess`] (*raw*: the guess only, with its internal repairs)
+//! and with [`solve_guarded`] (*safeguarded*: cold-start fallback when the raw result does not
+//! converge or fails the maximum-principle check, `optimality.rs`; and, when the stated
+//! accuracy excludes the raw root, a cold start run to compare, keeping the extremal with the
+//! larger final mass: `safeguard.rs`). A trial
 //! *succeeds* when the returned solution is the case's cold-start optimum: final burn within
 //! [`SAME_OPTIMUM_TOL_S`] and coast within [`SAME_OPTIMUM_TOL_S`] × 10.
 //!
 //! The earlier donor-based study (warm starts from other cases' solutions) is kept as a second
 //! table (`robustness/donor.rs`).
+//!
+//! # Measured (how much the committed seed's numbers depend on the seed)
+//! `cargo xtask vv exo-robustness --trials 1000 --seed S` for S = 20261213 (committed), 1, 2, 3,
+//! 4, 5: raw 898, 895, 889, 893, 887, 889; safeguarded 994, 990, 994, 994, 993, 996 of 1000.
+//! Pooled over the 6000 trials: raw 89.2 %, safeguarded 99.35 % (binomial standard error 0.10
+//! points), every seed ≥ 99.0 %. The cold start ran to verify in 1.1–2.7 % of the trials, never
+//! one whose raw root was the optimum (the stated bounds hold for it by construction). The
+//! same six seeds without the verification step (`accuracy: None`: fallback on failure or a
+//! failed check only) give 983, 973, 967, 972, 967, 979 (97.3 %); with the final-burn bound
+//! alone 993, 985, 986, 990, 989, 988 (98.85 %); adding the primer and rate bounds 993, 989,
+//! 990, 990, 991, 994 (99.1 %); the coast bound makes the numbers above. Every one of the 39
+//! remaining misses is a root that passes the checks, is admitted by all the stated bounds and
+//! is another local extremal: 37 with an interior coast, 2 collapsed, final burns 85–151 s
+//! longer than the optimum's, mostly cases 14, 6, 3 and 11 (long optimal coasts).
+//!
+//! Tried for the raw rate and dropped (same seeds 20261213 / 1, raw successes): the dog-leg's
+//! initial radius factor 1 or 0.1 instead of 100 (901 / 899, 894 / 893, with about as many
+//! other roots); the homotopy before the plain dog-leg (881 / 885); geodesic acceleration
+//! (Transtrum & Sethna 2012) on the dog-leg step, a finite-difference second directional
+//! derivative (898 / 895, fewer iterations but one more residual each).
 
 mod donor;
 
 use super::cases::{self, Case, MAX_COAST_S};
 use ascent_exo::{
-    ExoError, ExoGuess, ExoSolution, SolvePath, SolverOptions, solve, solve_from_guess,
-    solve_guarded,
+    ExoError, ExoGuess, ExoSolution, GuessAccuracy, GuessRejection, SolvePath, SolverOptions,
+    solve, solve_from_guess, solve_guarded,
 };
 use nalgebra::{Rotation3, Unit, Vector3};
 use rand::{RngExt, SeedableRng};
@@ -118,6 +145,16 @@ pub enum Outcome {
         coast_s: f64,
         /// S̃ at the final burn's ignition.
         switching_at_ignition: f64,
+        /// Final burn of that root, s.
+        final_burn_s: f64,
+        /// Minimum of S̃ over the final burn (Lawden: ≥ 0).
+        burn_switching_min: f64,
+        /// Max ‖p_V‖ over the coast / at ignition, eq. (15) costate (Lawden: ≤ 1; NaN: no coast).
+        coast_primer_ratio: f64,
+        /// The same with the Kepler-adjoint coast costate.
+        coast_primer_ratio_kepler: f64,
+        /// The reduced cost along the coast ([`curvature`]; filled by [`study`]).
+        coast_curvature: Curvature,
     },
     /// No solution.
     Failed {
@@ -139,8 +176,51 @@ pub struct Trial {
     pub raw: Outcome,
     /// With the cold-start fallback.
     pub guarded: Outcome,
-    /// Whether the safeguarded solve fell back to the cold start.
+    /// Whether the safeguarded solve returned the cold start's solution.
     pub fell_back: bool,
+    /// Whether the guess's root passed the check but lay outside the guess's stated
+    /// uncertainty, so that `solve_guarded` ran the cold start to compare (its step 2).
+    pub verified: bool,
+}
+
+/// The coast primer ratio with the Kepler-adjoint costate of the first coast before a burn
+/// ([`ExoSolution::coast_primer_ratio_kepler`]); NaN without one.
+fn kepler_ratio(s: &ExoSolution) -> f64 {
+    s.coast_primer_ratio_kepler().first().map_or(f64::NAN, |c| c.1)
+}
+
+/// Coast step of the frozen-coast neighbours ([`ExoSolution::coast_curvature`]), s.
+pub const CURVATURE_STEP_S: f64 = 10.0;
+
+/// The reduced cost along a solution's coast.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Curvature {
+    /// No coast interior by more than the step.
+    NoCoast,
+    /// A frozen-coast neighbour did not converge.
+    Failed,
+    /// The neighbours.
+    Along(ascent_exo::CoastCurvature),
+}
+
+impl Curvature {
+    fn cell(&self) -> String {
+        match self {
+            Curvature::NoCoast => "—".into(),
+            Curvature::Failed => "neighbour not converged".into(),
+            Curvature::Along(c) => {
+                format!("{:+.1e} / {:+.1e}", c.slope(), c.second_difference_s())
+            }
+        }
+    }
+}
+
+/// The first interior coast's frozen-coast neighbours at ± [`CURVATURE_STEP_S`].
+pub fn curvature(s: &ExoSolution, mode: &dyn ascent_modes::TerminalConditions) -> Curvature {
+    match s.coast_curvature(mode, CURVATURE_STEP_S, &SolverOptions::standard()) {
+        Ok(v) => v.first().map_or(Curvature::NoCoast, |c| Curvature::Along(*c)),
+        Err(_) => Curvature::Failed,
+    }
 }
 
 /// Lawden's interior excursion of a solution ([`ascent_exo::Optimality::lawden_excursion`]).
@@ -174,6 +254,9 @@ pub fn classify(r: &Result<ExoSolution, ExoError>, reference: &ExoSolution) -> O
             {
                 Outcome::Success { iterations }
             } else {
+                let o = s.optimality();
+                let coast_arc =
+                    o.arcs.iter().find(|a| a.lawden == ascent_exo::LawdenSign::NonPositive);
                 Outcome::OtherRoot {
                     iterations,
                     burn_diff_s: d,
@@ -181,11 +264,12 @@ pub fn classify(r: &Result<ExoSolution, ExoError>, reference: &ExoSolution) -> O
                     violation: s.optimality().violations().first().map(|v| v.condition),
                     lawden: lawden_defect(s),
                     coast_s: coast(s),
-                    switching_at_ignition: s
-                        .optimality()
-                        .arcs
-                        .last()
-                        .map_or(f64::NAN, |a| a.switching_start),
+                    switching_at_ignition: o.arcs.last().map_or(f64::NAN, |a| a.switching_start),
+                    final_burn_s: s.final_burn_duration_s(),
+                    burn_switching_min: o.arcs.last().map_or(f64::NAN, |a| a.switching_min),
+                    coast_primer_ratio: coast_arc.map_or(f64::NAN, |a| a.primer_ratio_max),
+                    coast_primer_ratio_kepler: kepler_ratio(s),
+                    coast_curvature: Curvature::NoCoast,
                 }
             }
         }
@@ -239,6 +323,9 @@ pub fn perturb(
             vec![coast_guess_s]
         },
         final_burn_s,
+        // The caller knows how it perturbed the optimum, and says so (used by
+        // `solve_guarded`'s verification step): true bounds by construction.
+        accuracy: Some(stated_accuracy()),
     };
     let pert = Perturbation {
         angle_v_deg,
@@ -251,6 +338,21 @@ pub fn perturb(
         burn_factor: final_burn_s / g.final_burn_s,
     };
     (guess, pert)
+}
+
+/// What each perturbed guess states about its error: exactly the perturbation's bounds (final
+/// burn ± [`BURN_REL`]; p_V and the primer rate −p_r/‖p_V‖ turned by ≤ [`MAX_ANGLE_DEG`]; the
+/// rate's magnitude × [1/MAG², MAG²]; the coast within max(t_c, [`COAST_AMPLITUDE_FLOOR_S`]) of
+/// the optimum's t_c, the clamp to [0, 600 s] only bringing it closer).
+pub fn stated_accuracy() -> GuessAccuracy {
+    GuessAccuracy {
+        final_burn_rel: BURN_REL,
+        primer_angle_rad: MAX_ANGLE_DEG.to_radians(),
+        primer_rate_angle_rad: MAX_ANGLE_DEG.to_radians(),
+        primer_rate_norm_factor: MAG * MAG,
+        coast_rel: 1.0,
+        coast_floor_s: COAST_AMPLITUDE_FLOOR_S,
+    }
 }
 
 /// Burn-out time of the final burn of case `c`, s.
@@ -268,6 +370,8 @@ pub struct Study {
     pub refs: Vec<(Case, ExoSolution)>,
     /// Cases whose cold solve failed.
     pub unsolved: Vec<u32>,
+    /// The reduced cost along each reference's coast (same order as `refs`).
+    pub ref_curvature: Vec<Curvature>,
     /// Prescribed trials.
     pub trials: Vec<Trial>,
     /// Donor trials.
@@ -295,9 +399,21 @@ pub fn study(o: &Options) -> anyhow::Result<Study> {
         let (guess, pert) = perturb(reference, burn_out_s(reference), &mut rng);
         let p = c.problem()?;
         let m = c.target.mode()?;
-        let raw = classify(&solve_from_guess(&p, m.as_ref(), &guess, &opts), reference);
+        let raw_r = solve_from_guess(&p, m.as_ref(), &guess, &opts);
+        let mut raw = classify(&raw_r, reference);
+        if let (Outcome::OtherRoot { coast_curvature, .. }, Ok(s)) = (&mut raw, &raw_r) {
+            *coast_curvature = curvature(s, m.as_ref());
+        }
         let g = solve_guarded(&p, m.as_ref(), &guess, &opts);
         let fell_back = matches!(&g, Ok(s) if matches!(s.path, SolvePath::ColdStart { .. }));
+        let verified = matches!(
+            &g,
+            Ok(s) if matches!(
+                s.path,
+                SolvePath::GuessVerified { .. }
+                    | SolvePath::ColdStart { rejection: GuessRejection::WorseExtremal { .. } }
+            )
+        );
         let guarded = classify(&g.map(|s| s.solution), reference);
         trials.push(Trial {
             case: c.id,
@@ -306,10 +422,15 @@ pub fn study(o: &Options) -> anyhow::Result<Study> {
             raw,
             guarded,
             fell_back,
+            verified,
         });
     }
     let donor = donor::study(&refs, o.trials, o.seed)?;
-    Ok(Study { refs, unsolved, trials, donor })
+    let mut ref_curvature = Vec::with_capacity(refs.len());
+    for (c, r) in &refs {
+        ref_curvature.push(curvature(r, c.target.mode()?.as_ref()));
+    }
+    Ok(Study { refs, unsolved, ref_curvature, trials, donor })
 }
 
 fn quantiles(mut xs: Vec<f64>) -> String {
@@ -334,10 +455,11 @@ fn pct(ts: &[&Trial], f: fn(&Trial) -> bool) -> String {
 fn row(w: &mut String, name: &str, ts: &[&Trial]) {
     let _ = writeln!(
         w,
-        "| {name} | {} | {} | {} |",
+        "| {name} | {} | {} | {} | {} |",
         pct(ts, |t| ok(&t.raw)),
         pct(ts, |t| ok(&t.guarded)),
-        pct(ts, |t| t.fell_back)
+        pct(ts, |t| t.fell_back),
+        pct(ts, |t| t.verified)
     );
 }
 
@@ -364,8 +486,11 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
         w,
         "**Raw (guess only, `solve_from_guess`): {n_raw}/{n} trials converged to the case's optimum \
          ({:.2} %; target ≥ {:.0} %: {}). Safeguarded (`solve_guarded`, cold-start fallback when the \
-         guess fails or its root fails the optimality check): {n_guarded}/{n} ({:.2} %: {}).** \
-         Reference cold solves that failed (excluded): {}.\n",
+         guess fails or its root fails the optimality check, cold-start comparison when the guess's \
+         stated accuracy excludes its root): {n_guarded}/{n} ({:.2} %: {}).** \
+         Reference cold solves that failed (excluded): {}. How much these rates depend on the seed \
+         (six seeds, 6000 trials) and on each part of the safeguard: the *Measured* section of \
+         `xtask/src/vv/robustness.rs`.\n",
         100.0 * n_raw as f64 / n as f64,
         100.0 * TARGET_SUCCESS,
         verdict(n_raw),
@@ -389,16 +514,24 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
          s(z) − (1 − λ)s(z₀)), all from the guess alone. *Safeguarded* is `solve_guarded`: the raw \
          result is accepted only if it converged and passes `ExoSolution::optimality` (κ₀ > 0 and \
          the sign of the switching function at a coast on its bound); otherwise the cold start \
-         (`solve`) is returned. A raw root that passes the check but is another extremal than the \
-         cold start's is *not* caught: it counts as a safeguarded failure.\n",
+         (`solve`) is returned. The guess states its accuracy (`GuessAccuracy`: final burn ± \
+         {BURN_REL}, p_V and primer rate within {MAX_ANGLE_DEG:.0}°, rate magnitude × [1/{}, {}], coast within \
+         max(t_c, {COAST_AMPLITUDE_FLOOR_S:.0} s) of the optimum's; true by construction); a raw root that passes the check but that \
+         these bounds exclude (e.g. a final burn outside [t_guess/(1 + {BURN_REL}), t_guess/(1 − {BURN_REL})]) \
+         cannot be the optimum the guess approximates, so the cold start is run as well and the \
+         extremal with the larger final mass is returned (*cold start run to verify*). A raw root \
+         that passes the check, is admitted by those bounds and is another extremal than the cold \
+         start's is *not* caught: it counts as a safeguarded failure.\n",
         st.refs.len(),
         1.0 - BURN_REL,
         1.0 + BURN_REL,
-        10.0 * SAME_OPTIMUM_TOL_S
+        10.0 * SAME_OPTIMUM_TOL_S,
+        MAG * MAG,
+        MAG * MAG,
     );
     let _ = writeln!(
         w,
-        "## Success rate by perturbation size\n\n| subset | raw | safeguarded | fell back to cold |\n|---|---|---|---|"
+        "## Success rate by perturbation size\n\n| subset | raw | safeguarded | returned the cold start | cold start run to verify |\n|---|---|---|---|---|"
     );
     row(w, "all", &all);
     let bins = [(0.0, 15.0), (15.0, 30.0), (30.0, 45.0), (45.0, 60.01)];
@@ -461,9 +594,20 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
             .collect();
         row(w, name, &sub);
     }
+    let verified: Vec<&Trial> = trials.iter().filter(|t| t.verified).collect();
     let _ = writeln!(
         w,
-        "\n## By mode\n\n| mode | raw | safeguarded | fell back to cold |\n|---|---|---|---|"
+        "\n*Cold start run to verify* (step 2 of `safeguard.rs`): {} trials; in {} of them the raw root was \
+         the optimum (the comparison only cost a cold solve), in {} another extremal that the comparison \
+         replaced by the optimum, in {} another extremal kept (the cold start not better).",
+        verified.len(),
+        verified.iter().filter(|t| ok(&t.raw)).count(),
+        verified.iter().filter(|t| !ok(&t.raw) && ok(&t.guarded)).count(),
+        verified.iter().filter(|t| !ok(&t.raw) && !ok(&t.guarded)).count(),
+    );
+    let _ = writeln!(
+        w,
+        "\n## By mode\n\n| mode | raw | safeguarded | returned the cold start | cold start run to verify |\n|---|---|---|---|---|"
     );
     for mode in [31, 43, 41, 51, 46] {
         let sub: Vec<&Trial> = all.iter().copied().filter(|t| t.mode == mode).collect();
@@ -475,7 +619,8 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
     let _ = writeln!(
         w,
         "\n## Iterations\n\nDog-leg iterations summed over the ω passes (min / 10 % / median / 90 % / max): \
-         raw successes {}; safeguarded trials that fell back (guess + cold) {}. A cold solve \
+         raw successes {}; safeguarded trials that returned the cold start, the cold solve's own \
+         iterations (the guess's attempt comes on top) {}. A cold solve \
          alone takes 14–27 (79–194 for cases 4, 20, 40, 41), a 1 Hz warm cycle ≈ 5.\n",
         quantiles(its(|t| match t.raw {
             Outcome::Success { iterations } => Some(iterations),
@@ -539,28 +684,71 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
     if misses.len() > 40 {
         let _ = writeln!(w, "\n({} more not listed.)", misses.len() - 40);
     }
+    let ref_opt: Vec<ascent_exo::Optimality> =
+        st.refs.iter().map(|(_, r)| r.optimality()).collect();
+    let ref_coast = |f: fn(&ascent_exo::ArcOptimality) -> f64| {
+        ref_opt
+            .iter()
+            .flat_map(|o| o.arcs.iter().filter(|a| a.lawden == ascent_exo::LawdenSign::NonPositive))
+            .map(f)
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let ref_c15 = ref_coast(|a| a.primer_ratio_max);
+    let ref_ck = st
+        .refs
+        .iter()
+        .map(|(_, r)| kepler_ratio(r))
+        .filter(|x| !x.is_nan())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let ref_burn_min = ref_opt
+        .iter()
+        .filter_map(|o| o.arcs.last().map(|a| a.switching_min))
+        .fold(f64::INFINITY, f64::min);
     let _ = writeln!(
         w,
-        "\n### Every other root of the raw solve\n\n| case | mode | Δ final burn (s) | coast: root / optimum (s) | κ₀ | S̃ at ignition | Lawden excursion | check |\n|---|---|---|---|---|---|---|---|"
+        "\n### Every other root of the raw solve\n\nLawden columns (reported, not required: `optimality.rs`): the final burn's min S̃ \
+         (≥ 0 for Lawden; the {} optima reach {ref_burn_min:+.3}) and the coast's max ‖p_V‖/‖p_V(ignition)‖ (≤ 1 for \
+         Lawden; the optima reach {ref_c15:.3} with the eq. (15) costate, {ref_ck:.3} with the Kepler-adjoint one). \
+         *Burn / guess* is the root's final burn over the guess's; outside [1/(1 + {BURN_REL}), \
+         1/(1 − {BURN_REL})] = [{:.3}, {:.3}] `solve_guarded` compares it with the cold start.\n\n\
+         | case | mode | Δ final burn (s) | burn / guess | coast: root / optimum (s) | κ₀ | S̃ at ignition | final burn min S̃ | coast primer ratio eq. (15) / Kepler | coast slope / 2nd diff. (s) | check | safeguarded |\n|---|---|---|---|---|---|---|---|---|---|---|---|",
+        st.refs.len(),
+        1.0 / (1.0 + BURN_REL),
+        1.0 / (1.0 - BURN_REL)
     );
     for t in trials {
         if let Outcome::OtherRoot {
             burn_diff_s,
             kappa0,
             violation,
-            lawden,
             coast_s,
             switching_at_ignition,
+            final_burn_s,
+            burn_switching_min,
+            coast_primer_ratio,
+            coast_primer_ratio_kepler,
+            coast_curvature,
             ..
         } = &t.raw
         {
+            let guess_burn = (final_burn_s - burn_diff_s) * t.pert.burn_factor;
+            let ratio = |x: f64| if x.is_nan() { "—".to_string() } else { format!("{x:.3}") };
             let _ = writeln!(
                 w,
-                "| {} | {} | {burn_diff_s:+.3} | {coast_s:.1} / {:.1} | {kappa0:.3} | {switching_at_ignition:+.2e} | {lawden:+.2e} | {} |",
+                "| {} | {} | {burn_diff_s:+.3} | {:.3} | {coast_s:.1} / {:.1} | {kappa0:.3} | {switching_at_ignition:+.2e} | {burn_switching_min:+.2e} | {} / {} | {} | {} | {} |",
                 t.case,
                 t.mode,
+                final_burn_s / guess_burn,
                 t.pert.coast_opt_s,
-                violation.unwrap_or("passes")
+                ratio(*coast_primer_ratio),
+                ratio(*coast_primer_ratio_kepler),
+                coast_curvature.cell(),
+                violation.unwrap_or("passes"),
+                match (&t.guarded, t.fell_back) {
+                    (Outcome::Success { .. }, true) => "optimum (cold start)",
+                    (Outcome::Success { .. }, false) => "optimum",
+                    _ => "**other root**",
+                }
             );
         }
     }
@@ -593,16 +781,36 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
         w,
         "\n## The optimality check on the 41 references\n\nκ₀ (§8 Property 1), the model defect \
          S̃(τ_f) = −H₀(τ_f)/κ₀ (Property 2 under linear gravity), and the largest wrong-sign excursion of \
-         the switching function beyond it (final burn: −min S̃; coast: max S̃; `optimality.rs`).\n\n\
-         | case | κ₀ | S̃(τ_f) | final burn min S̃ | coast max S̃ | coast max ‖p_V‖/‖p_V(ignition)‖ | coast (s) | passes |\n|---|---|---|---|---|---|---|---|"
+         the switching function beyond it (final burn: −min S̃; coast: max S̃; `optimality.rs`). \
+         *Along the coast*: the final burns of the extremals with the coast frozen at t_c ± {CURVATURE_STEP_S} s \
+         (`ExoSolution::coast_curvature`): their second difference (> 0: a minimum along the coast), \
+         slope d t_f/d t_c (0 if eq. (37) were exact stationarity of the hybrid Kepler-state / eq. (15)-costate \
+         coast) and the implied offset of the coast to the reduced-cost minimum, with its saving \
+         ≈ slope²/(2 × curvature) in final burn.\n\n\
+         | case | κ₀ | S̃(τ_f) | final burn min S̃ | coast max S̃ | coast max ‖p_V‖/‖p_V(ignition)‖, eq. (15) / Kepler adjoint | coast (s) | along the coast: 2nd diff. (s), slope, offset (s), saving (ms) | passes |\n|---|---|---|---|---|---|---|---|---|"
     );
-    for (c, r) in &st.refs {
+    for ((c, r), curv) in st.refs.iter().zip(&st.ref_curvature) {
         let o = r.optimality();
+        let along = match curv {
+            Curvature::Along(k) => {
+                let d2 = k.second_difference_s();
+                let saving_ms = 1e3 * k.slope().powi(2)
+                    / (2.0 * d2 / (k.step_s * k.step_s)).max(f64::MIN_POSITIVE);
+                format!(
+                    "{d2:+.3e}, {:+.1e}, {:+.1}, {saving_ms:.1}",
+                    k.slope(),
+                    k.offset_to_minimum_s()
+                )
+            }
+            other => other.cell(),
+        };
         let coast_ratio = o
             .arcs
             .iter()
             .find(|a| a.lawden == ascent_exo::LawdenSign::NonPositive)
-            .map_or("—".into(), |a| format!("{:.5}", a.primer_ratio_max));
+            .map_or("—".into(), |a| {
+                format!("{:.5} / {:.5}", a.primer_ratio_max, kepler_ratio(r))
+            });
         let coast_max = o
             .arcs
             .iter()
@@ -611,7 +819,7 @@ pub fn render(o: &Options, st: &Study, runtime_s: f64) -> String {
         let burn_min = o.arcs.last().map_or(f64::NAN, |a| a.switching_min);
         let _ = writeln!(
             w,
-            "| {} | {:.4} | {:+.2e} | {burn_min:+.2e} | {coast_max} | {coast_ratio} | {:.1} | {} |",
+            "| {} | {:.4} | {:+.2e} | {burn_min:+.2e} | {coast_max} | {coast_ratio} | {:.1} | {along} | {} |",
             c.id,
             o.kappa0,
             o.final_switching,
@@ -675,6 +883,8 @@ mod tests {
             assert!((0.8 - 1e-12..=1.2 + 1e-12).contains(&pert.burn_factor));
             assert!((0.0..=MAX_COAST_S).contains(&g.coast_durations_s[0]));
             assert_eq!(ascent_exo::validate_guess(&p, &g), Ok(()));
+            // The stated accuracy is true: it admits the optimum the guess was made from.
+            assert!(stated_accuracy().admits(&g, &s), "{pert:?}");
         }
         // Same seed, same draws.
         let a = perturb(&s, 600.0, &mut rand_pcg::Pcg64Mcg::seed_from_u64(5));
@@ -693,6 +903,48 @@ mod tests {
             let o = s.optimality();
             assert!(o.is_satisfied(), "case {}: {:?}", c.id, o.violations());
         }
+    }
+
+    #[test]
+    fn a_genuine_other_extremal_outside_the_guess_s_accuracy_is_replaced_by_the_cold_optimum() {
+        // Trial 2 of the committed study (seed 20261213; trials 0, 1, 2 are cases 1, 2, 3):
+        // case 3's guess leads the dog-leg to an extremal that passes every first-order check
+        // but burns 183 s longer than the optimum (`docs/vv/exo-robustness.md`).
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(20261213);
+        let mut last = None;
+        for c in cases::select(&[1, 2, 3]).unwrap() {
+            let p = c.problem().unwrap();
+            let m = c.target.mode().unwrap();
+            let s = solve(&p, m.as_ref(), &SolverOptions::standard()).unwrap();
+            let (g, _) = perturb(&s, burn_out_s(&s), &mut rng);
+            last = Some((p, m, s, g));
+        }
+        let (p, m, reference, guess) = last.unwrap();
+        let opts = SolverOptions::standard();
+        let raw = solve_from_guess(&p, m.as_ref(), &guess, &opts).unwrap();
+        assert!(raw.optimality().is_satisfied(), "{:?}", raw.optimality().violations());
+        let longer = raw.final_burn_duration_s() - reference.final_burn_duration_s();
+        assert!(longer > 100.0, "{longer}");
+        assert!(raw.final_burn_duration_s() > guess.final_burn_s / (1.0 - BURN_REL));
+        assert!(!stated_accuracy().admits(&guess, &raw));
+        assert!(stated_accuracy().admits(&guess, &reference));
+        // Lawden's final-burn condition, reported only, is grossly violated on this one.
+        assert!(raw.optimality().arcs.last().unwrap().switching_min < -0.3);
+        let g = solve_guarded(&p, m.as_ref(), &guess, &opts).unwrap();
+        match &g.path {
+            SolvePath::ColdStart {
+                rejection: GuessRejection::WorseExtremal { final_burn_s, .. },
+            } => {
+                assert_eq!(*final_burn_s, raw.final_burn_duration_s());
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(matches!(classify(&Ok(g.solution), &reference), Outcome::Success { .. }));
+        // Without the stated accuracy the safeguard cannot tell: it returns the other extremal.
+        let blind = ExoGuess { accuracy: None, ..guess };
+        let g = solve_guarded(&p, m.as_ref(), &blind, &opts).unwrap();
+        assert_eq!(g.path, SolvePath::Guess);
+        assert_eq!(g.solution.final_burn_duration_s(), raw.final_burn_duration_s());
     }
 
     #[test]
