@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo xtask vv exo [--check] [--cases 1,9,17] [--closed-loop|--no-closed-loop] [--local-loop]
-//! cargo xtask vv exo-robustness [--trials 1000] [--seed S]
+//! cargo xtask vv exo-robustness [--trials 1000] [--seed S] [--check]
 //! cargo xtask vv endo [--check]
 //! cargo xtask vv endo-export [--out FILE] [--no-fd]
 //! cargo xtask bench [NAME]
@@ -44,7 +44,7 @@ const USAGE: &str = "usage: cargo xtask vv <table>
 tables:
   exo [--check] [--cases 1,9,17] [--closed-loop|--no-closed-loop] [--local-loop]
                   41 exo V&V cases vs the report (docs/vv/exo.md, docs/vv/exo.json)
-  exo-robustness [--trials 1000] [--seed S]
+  exo-robustness [--trials 1000] [--seed S] [--check]
                   convergence from far-off guesses (docs/vv/exo-robustness.md)
   endo [--check]  the three X-33 open-loop missions of §6.2 vs Table 1 and the collocation
                   optimum (docs/vv/endo.md, docs/vv/endo.json)
