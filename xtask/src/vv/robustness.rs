@@ -995,7 +995,9 @@ mod tests {
     #[test]
     fn parses_options() {
         let o = parse(&["--trials".into(), "50".into(), "--seed".into(), "7".into()]).unwrap();
-        assert_eq!(o, Options { trials: 50, seed: 7 });
+        assert_eq!(o, Options { trials: 50, seed: 7, check: false });
+        let c = parse(&["--check".into()]).unwrap();
+        assert_eq!(c, Options { trials: 1000, seed: 20261213, check: true });
         assert!(parse(&["--trials".into(), "0".into()]).is_err());
         assert!(parse(&["--trials".into()]).is_err());
     }
