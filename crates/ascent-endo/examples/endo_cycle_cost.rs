@@ -3,21 +3,24 @@
 //! counts (`docs/benchmarks.md`, "Endo").
 //!
 //! ```text
-//! endo_cycle_cost T K
+//! endo_cycle_cost T K [bordered|secant]
 //! ```
 //! Builds the bench's previous-cycle solution starting at mission time T (T = 5: the cold
 //! 30-node solution; otherwise a warm re-solve from the flight state at T) and the state 1 s
 //! later, prints the counters of one warm cycle from there (secant steps, Newton iterations,
 //! Jacobian evaluations, line-search halvings, t_f, m_f), then runs the cycle K times. The setup
 //! is identical for every K, so (I(K = 10) − I(K = 0)) / 10 is the instruction count of one
-//! cycle.
+//! cycle. The optional third argument picks the final-time method of the warm solves (the
+//! setup's warm solve and the cycle; default `bordered`, `ascent_endo::FinalTimeMethod`; the
+//! cold solve uses the default secant).
 
 use ascent_endo::example::{
     COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_initial_state,
     x33_surrogate, x33_terminal,
 };
 use ascent_endo::{
-    EndoError, EndoModel, FinalTimeOptions, InitialState, Solution, Start, solve_free_final_time,
+    EndoError, EndoModel, FinalTimeMethod, FinalTimeOptions, InitialState, Solution, Start,
+    solve_free_final_time,
 };
 use ascent_modes::TerminalConditions;
 use std::hint::black_box;
@@ -28,36 +31,43 @@ fn solve(
     init: &InitialState,
     tf_guess: f64,
     start: Start<'_>,
+    method: FinalTimeMethod,
 ) -> Result<Solution, EndoError> {
-    solve_free_final_time(
-        model,
-        init,
-        tc,
-        target_energy_nd(),
-        tf_guess,
-        start,
-        &FinalTimeOptions::auto(30),
-    )
+    let mut opts = FinalTimeOptions::auto(30);
+    opts.warm_method = method;
+    solve_free_final_time(model, init, tc, target_energy_nd(), tf_guess, start, &opts)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let t_prev: f64 = args.first().ok_or("usage: endo_cycle_cost T K")?.parse()?;
     let k: usize = args.get(1).ok_or("usage: endo_cycle_cost T K")?.parse()?;
+    let method = match args.get(2).map(String::as_str) {
+        None | Some("bordered") => FinalTimeMethod::Bordered,
+        Some("secant") => FinalTimeMethod::Secant,
+        Some(_) => return Err("METHOD is bordered or secant".into()),
+    };
     let mission = X33Mission::I51_6;
     let model = x33_surrogate(mission)?;
     let tc = x33_terminal(mission)?;
     let init = x33_initial_state(&model)?;
     let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
-    let cold = solve(&model, tc.as_ref(), &init, T_F_GUESS_S, Start::Cold(&guess))?;
+    let cold = solve(&model, tc.as_ref(), &init, T_F_GUESS_S, Start::Cold(&guess), method)?;
+    let cold_counters = cold.counters;
     let prev = if t_prev <= init.time_s {
         cold
     } else {
         let s = cold.interpolated_state(t_prev);
-        solve(&model, tc.as_ref(), &s, cold.final_time_s(), Start::Warm(&cold))?
+        solve(&model, tc.as_ref(), &s, cold.final_time_s(), Start::Warm(&cold), method)?
     };
+    println!(
+        "setup: cold solve {:?}; previous cycle t_f = {:.6} s, {:?}",
+        cold_counters,
+        prev.final_time_s(),
+        prev.counters
+    );
     let next = prev.interpolated_state(prev.nodes[0].time_s + 1.0);
-    let sol = solve(&model, tc.as_ref(), &next, prev.final_time_s(), Start::Warm(&prev))?;
+    let sol = solve(&model, tc.as_ref(), &next, prev.final_time_s(), Start::Warm(&prev), method)?;
     let c = &sol.counters;
     println!(
         "warm cycle at t = {:.1} s: {} secant steps, {} Newton iterations, {} Jacobians, \
@@ -83,8 +93,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         last.velocity_m_s[2]
     );
     for _ in 0..k {
-        let s =
-            solve(&model, tc.as_ref(), black_box(&next), prev.final_time_s(), Start::Warm(&prev))?;
+        let s = solve(
+            &model,
+            tc.as_ref(),
+            black_box(&next),
+            prev.final_time_s(),
+            Start::Warm(&prev),
+            method,
+        )?;
         black_box(&s);
     }
     Ok(())

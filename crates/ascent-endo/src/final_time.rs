@@ -9,26 +9,50 @@
 //! δJ = −H(t_f) δt_f, which is what eq. (9) as printed uses (J decreases as the burn lengthens,
 //! H > 0). We implement eq. (9) as printed.
 //!
+//! # Methods ([`FinalTimeMethod`])
+//! - [`FinalTimeMethod::Bordered`] (the default, warm and cold): J(t_f) = J* is appended to the
+//!   Newton system and t_f solved for with Y in **one** Newton run ([`crate::bordered`]); a
+//!   warm cycle takes ≈ 4–6 chord steps instead of the secant's 3 solves (10–26 steps). A cold
+//!   start first solves the continuation at the guessed t_f (fixed), then the bordered system
+//!   from there. If the bordered run fails, the secant below runs from the same start (the
+//!   continuation is not repeated), so the bordered default is never less robust than the
+//!   secant; the fallback is counted in [`crate::SolveCounters::final_time_fallbacks`].
+//! - [`FinalTimeMethod::Secant`]: the report's method above, a fixed-t_f solve per t_f.
+//!
+//! Both stop on the same conditions (‖E‖₂ ≤ Newton tolerance, |J − J*| ≤ energy tolerance) on
+//! the same equations, so they return the same extremal to those tolerances.
+//!
 //! Multi-stage vehicles: all phases but the last have known burn times (they are on mesh
 //! nodes); only the last burn changes with t_f. Every t_f after the first is warm-started from
 //! the previous solution re-meshed onto the new interval (ε = 1), with the LU factors of the
 //! previous solve kept for chord steps ([`crate::newton`]); the discarded t_f skip the node
 //! table of their solution.
 
+use crate::bordered::FreeTimeSystem;
 use crate::continuation::{
     ContinuationOptions, InitialState, VacuumGuess, linear_guess, solve_warm_partial,
     solve_with_continuation,
 };
 use crate::dynamics::EndoModel;
 use crate::error::EndoError;
-use crate::newton::NewtonState;
-use crate::solution::{KeptFactors, Solution};
-use crate::transcription::Mesh;
+use crate::newton::{NewtonReport, NewtonState, Termination};
+use crate::solution::{KeptFactors, Solution, SolveCounters};
+use crate::transcription::{Mesh, NY};
 use ascent_modes::TerminalConditions;
 
 /// J* = 1/r* − V*²/2 (nd) of a target radius r* (R₀) and speed V* (√(R₀g₀)).
 pub fn target_energy_nd(r_star: f64, v_star: f64) -> f64 {
     1.0 / r_star - 0.5 * v_star * v_star
+}
+
+/// How t_f is found (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FinalTimeMethod {
+    /// The report's secant on t_f (§6.1 eqs. 8–9): one fixed-t_f solve per t_f value.
+    Secant,
+    /// t_f as an unknown of the Newton system ([`crate::bordered`]); the secant from the same
+    /// start if that run fails.
+    Bordered,
 }
 
 /// Options of the final-time search.
@@ -40,14 +64,23 @@ pub struct FinalTimeOptions {
     pub max_iterations: usize,
     /// Number of mesh intervals M.
     pub n_intervals: usize,
-    /// Largest change of t_f per iteration, as a fraction of the time to go. `> 0`.
+    /// Largest change of t_f per iteration (secant step or bordered Newton step), as a
+    /// fraction of the time to go. `> 0`.
     pub max_step_fraction: f64,
     /// Continuation (cold start) and Newton options.
     pub continuation: ContinuationOptions,
+    /// The method of a warm start ([`Start::Warm`]): bordered Newton by default.
+    pub warm_method: FinalTimeMethod,
+    /// The method after the continuation of a cold start ([`Start::Cold`]): the report's
+    /// secant by default (module doc: the bordered run from the continuation's t_f guess is
+    /// less robust).
+    pub cold_method: FinalTimeMethod,
 }
 
 impl FinalTimeOptions {
-    /// Tolerance 1e-9, 20 iterations, `n_intervals` intervals, steps ≤ 20 % of the time to go.
+    /// Tolerance 1e-9, 20 iterations, `n_intervals` intervals, steps ≤ 20 % of the time to go,
+    /// [`FinalTimeMethod::Bordered`] for warm starts and [`FinalTimeMethod::Secant`] for cold
+    /// starts (module doc).
     pub fn auto(n_intervals: usize) -> Self {
         Self {
             energy_tolerance_nd: 1e-9,
@@ -55,6 +88,8 @@ impl FinalTimeOptions {
             n_intervals,
             max_step_fraction: 0.2,
             continuation: ContinuationOptions::auto(),
+            warm_method: FinalTimeMethod::Bordered,
+            cold_method: FinalTimeMethod::Secant,
         }
     }
 }
@@ -68,6 +103,22 @@ pub enum Start<'a> {
     Warm(&'a Solution),
 }
 
+fn add_counters(total: &mut SolveCounters, c: &SolveCounters) {
+    total.epsilon_steps += c.epsilon_steps;
+    total.epsilon_halvings += c.epsilon_halvings;
+    total.newton_iterations += c.newton_iterations;
+    total.residual_evals += c.residual_evals;
+    total.jacobian_evals += c.jacobian_evals;
+    total.halvings += c.halvings;
+}
+
+fn add_report(total: &mut SolveCounters, r: &NewtonReport) {
+    total.newton_iterations += r.iterations;
+    total.residual_evals += r.residual_evals;
+    total.jacobian_evals += r.jacobian_evals;
+    total.halvings += r.halvings;
+}
+
 /// Solves the free-final-time problem: finds t_f with J(t_f) = J* (module doc).
 pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
     model: &EndoModel,
@@ -78,7 +129,6 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
     start: Start<'_>,
     opts: &FinalTimeOptions,
 ) -> Result<Solution, EndoError> {
-    let sc = *model.scales();
     let t0 = initial.time_s;
     // The ε = 1 model every solve ends with (cloned only if the caller's ε differs).
     let owned;
@@ -90,73 +140,179 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         owned = c;
         &owned
     };
-    // Warm solves skip the node table (`Solution::from_y_partial`); the returned one gets it,
-    // and the last LU factors for the next cycle.
-    let finish = |mut s: Solution, state: &NewtonState| {
-        if s.nodes.is_empty() {
-            s.complete_nodes(model);
-        }
-        s.factors = state.banded_factors().map(|b| KeptFactors(std::sync::Arc::new(b)));
-        s
-    };
     let nopts = &opts.continuation.newton;
-    // LU factors kept across the fixed-t_f solves (chord steps, `crate::newton`), starting
-    // from those of the previous guidance cycle on a warm start.
+    // LU factors kept across the solves (chord steps, `crate::newton`), starting from those of
+    // the previous guidance cycle on a warm start.
     let mut state = match start {
         Start::Warm(Solution { factors: Some(f), .. })
             if nopts.linear == crate::linear::LinearSolverKind::Banded =>
         {
-            NewtonState::from_banded((*f.0).clone())
+            NewtonState::from_banded((*f.lu).clone(), f.border.clone())
         }
         _ => NewtonState::new(nopts.linear),
     };
-    let mut solve_at = |tf: f64, prev: Option<&Solution>| -> Result<Solution, EndoError> {
-        match prev {
-            Some(p) => {
-                let (mesh, y) = p.remesh(model, t0, tf, opts.n_intervals)?;
-                solve_warm_partial(model, initial, terminal, mesh, y, nopts, &mut state)
+    let mut total = SolveCounters::default();
+    // The first point: a warm re-mesh at the guessed t_f, or the cold continuation there.
+    let first = match start {
+        Start::Cold(g) => {
+            let mesh = Mesh::new(model, t0, t_f_guess_s, opts.n_intervals)?;
+            let y = linear_guess(model, &mesh, initial, g);
+            let s = solve_with_continuation(model, initial, terminal, mesh, y, &opts.continuation)?;
+            add_counters(&mut total, &s.counters);
+            if (s.final_energy_nd - target_energy_nd).abs() <= opts.energy_tolerance_nd {
+                return Ok(finish(model, s, &state, total));
             }
-            None => match start {
-                Start::Cold(g) => {
-                    let mesh = Mesh::new(model, t0, tf, opts.n_intervals)?;
-                    let y = linear_guess(model, &mesh, initial, g);
-                    solve_with_continuation(model, initial, terminal, mesh, y, &opts.continuation)
-                }
-                Start::Warm(p) => {
-                    let (mesh, y) = p.remesh(model, t0, tf, opts.n_intervals)?;
-                    solve_warm_partial(model, initial, terminal, mesh, y, nopts, &mut state)
-                }
-            },
+            Some(s)
         }
+        Start::Warm(_) => None,
+    };
+    let method = match start {
+        Start::Cold(_) => opts.cold_method,
+        Start::Warm(_) => opts.warm_method,
+    };
+    if method == FinalTimeMethod::Bordered {
+        let (mesh, y) = match (&first, start) {
+            (Some(s), _) => (s.mesh.clone(), s.y.clone()),
+            (None, Start::Warm(p)) => p.remesh(model, t0, t_f_guess_s, opts.n_intervals)?,
+            (None, Start::Cold(_)) => return Err(missing_continuation(t_f_guess_s)),
+        };
+        let (result, rep) =
+            solve_bordered(model, initial, terminal, target_energy_nd, mesh, y, opts, &mut state);
+        add_report(&mut total, &rep);
+        if let Some(s) = result {
+            return Ok(finish(model, s, &state, total));
+        }
+        total.final_time_fallbacks += 1;
+        // The secant starts without the failed run's factors.
+        state = NewtonState::new(nopts.linear);
+    }
+    secant(
+        model,
+        initial,
+        terminal,
+        target_energy_nd,
+        t_f_guess_s,
+        start,
+        first,
+        opts,
+        state,
+        total,
+    )
+}
+
+/// A cold start always has its continuation solution; this error keeps the matches on
+/// (first solution, start) exhaustive without a panic path.
+fn missing_continuation(t_f_s: f64) -> EndoError {
+    EndoError::InvalidParameter {
+        name: "cold start without its continuation solution (internal)",
+        value: t_f_s,
+        allowed: "a continuation solution",
+    }
+}
+
+/// The returned solution: node table, the last LU factors (and border) for the next cycle.
+fn finish(
+    model: &EndoModel,
+    mut s: Solution,
+    state: &NewtonState,
+    counters: SolveCounters,
+) -> Solution {
+    if s.nodes.is_empty() {
+        s.complete_nodes(model);
+    }
+    s.counters = counters;
+    s.factors = state
+        .banded_factors()
+        .map(|(b, border)| KeptFactors { lu: std::sync::Arc::new(b), border });
+    s
+}
+
+/// One bordered Newton run from (Y on `mesh`, its final time); `None` unless it meets both the
+/// Newton and the energy tolerance.
+#[allow(clippy::too_many_arguments)]
+fn solve_bordered<TC: TerminalConditions + ?Sized>(
+    model: &EndoModel,
+    initial: &InitialState,
+    terminal: &TC,
+    target_energy_nd: f64,
+    mesh: Mesh,
+    y: Vec<f64>,
+    opts: &FinalTimeOptions,
+    state: &mut NewtonState,
+) -> (Option<Solution>, NewtonReport) {
+    let nopts = &opts.continuation.newton;
+    let scale = nopts.tolerance / opts.energy_tolerance_nd;
+    let sys = FreeTimeSystem::new(
+        model,
+        initial.nd(model),
+        terminal,
+        &mesh,
+        target_energy_nd,
+        scale,
+        opts.max_step_fraction,
+    );
+    let tau0 = *mesh.times_nd().last().unwrap_or(&f64::NAN);
+    let mut yt = y;
+    yt.push(tau0);
+    let rep = crate::newton::run(&sys, &mut yt, nopts, state);
+    let tau = yt.pop().unwrap_or(f64::NAN);
+    if rep.termination != Termination::Converged || yt.len() != NY * (mesh.n_intervals() + 1) {
+        return (None, rep);
+    }
+    let Some(mesh) = sys.mesh_at(tau) else { return (None, rep) };
+    let s = Solution::from_y_partial(model, mesh, yt, rep, SolveCounters::default());
+    if (s.final_energy_nd - target_energy_nd).abs() > opts.energy_tolerance_nd {
+        return (None, rep);
+    }
+    (Some(s), rep)
+}
+
+/// The §6.1 secant (eqs. 8–9) from the first solution (`first`, a cold start's continuation
+/// result) or from a warm solve at `t_f_guess_s`.
+#[allow(clippy::too_many_arguments)]
+fn secant<TC: TerminalConditions + ?Sized>(
+    model: &EndoModel,
+    initial: &InitialState,
+    terminal: &TC,
+    target_energy_nd: f64,
+    t_f_guess_s: f64,
+    start: Start<'_>,
+    first: Option<Solution>,
+    opts: &FinalTimeOptions,
+    mut state: NewtonState,
+    mut total: SolveCounters,
+) -> Result<Solution, EndoError> {
+    let sc = *model.scales();
+    let t0 = initial.time_s;
+    let nopts = &opts.continuation.newton;
+    let mut solve_at = |tf: f64, prev: &Solution| -> Result<Solution, EndoError> {
+        let (mesh, y) = prev.remesh(model, t0, tf, opts.n_intervals)?;
+        solve_warm_partial(model, initial, terminal, mesh, y, nopts, &mut state)
     };
     let limit = |tf_old: f64, tf_new: f64| {
         let max = opts.max_step_fraction * (tf_old - t0);
         tf_old + (tf_new - tf_old).clamp(-max, max)
     };
-    let mut counters_total = crate::solution::SolveCounters::default();
-    let mut add = |s: &Solution| {
-        let c = &s.counters;
-        counters_total.epsilon_steps += c.epsilon_steps;
-        counters_total.epsilon_halvings += c.epsilon_halvings;
-        counters_total.newton_iterations += c.newton_iterations;
-        counters_total.residual_evals += c.residual_evals;
-        counters_total.jacobian_evals += c.jacobian_evals;
-        counters_total.halvings += c.halvings;
-    };
     let mut tf_a = t_f_guess_s;
-    let mut sol_a = solve_at(tf_a, None)?;
-    add(&sol_a);
+    let mut sol_a = match (first, start) {
+        (Some(s), _) => s,
+        (None, Start::Warm(p)) => {
+            let s = solve_at(tf_a, p)?;
+            add_counters(&mut total, &s.counters);
+            s
+        }
+        (None, Start::Cold(_)) => return Err(missing_continuation(tf_a)),
+    };
     let mut j_a = sol_a.final_energy_nd - target_energy_nd;
     if j_a.abs() <= opts.energy_tolerance_nd {
-        sol_a.counters = counters_total;
-        return Ok(finish(sol_a, &state));
+        return Ok(finish(model, sol_a, &state, total));
     }
     // Eq. (9): δt_f = (J − J*)/H (nd time).
     let h = sol_a.final_hamiltonian_nd;
     let step_nd = if h.abs() > 1e-12 { j_a / h } else { 0.01 * sc.nd_time(tf_a - t0) };
     let mut tf_b = limit(tf_a, tf_a + sc.dim_time(step_nd));
     for it in 1..=opts.max_iterations {
-        let mut sol_b = match solve_at(tf_b, Some(&sol_a)) {
+        let sol_b = match solve_at(tf_b, &sol_a) {
             Ok(s) => s,
             Err(_) if (tf_b - tf_a).abs() > 1e-6 => {
                 // Back off halfway towards the last converged t_f.
@@ -165,12 +321,11 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
             }
             Err(e) => return Err(e),
         };
-        add(&sol_b);
+        add_counters(&mut total, &sol_b.counters);
         let j_b = sol_b.final_energy_nd - target_energy_nd;
         if j_b.abs() <= opts.energy_tolerance_nd {
-            counters_total.final_time_iterations = it;
-            sol_b.counters = counters_total;
-            return Ok(finish(sol_b, &state));
+            total.final_time_iterations = it;
+            return Ok(finish(model, sol_b, &state, total));
         }
         // Secant, eq. (8).
         let denom = j_b - j_a;

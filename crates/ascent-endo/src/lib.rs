@@ -100,6 +100,7 @@
 
 extern crate self as ascent_endo;
 
+pub mod bordered;
 pub mod continuation;
 pub mod control;
 pub mod costate;
@@ -123,7 +124,9 @@ pub use dynamics::{
     Calm, EndoModel, ModelParams, Phase, PhaseParams, ProfileWind, WindField, WindSample,
 };
 pub use error::EndoError;
-pub use final_time::{FinalTimeOptions, Start, solve_free_final_time, target_energy_nd};
+pub use final_time::{
+    FinalTimeMethod, FinalTimeOptions, Start, solve_free_final_time, target_energy_nd,
+};
 pub use linear::{BandedSolver, BlockSolver, LinearError, LinearSolverKind, SparseLuSolver};
 pub use newton::{NewtonOptions, NewtonReport, NewtonState, Termination};
 pub use rise::vertical_rise;

@@ -108,27 +108,76 @@ fn norm2(e: &[f64]) -> f64 {
 /// size (chord steps, module doc). A fresh state has no factors.
 #[derive(Debug)]
 pub struct NewtonState {
-    solver: AnySolver,
-    factored: bool,
+    pub(crate) solver: AnySolver,
+    pub(crate) factored: bool,
+    /// The t_f column of the bordered system ([`crate::bordered`]) solved with the kept
+    /// factors; `None` until a bordered step needs it, cleared at every factorisation.
+    pub(crate) border: Option<Border>,
+}
+
+/// The border of the free-final-time Newton system ([`crate::bordered`]): z = A⁻¹ b for the
+/// kept factors of A = ∂E/∂Y and the column b = ∂E/∂t_f, and the row c = ∂g/∂Y (non-zero on
+/// the final node's (r, V) only).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Border {
+    /// z = A⁻¹ b.
+    pub z: Vec<f64>,
+    /// ∂g/∂(r_M, V_M).
+    pub c: [f64; 6],
+    /// c·z restricted to the final node (the Schur complement, with ∂g/∂t_f = 0).
+    pub cz: f64,
 }
 
 impl NewtonState {
     /// A state without factors for the given linear solver.
     pub fn new(kind: LinearSolverKind) -> Self {
-        Self { solver: AnySolver::new(kind), factored: false }
+        Self { solver: AnySolver::new(kind), factored: false, border: None }
     }
 
-    /// A copy of the kept banded LU factors, if any (for the next guidance cycle).
-    pub(crate) fn banded_factors(&self) -> Option<BandedSolver> {
+    /// A copy of the kept banded LU factors (and the border), if any (for the next cycle).
+    pub(crate) fn banded_factors(&self) -> Option<(BandedSolver, Option<Border>)> {
         match (&self.solver, self.factored) {
-            (AnySolver::Banded(b), true) => Some(b.clone()),
+            (AnySolver::Banded(b), true) => Some((b.clone(), self.border.clone())),
             _ => None,
         }
     }
 
-    /// A state whose first step is a chord step with the given banded factors.
-    pub(crate) fn from_banded(factors: BandedSolver) -> Self {
-        Self { solver: AnySolver::Banded(factors), factored: true }
+    /// A state whose first step is a chord step with the given banded factors (and border).
+    pub(crate) fn from_banded(factors: BandedSolver, border: Option<Border>) -> Self {
+        Self { solver: AnySolver::Banded(factors), factored: true, border }
+    }
+}
+
+/// A square system F(Y) = 0 that [`run`] solves: the fixed-t_f transcription
+/// ([`FdSystem`]) or the bordered free-t_f system ([`crate::bordered`]).
+pub(crate) trait NewtonSystem {
+    /// Number of unknowns (= equations).
+    fn n_unknowns(&self) -> usize;
+    /// F(Y) into `out` (NaN on invalid input, never a panic).
+    fn residual(&self, y: &[f64], out: &mut [f64]);
+    /// Evaluates the Jacobian at `y` and factorises it into `state`.
+    fn factorize(&self, y: &[f64], method: JacobianMethod, state: &mut NewtonState) -> bool;
+    /// d ← J⁻¹ d with the factors kept in `state` (which may be completed at `y`).
+    fn solve_factored(&self, y: &[f64], state: &mut NewtonState, d: &mut [f64]) -> bool;
+    /// The largest σ ≤ 1 of a step `d` from `y` (a trust limit on t_f; 1 = unlimited).
+    fn max_step(&self, _y: &[f64], _d: &[f64]) -> f64 {
+        1.0
+    }
+}
+
+impl<TC: TerminalConditions + ?Sized> NewtonSystem for FdSystem<'_, TC> {
+    fn n_unknowns(&self) -> usize {
+        FdSystem::n_unknowns(self)
+    }
+    fn residual(&self, y: &[f64], out: &mut [f64]) {
+        FdSystem::residual(self, y, out)
+    }
+    fn factorize(&self, y: &[f64], method: JacobianMethod, state: &mut NewtonState) -> bool {
+        let jac = self.jacobian(y, method);
+        state.solver.factorize(&jac).is_ok()
+    }
+    fn solve_factored(&self, _y: &[f64], state: &mut NewtonState, d: &mut [f64]) -> bool {
+        state.solver.solve_factored(d).is_ok()
     }
 }
 
@@ -145,6 +194,16 @@ pub fn solve<TC: TerminalConditions + ?Sized>(
 /// e.g. of the previous t_f of the secant search: the first step is then a chord step.
 pub fn solve_with_state<TC: TerminalConditions + ?Sized>(
     sys: &FdSystem<'_, TC>,
+    y: &mut [f64],
+    opts: &NewtonOptions,
+    state: &mut NewtonState,
+) -> NewtonReport {
+    run(sys, y, opts, state)
+}
+
+/// The Newton loop of [`solve_with_state`] for any [`NewtonSystem`] (module doc).
+pub(crate) fn run<S: NewtonSystem + ?Sized>(
+    sys: &S,
     y: &mut [f64],
     opts: &NewtonOptions,
     state: &mut NewtonState,
@@ -176,6 +235,7 @@ pub fn solve_with_state<TC: TerminalConditions + ?Sized>(
     let mut f0 = norm2(&e);
     let mut trial = vec![0.0; n];
     let mut e_trial = vec![0.0; n];
+    let mut d = vec![0.0; n];
     loop {
         if !f0.is_finite() {
             rep.termination = Termination::NonFinite;
@@ -192,9 +252,9 @@ pub fn solve_with_state<TC: TerminalConditions + ?Sized>(
         let chord = state.factored && opts.chord_contraction > 0.0;
         if !chord {
             state.factored = false;
-            let jac = sys.jacobian(y, opts.jacobian);
+            state.border = None;
             rep.jacobian_evals += 1;
-            if state.solver.factorize(&jac).is_err() {
+            if !sys.factorize(y, opts.jacobian, state) {
                 rep.iterations += 1;
                 rep.termination = Termination::Singular;
                 break;
@@ -202,8 +262,16 @@ pub fn solve_with_state<TC: TerminalConditions + ?Sized>(
             state.factored = true;
         }
         rep.iterations += 1;
-        let mut d: Vec<f64> = e.iter().map(|v| -v).collect();
-        let solved = state.solver.solve_factored(&mut d).is_ok();
+        for k in 0..n {
+            d[k] = -e[k];
+        }
+        let solved = sys.solve_factored(y, state, &mut d);
+        if solved {
+            let s = sys.max_step(y, &d);
+            if s < 1.0 {
+                d.iter_mut().for_each(|v| *v *= s);
+            }
+        }
         if chord {
             // Chord step (module doc): σ = 1, kept only if ‖E‖ contracts by θ_max.
             let ok = solved && d.iter().all(|v| v.is_finite()) && {

@@ -62,8 +62,12 @@ pub struct SolveCounters {
     pub newton_iterations: usize,
     /// Total residual evaluations.
     pub residual_evals: usize,
-    /// Final-time secant iterations (0 for a fixed-t_f solve).
+    /// Final-time secant iterations (0 for a fixed-t_f solve, and when the bordered Newton
+    /// run found t_f, [`crate::FinalTimeMethod::Bordered`]).
     pub final_time_iterations: usize,
+    /// Bordered free-t_f runs that failed and were followed by the secant
+    /// ([`crate::FinalTimeMethod`]).
+    pub final_time_fallbacks: usize,
     /// Total Jacobian evaluations (= factorisations; fewer than the iterations with chord
     /// Newton, [`crate::NewtonOptions::chord_contraction`]).
     pub jacobian_evals: usize,
@@ -92,9 +96,13 @@ pub struct Solution {
     pub(crate) factors: Option<KeptFactors>,
 }
 
-/// LU factors carried by a [`Solution`] (Debug prints the size only).
+/// LU factors carried by a [`Solution`], with the border of the free-t_f system if the last
+/// solve was bordered ([`crate::bordered`]) (Debug prints the kind only).
 #[derive(Clone)]
-pub(crate) struct KeptFactors(pub(crate) std::sync::Arc<BandedSolver>);
+pub(crate) struct KeptFactors {
+    pub(crate) lu: std::sync::Arc<BandedSolver>,
+    pub(crate) border: Option<crate::newton::Border>,
+}
 
 impl std::fmt::Debug for KeptFactors {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {

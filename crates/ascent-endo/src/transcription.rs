@@ -119,6 +119,12 @@ impl Mesh {
         Ok(Self { t_nd: t })
     }
 
+    /// A mesh with the given increasing node times (nd; the free-t_f system stretches the
+    /// last piece of a [`Mesh::new`] mesh, [`crate::bordered`]).
+    pub(crate) fn from_times_nd(t_nd: Vec<f64>) -> Self {
+        Self { t_nd }
+    }
+
     /// Node times, nd.
     pub fn times_nd(&self) -> &[f64] {
         &self.t_nd
