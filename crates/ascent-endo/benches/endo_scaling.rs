@@ -43,8 +43,14 @@ fn bench(c: &mut Criterion) {
             solve_warm(&model, &init, tc.as_ref(), mesh, y0, &NewtonOptions::auto()).expect("M");
         let mesh = Mesh::new(&model, init.time_s, tf, m).expect("mesh");
         let y = sol.unknowns_nd().to_vec();
-        let sys =
-            FdSystem { model: &model, mesh: &mesh, x0: init.nd(&model), terminal: tc.as_ref() };
+        let hints = ascent_endo::transcription::AlphaHints::new(mesh.n_intervals());
+        let sys = FdSystem {
+            model: &model,
+            mesh: &mesh,
+            x0: init.nd(&model),
+            terminal: tc.as_ref(),
+            alpha_hints: Some(&hints),
+        };
         let mut e = vec![0.0; y.len()];
         g.bench_function(format!("newton_iteration/M{m}"), |b| {
             let mut solver = BandedSolver::new();

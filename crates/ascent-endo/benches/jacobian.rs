@@ -18,7 +18,13 @@ fn bench(c: &mut Criterion) {
             .expect("target");
     let mesh = Mesh::new(&model, init.time_s, 330.0, 40).expect("mesh");
     let y = linear_guess(&model, &mesh, &init, &testkit::vacuum_guess(0.15, 2.0));
-    let sys = FdSystem { model: &model, mesh: &mesh, x0: init.nd(&model), terminal: &tc };
+    let sys = FdSystem {
+        model: &model,
+        mesh: &mesh,
+        x0: init.nd(&model),
+        terminal: &tc,
+        alpha_hints: None,
+    };
     let mut g = c.benchmark_group("jacobian");
     for (name, method) in
         [("fd", JacobianMethod::FiniteDifference), ("ad", JacobianMethod::ForwardAd)]

@@ -41,7 +41,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sol = solve_warm(&model, &init, tc.as_ref(), mesh, y0, &NewtonOptions::auto())?;
     let mesh = Mesh::new(&model, init.time_s, tf, m)?;
     let y = sol.unknowns_nd().to_vec();
-    let sys = FdSystem { model: &model, mesh: &mesh, x0: init.nd(&model), terminal: tc.as_ref() };
+    let hints = ascent_endo::transcription::AlphaHints::new(mesh.n_intervals());
+    let sys = FdSystem {
+        model: &model,
+        mesh: &mesh,
+        x0: init.nd(&model),
+        terminal: tc.as_ref(),
+        alpha_hints: Some(&hints),
+    };
     let mut e = vec![0.0; y.len()];
     let mut solver = BandedSolver::new();
     for _ in 0..k {

@@ -36,10 +36,10 @@
 //! Bifurcations of Dynamical Equilibria*, SIAM, 2000, ch. 3 (bordered systems, block
 //! elimination).
 
-use crate::costate::rhs;
+use crate::costate::rhs_hinted;
 use crate::dynamics::EndoModel;
 use crate::newton::{Border, NewtonState, NewtonSystem};
-use crate::transcription::{FdSystem, JacobianMethod, Mesh, NY};
+use crate::transcription::{AlphaHints, FdSystem, JacobianMethod, Mesh, NY};
 use ascent_modes::TerminalConditions;
 
 /// Time step of the central difference ∂f/∂t (nd, ≈ 0.8 ms): m(t) is smooth inside a phase and
@@ -60,6 +60,8 @@ pub(crate) struct FreeTimeSystem<'a, TC: TerminalConditions + ?Sized> {
     target_energy_nd: f64,
     energy_scale: f64,
     max_step_fraction: f64,
+    /// α-root hints of the residual evaluations ([`crate::transcription::AlphaHints`]).
+    hints: AlphaHints,
 }
 
 impl<'a, TC: TerminalConditions + ?Sized> FreeTimeSystem<'a, TC> {
@@ -103,6 +105,7 @@ impl<'a, TC: TerminalConditions + ?Sized> FreeTimeSystem<'a, TC> {
             target_energy_nd,
             energy_scale,
             max_step_fraction,
+            hints: AlphaHints::new(m),
         }
     }
 
@@ -153,9 +156,10 @@ impl<'a, TC: TerminalConditions + ?Sized> FreeTimeSystem<'a, TC> {
             let dtm = 0.5 * (self.weights[k] + self.weights[k - 1]);
             let ym: [f64; NY] =
                 std::array::from_fn(|i| 0.5 * (y[NY * (k - 1) + i] + y[NY * k + i]));
-            let f = rhs(self.model, tm, &ym).dy;
-            let fp = rhs(self.model, tm + TIME_STEP_ND, &ym).dy;
-            let fm = rhs(self.model, tm - TIME_STEP_ND, &ym).dy;
+            let hint = self.hints.get(k - 1);
+            let f = rhs_hinted(self.model, tm, &ym, hint.as_ref()).dy;
+            let fp = rhs_hinted(self.model, tm + TIME_STEP_ND, &ym, hint.as_ref()).dy;
+            let fm = rhs_hinted(self.model, tm - TIME_STEP_ND, &ym, hint.as_ref()).dy;
             for i in 0..NY {
                 let ft = (fp[i] - fm[i]) / (2.0 * TIME_STEP_ND);
                 b[6 + NY * (k - 1) + i] = -dh * f[i] - h * dtm * ft;
@@ -194,7 +198,13 @@ impl<TC: TerminalConditions + ?Sized> NewtonSystem for FreeTimeSystem<'_, TC> {
             out.fill(f64::NAN);
             return;
         };
-        let sys = FdSystem { model: self.model, mesh: &mesh, x0: self.x0, terminal: self.terminal };
+        let sys = FdSystem {
+            model: self.model,
+            mesh: &mesh,
+            x0: self.x0,
+            terminal: self.terminal,
+            alpha_hints: Some(&self.hints),
+        };
         sys.residual(&y[..n], &mut out[..n]);
         let m = self.base.len() - 1;
         let yf = &y[NY * m..NY * m + 6];
@@ -206,7 +216,13 @@ impl<TC: TerminalConditions + ?Sized> NewtonSystem for FreeTimeSystem<'_, TC> {
     fn factorize(&self, y: &[f64], method: JacobianMethod, state: &mut NewtonState) -> bool {
         let n = self.n_y();
         let Some(mesh) = self.mesh_at(y[n]) else { return false };
-        let sys = FdSystem { model: self.model, mesh: &mesh, x0: self.x0, terminal: self.terminal };
+        let sys = FdSystem {
+            model: self.model,
+            mesh: &mesh,
+            x0: self.x0,
+            terminal: self.terminal,
+            alpha_hints: Some(&self.hints),
+        };
         if state.solver.factorize(&sys.jacobian(&y[..n], method)).is_err() {
             return false;
         }

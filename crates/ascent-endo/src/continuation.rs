@@ -111,7 +111,8 @@ pub(crate) fn newton_at<TC: TerminalConditions + ?Sized>(
     opts: &NewtonOptions,
     state: &mut NewtonState,
 ) -> Result<NewtonReport, (NewtonReport, EndoError)> {
-    let sys = FdSystem { model, mesh, x0, terminal };
+    let hints = crate::transcription::AlphaHints::new(mesh.n_intervals());
+    let sys = FdSystem { model, mesh, x0, terminal, alpha_hints: Some(&hints) };
     let rep = solve_with_state(&sys, y, opts, state);
     if rep.termination == Termination::Converged {
         Ok(rep)

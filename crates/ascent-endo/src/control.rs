@@ -19,6 +19,17 @@
 //! on [0, Φ] (thrust below drag, unusual tables), the α of largest H on a 33-point grid of
 //! [0, Φ] is returned and flagged [`AlphaStatus::NoBracket`] — never an unhandled failure.
 //!
+//! # Starting from the previous root ([`AlphaHint`])
+//! Newton evaluates f at the same interval midpoint again and again with states that differ
+//! little, so the root moves little. Given the root α_h and slope G_α of an earlier evaluation
+//! there, the bracket is found near α_h instead of [0, Φ]: G(α_h), then a step
+//! d = −1.1·G(α_h)/G_α (the secant prediction, 10 % past it so that it normally brackets the
+//! root) growing ×4 until G changes sign, then Brent on that small bracket with its end values.
+//! Every root is still **bracketed** and converged to [`ALPHA_TOL_RAD`]; if the search reaches
+//! 0 or Φ without a sign change, the full-bracket solve above runs (so the hint changes the cost,
+//! not the outcome: same root to the tolerance, test `hinted_alpha_root_equals_full_bracket_root`).
+//! X-33 warm cycle: 4–5 G evaluations per root instead of ≈ 12 (`docs/benchmarks.md`).
+//!
 //! # Degenerate cases (explicit)
 //! - Vacuum (ε = 0 or ρ = 0): A = N = 0, G = T sin(Φ − α), α = Φ, 1_b = 1_pV (primer vector).
 //! - V_r → 0 (lift-off; |V_r| < [`VR_MIN_ND`]): no aerodynamic force, 1_b = 1_pV.
@@ -44,6 +55,20 @@ pub const SIN_PHI_MIN: f64 = 1e-10;
 pub const ALPHA_TOL_RAD: f64 = 1e-13;
 /// Step of the central difference of G(α) for the implicit derivative, rad.
 pub const G_ALPHA_STEP_RAD: f64 = 1e-6;
+/// First step of the hinted bracket search when the hint has no usable slope, rad.
+pub const HINT_STEP_RAD: f64 = 1e-6;
+/// Largest number of growing steps of the hinted bracket search before the full bracket.
+const HINT_MAX_STEPS: usize = 12;
+
+/// The root of eq. (33) found at one point and the slope of G there: where to look for the
+/// root at a nearby point (module doc, "Starting from the previous root").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AlphaHint {
+    /// The root α, rad.
+    pub alpha_rad: f64,
+    /// G_α = dG/dα near the root (secant over the last bracket), 1/rad; NaN if unknown.
+    pub slope: f64,
+}
 
 /// How α was obtained (module doc, "Degenerate cases").
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -79,8 +104,11 @@ pub struct Control<D> {
     pub lambda_q_alpha: D,
     /// How α was obtained.
     pub status: AlphaStatus,
-    /// Brent iterations used.
+    /// Evaluations of G(α) by the root search (bracket ends included).
     pub root_iterations: usize,
+    /// The unconstrained root of eq. (33) and G's slope there (before the qα limit), if G was
+    /// bracketed: the hint for the next evaluation nearby.
+    pub root: Option<AlphaHint>,
 }
 
 /// G(α) of eq. (40) divided by p_V, in f64 (module doc).
@@ -115,8 +143,19 @@ fn g_alpha_dual<D: DualNum<Primitive = f64> + Copy>(
 /// Brent's method on [a, b] with f(a)·f(b) ≤ 0; returns (root, iterations).
 /// (R. P. Brent, *Algorithms for Minimization without Derivatives*, 1973, ch. 4.)
 pub fn brent(mut f: impl FnMut(f64) -> f64, a0: f64, b0: f64, tol: f64) -> (f64, usize) {
+    let (fa, fb) = (f(a0), f(b0));
+    brent_with_values(f, (a0, fa), (b0, fb), tol)
+}
+
+/// [`brent`] with f(a), f(b) already known.
+fn brent_with_values(
+    mut f: impl FnMut(f64) -> f64,
+    (a0, fa0): (f64, f64),
+    (b0, fb0): (f64, f64),
+    tol: f64,
+) -> (f64, usize) {
     let (mut a, mut b) = (a0, b0);
-    let (mut fa, mut fb) = (f(a), f(b));
+    let (mut fa, mut fb) = (fa0, fb0);
     if fa == 0.0 {
         return (a, 0);
     }
@@ -181,18 +220,61 @@ pub fn brent(mut f: impl FnMut(f64) -> f64, a0: f64, b0: f64, tol: f64) -> (f64,
     (b, 100)
 }
 
+/// The root of `g` (decreasing through its root in [0, Φ]) bracketed near the hint (module doc):
+/// (root, G evaluations, slope), or `None` if no sign change was found before 0 or Φ.
+fn hinted_root(g: impl Fn(f64) -> f64, phi: f64, hint: &AlphaHint) -> Option<(f64, usize, f64)> {
+    if !(hint.alpha_rad.is_finite() && hint.alpha_rad > 0.0 && hint.alpha_rad < phi) {
+        return None;
+    }
+    let (mut a, mut ga) = (hint.alpha_rad, g(hint.alpha_rad));
+    let mut evals = 1;
+    if !ga.is_finite() {
+        return None;
+    }
+    if ga == 0.0 {
+        return Some((a, evals, hint.slope));
+    }
+    // G decreases through the root: the root lies above α_h if G(α_h) > 0.
+    let dir = ga.signum();
+    let predicted =
+        if hint.slope < 0.0 && hint.slope.is_finite() { -1.1 * ga / hint.slope } else { 0.0 };
+    let mut d = if predicted * dir > 0.0 { predicted } else { dir * HINT_STEP_RAD };
+    for _ in 0..HINT_MAX_STEPS {
+        let b = (a + d).clamp(0.0, phi);
+        let gb = g(b);
+        evals += 1;
+        if !gb.is_finite() {
+            return None;
+        }
+        if gb * ga <= 0.0 {
+            let slope = (gb - ga) / (b - a);
+            let (root, it) = brent_with_values(&g, (a, ga), (b, gb), ALPHA_TOL_RAD);
+            // `it` counts Brent's loop passes; the last one evaluates nothing.
+            return Some((root, evals + it.saturating_sub(1), slope));
+        }
+        if b == 0.0 || b == phi {
+            return None;
+        }
+        (a, ga) = (b, gb);
+        d *= 4.0;
+    }
+    None
+}
+
 /// Unit vector of a dual 3-vector.
 fn unit<D: DualNum<Primitive = f64> + Copy>(v: &V3<D>) -> V3<D> {
     v.scale(v.norm().recip())
 }
 
-/// The optimal control at nd time `t_nd`, state (r, V) and primer vector p_V (module doc).
+/// The optimal control at nd time `t_nd`, state (r, V) and primer vector p_V (module doc); the
+/// α root is searched near `hint` if one is given.
 pub(crate) fn optimal_control<D: DualNum<Primitive = f64> + Copy>(
     model: &EndoModel,
     t_nd: f64,
     r: &V3<D>,
     v: &V3<D>,
     p_v: &V3<D>,
+    hint: Option<&AlphaHint>,
 ) -> Control<D> {
     let env = model.environment(t_nd, r, v);
     // The f64 environment is the real part of the dual one: the Taylor wrappers of
@@ -208,6 +290,7 @@ pub(crate) fn optimal_control<D: DualNum<Primitive = f64> + Copy>(
         lambda_q_alpha: zero,
         status,
         root_iterations: 0,
+        root: None,
     };
     if pv0.norm() == 0.0 {
         let b = if vr0.norm() > VR_MIN_ND { unit(&env.vr) } else { unit(r) };
@@ -238,12 +321,17 @@ pub(crate) fn optimal_control<D: DualNum<Primitive = f64> + Copy>(
         return make(unit(p_v), phi, phi0, AlphaStatus::Vacuum);
     }
     let g = |a: f64| g_alpha_f64(model, t_nd, &env0, phi0, a);
-    let (g_lo, g_hi) = (g(0.0), g(phi0));
     let (mut alpha0, mut status, mut iters) = (0.0, AlphaStatus::Root, 0);
-    if g_lo * g_hi <= 0.0 {
-        let (a, it) = brent(g, 0.0, phi0, ALPHA_TOL_RAD);
+    let mut root = None;
+    if let Some((a, it, slope)) = hint.and_then(|h| hinted_root(g, phi0, h)) {
         alpha0 = a;
         iters = it;
+        root = Some(AlphaHint { alpha_rad: a, slope });
+    } else if g(0.0) * g(phi0) <= 0.0 {
+        let (a, it) = brent(g, 0.0, phi0, ALPHA_TOL_RAD);
+        alpha0 = a;
+        iters = (it + 1).max(2);
+        root = Some(AlphaHint { alpha_rad: a, slope: f64::NAN });
     } else {
         status = AlphaStatus::NoBracket;
         let mut best = f64::NEG_INFINITY;
@@ -271,6 +359,7 @@ pub(crate) fn optimal_control<D: DualNum<Primitive = f64> + Copy>(
             lambda_q_alpha: lambda,
             status: AlphaStatus::QAlphaLimited,
             root_iterations: iters,
+            root,
         };
     }
     let alpha = if status == AlphaStatus::Root && crate::dual::carries::<D>(1) {
@@ -290,6 +379,7 @@ pub(crate) fn optimal_control<D: DualNum<Primitive = f64> + Copy>(
         lambda_q_alpha: zero,
         status,
         root_iterations: iters,
+        root,
     }
 }
 

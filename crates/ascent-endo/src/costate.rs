@@ -22,7 +22,7 @@
 //! is smooth in (r, V); for sin α < [`SIN_ALPHA_SMALL`] the α-dependence of C_A and C_N/sin α is
 //! frozen at the current α (their α-derivatives vanish at α = 0 by symmetry; error O(α)).
 
-use crate::control::{AlphaStatus, Control, optimal_control};
+use crate::control::{AlphaHint, AlphaStatus, Control, optimal_control};
 use crate::dual::V3;
 use crate::dynamics::EndoModel;
 use nalgebra::Const;
@@ -145,12 +145,23 @@ pub fn rhs<D: DualNum<Primitive = f64> + Copy>(
     t_nd: f64,
     y: &[D; 12],
 ) -> RhsEval<D> {
+    rhs_hinted(model, t_nd, y, None)
+}
+
+/// [`rhs`] with the α root searched near `hint` (an earlier root at a nearby point,
+/// [`crate::control`]); the same f to the root tolerance.
+pub fn rhs_hinted<D: DualNum<Primitive = f64> + Copy>(
+    model: &EndoModel,
+    t_nd: f64,
+    y: &[D; 12],
+    hint: Option<&AlphaHint>,
+) -> RhsEval<D> {
     let x: [D; 6] = std::array::from_fn(|i| y[i]);
     let p: [D; 6] = std::array::from_fn(|i| y[6 + i]);
     let r = V3::from_slice(&y[0..3]);
     let v = V3::from_slice(&y[3..6]);
     let p_v = V3::from_slice(&y[9..12]);
-    let ctrl = optimal_control(model, t_nd, &r, &v, &p_v);
+    let ctrl = optimal_control(model, t_nd, &r, &v, &p_v, hint);
     let (h, pdot, acc) = costate_rate_and_acceleration(model, t_nd, &x, &p, &ctrl);
     let mut dy = [D::from(0.0); 12];
     dy[0..3].copy_from_slice(&v.0);

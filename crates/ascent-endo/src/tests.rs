@@ -103,6 +103,53 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, .. ProptestConfig::default() })]
+
+    /// The α root searched near a hint (the root at a perturbed point, as Newton's next
+    /// evaluation sees it) is the full-bracket Brent root to the root tolerance, with the same
+    /// status and f, and costs fewer G evaluations when the hint is close.
+    #[test]
+    fn hinted_alpha_root_equals_full_bracket_root(
+        alt in 500.0..70_000.0f64,
+        speed in 50.0..2500.0f64,
+        gamma in 0.2..1.3f64,
+        dphi in -0.3..0.3f64,
+        pr in proptest::array::uniform3(-2.0..2.0f64),
+        rel in prop_oneof![Just(0.0), 1e-9..1e-6f64, 1e-4..1e-2f64],
+        windy in proptest::bool::ANY,
+    ) {
+        /// Two bracketed roots with ALPHA_TOL_RAD = 1e-13 differ by at most about twice that.
+        const ROOT_AGREEMENT_RAD: f64 = 1e-12;
+        let model = crate::testkit::x33_model_full(LAUNCH_MASS_KG, Some(Q_ALPHA_LIMIT), None, windy);
+        let (t, y) = sample_point(&model, alt, speed, gamma, dphi, pr);
+        // The hint: the root at a point perturbed by `rel` (relative) in V and p_V.
+        let mut yh = y;
+        for i in [3, 4, 5, 9, 10, 11] {
+            yh[i] *= 1.0 + rel * if i % 2 == 0 { 1.0 } else { -1.0 };
+        }
+        // Evaluated twice there so that the hint carries a slope, as in a Newton run.
+        let first = rhs(&model, t, &yh).control.root;
+        let hint = crate::costate::rhs_hinted(&model, t, &yh, first.as_ref()).control.root;
+        let full = rhs(&model, t, &y);
+        let near = crate::costate::rhs_hinted(&model, t, &y, hint.as_ref());
+        prop_assert_eq!(full.control.status, near.control.status);
+        if let (Some(a), Some(b)) = (full.control.root, near.control.root) {
+            prop_assert!((a.alpha_rad - b.alpha_rad).abs() <= ROOT_AGREEMENT_RAD,
+                "roots {} vs {} (hint {:?})", a.alpha_rad, b.alpha_rad, hint);
+            let df = (0..NY).map(|i| (full.dy[i] - near.dy[i]).abs()).fold(0.0, f64::max);
+            prop_assert!(df <= 1e-9, "f differs by {df:e}");
+            if rel <= 1e-6 && hint.is_some_and(|h| h.slope.is_finite()) {
+                prop_assert!(near.control.root_iterations < full.control.root_iterations,
+                    "{} G evaluations with the hint vs {} without",
+                    near.control.root_iterations, full.control.root_iterations);
+            }
+        } else {
+            prop_assert!(full.control.root.is_none() && near.control.root.is_none());
+        }
+    }
+}
+
 /// Central differences of f at (t, y) with relative step `rel` (δ_j = rel·(1 + |y_j|)).
 fn fd_jacobian(model: &EndoModel, t: f64, y: &[f64; NY], rel: f64) -> Block {
     let mut j = Block::zeros();
@@ -142,7 +189,8 @@ fn jacobian_blocks_ad_match_finite_differences() {
         let (t, y) = sample_point(&model, alt, speed, gamma, dphi, pr);
         let mesh = Mesh::new(&model, 0.0, 100.0, 4).unwrap();
         let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, Vector3::z()).unwrap();
-        let sys = FdSystem { model: &model, mesh: &mesh, x0: [0.0; 6], terminal: &tc };
+        let sys =
+            FdSystem { model: &model, mesh: &mesh, x0: [0.0; 6], terminal: &tc, alpha_hints: None };
         let ja = sys.rhs_jacobian(t, &y, JacobianMethod::ForwardAd);
         let jf = sys.rhs_jacobian(t, &y, JacobianMethod::FiniteDifference);
         let jf_fine =
@@ -180,7 +228,8 @@ fn ad_jacobian_reduced_seed_matches_full_seed() {
         let (t, y) = sample_point(&model, alt, speed, gamma, dphi, pr);
         let mesh = Mesh::new(&model, 0.0, 100.0, 4).unwrap();
         let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, Vector3::z()).unwrap();
-        let sys = FdSystem { model: &model, mesh: &mesh, x0: [0.0; 6], terminal: &tc };
+        let sys =
+            FdSystem { model: &model, mesh: &mesh, x0: [0.0; 6], terminal: &tc, alpha_hints: None };
         let j9 = sys.rhs_jacobian(t, &y, JacobianMethod::ForwardAd);
         let j12 = sys.rhs_jacobian_ad12(t, &y);
         let scale = j12.abs().max().max(1e-3);

@@ -26,12 +26,14 @@
 //! 12 directions cuts the nested-dual arithmetic by ≈ 23 % (test
 //! `ad_jacobian_reduced_seed_matches_full_seed`).
 
-use crate::costate::rhs;
+use crate::control::AlphaHint;
+use crate::costate::rhs_hinted;
 use crate::dynamics::EndoModel;
 use crate::error::EndoError;
 use ascent_modes::{Terminal, TerminalConditions};
 use nalgebra::{SMatrix, SVector};
 use num_dual::{DualSVec64, jacobian};
+use std::cell::Cell;
 
 /// Dimension of y.
 pub const NY: usize = 12;
@@ -171,6 +173,29 @@ impl BlockJacobian {
     }
 }
 
+/// The α roots of the last residual evaluation at each interval midpoint: where the next
+/// evaluation looks for its root ([`crate::control`], "Starting from the previous root").
+/// Written by [`FdSystem::residual`], read by the Jacobians; one per interval.
+#[derive(Debug, Default)]
+pub struct AlphaHints(Vec<Cell<Option<AlphaHint>>>);
+
+impl AlphaHints {
+    /// No hints yet for `n_intervals` intervals.
+    pub fn new(n_intervals: usize) -> Self {
+        Self(vec![Cell::new(None); n_intervals])
+    }
+
+    pub(crate) fn get(&self, i: usize) -> Option<AlphaHint> {
+        self.0.get(i).and_then(Cell::get)
+    }
+
+    fn set(&self, i: usize, h: Option<AlphaHint>) {
+        if let Some(c) = self.0.get(i) {
+            c.set(h);
+        }
+    }
+}
+
 /// The finite-difference system E(Y) = 0 of one fixed-final-time problem.
 pub struct FdSystem<'a, TC: TerminalConditions + ?Sized> {
     /// Dynamics.
@@ -181,6 +206,8 @@ pub struct FdSystem<'a, TC: TerminalConditions + ?Sized> {
     pub x0: [f64; 6],
     /// Terminal conditions B_f.
     pub terminal: &'a TC,
+    /// α-root hints per interval (`None`: every root from the full bracket [0, Φ]).
+    pub alpha_hints: Option<&'a AlphaHints>,
 }
 
 impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
@@ -195,6 +222,10 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
 
     fn midpoint(y: &[f64], k: usize) -> [f64; NY] {
         std::array::from_fn(|i| 0.5 * (y[NY * (k - 1) + i] + y[NY * k + i]))
+    }
+
+    fn hint(&self, k: usize) -> Option<AlphaHint> {
+        self.alpha_hints.and_then(|h| h.get(k - 1))
     }
 
     fn t_mid(&self, k: usize) -> (f64, f64) {
@@ -215,7 +246,11 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
         }
         for k in 1..=m {
             let (tm, h) = self.t_mid(k);
-            let f = rhs(self.model, tm, &Self::midpoint(y, k)).dy;
+            let ev = rhs_hinted(self.model, tm, &Self::midpoint(y, k), self.hint(k).as_ref());
+            if let Some(h) = self.alpha_hints {
+                h.set(k - 1, ev.control.root);
+            }
+            let f = ev.dy;
             for i in 0..NY {
                 out[6 + NY * (k - 1) + i] = y[NY * k + i] - y[NY * (k - 1) + i] - h * f[i];
             }
@@ -226,14 +261,24 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
 
     /// ∂f/∂y at one point.
     pub fn rhs_jacobian(&self, t_nd: f64, y: &[f64; NY], method: JacobianMethod) -> Block {
+        self.rhs_jacobian_hinted(t_nd, y, method, None)
+    }
+
+    fn rhs_jacobian_hinted(
+        &self,
+        t_nd: f64,
+        y: &[f64; NY],
+        method: JacobianMethod,
+        hint: Option<AlphaHint>,
+    ) -> Block {
         match method {
-            JacobianMethod::ForwardAd => self.rhs_jacobian_ad9(t_nd, y),
-            JacobianMethod::FiniteDifference => self.rhs_jacobian_fd(t_nd, y),
+            JacobianMethod::ForwardAd => self.rhs_jacobian_ad9(t_nd, y, hint),
+            JacobianMethod::FiniteDifference => self.rhs_jacobian_fd(t_nd, y, hint),
         }
     }
 
     /// Forward-AD ∂f/∂y seeding (r, V, p_V) only; ∂f/∂p_r analytic (module doc).
-    fn rhs_jacobian_ad9(&self, t_nd: f64, y: &[f64; NY]) -> Block {
+    fn rhs_jacobian_ad9(&self, t_nd: f64, y: &[f64; NY], hint: Option<AlphaHint>) -> Block {
         /// Seeded components of y: r, V, p_V.
         const SEEDED: [usize; 9] = [0, 1, 2, 3, 4, 5, 9, 10, 11];
         let yv = SVector::<f64, 9>::from_fn(|i, _| y[SEEDED[i]]);
@@ -244,7 +289,7 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
                 for (i, &c) in SEEDED.iter().enumerate() {
                     ya[c] = yd[i];
                 }
-                SVector::from(rhs(self.model, t_nd, &ya).dy)
+                SVector::from(rhs_hinted(self.model, t_nd, &ya, hint.as_ref()).dy)
             },
             &yv,
         );
@@ -268,7 +313,7 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
                 let (_, j) = jacobian(
                     |yd: SVector<DualSVec64<NY>, NY>| {
                         let ya: [DualSVec64<NY>; NY] = std::array::from_fn(|i| yd[i]);
-                        SVector::from(rhs(self.model, t_nd, &ya).dy)
+                        SVector::from(rhs_hinted(self.model, t_nd, &ya, None).dy)
                     },
                     &yv,
                 );
@@ -278,7 +323,7 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
     }
 
     /// Central-difference ∂f/∂y (report §5.2).
-    fn rhs_jacobian_fd(&self, t_nd: f64, y: &[f64; NY]) -> Block {
+    fn rhs_jacobian_fd(&self, t_nd: f64, y: &[f64; NY], hint: Option<AlphaHint>) -> Block {
         {
             {
                 let mut j = Block::zeros();
@@ -288,8 +333,8 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
                     let mut ym = *y;
                     yp[c] += d;
                     ym[c] -= d;
-                    let fp = rhs(self.model, t_nd, &yp).dy;
-                    let fm = rhs(self.model, t_nd, &ym).dy;
+                    let fp = rhs_hinted(self.model, t_nd, &yp, hint.as_ref()).dy;
+                    let fm = rhs_hinted(self.model, t_nd, &ym, hint.as_ref()).dy;
                     for r in 0..NY {
                         j[(r, c)] = (fp[r] - fm[r]) / (2.0 * d);
                     }
@@ -314,7 +359,8 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
         let mut upper = Vec::with_capacity(m);
         for k in 1..=m {
             let (tm, h) = self.t_mid(k);
-            let j = self.rhs_jacobian(tm, &Self::midpoint(y, k), method) * (0.5 * h);
+            let j = self.rhs_jacobian_hinted(tm, &Self::midpoint(y, k), method, self.hint(k))
+                * (0.5 * h);
             lower.push(-Block::identity() - j);
             upper.push(Block::identity() - j);
         }

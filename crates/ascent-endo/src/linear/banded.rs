@@ -76,15 +76,18 @@ impl BandedSolver {
                 }
             }
             let inv = 1.0 / ab[Self::at(j, j)];
-            for i in j + 1..=j + km {
-                ab[Self::at(i, j)] *= inv;
-            }
+            // Column j below the diagonal (rows j+1..=j+km) is contiguous in the band storage,
+            // as is the same row range of every later column c: slices, no index arithmetic.
+            let lo = Self::at(j + 1, j);
+            ab[lo..lo + km].iter_mut().for_each(|v| *v *= inv);
             for c in j + 1..=ju {
                 let u = ab[Self::at(j, c)];
                 if u != 0.0 {
-                    for i in j + 1..=j + km {
-                        let l = ab[Self::at(i, j)];
-                        ab[Self::at(i, c)] -= l * u;
+                    let (head, tail) = ab.split_at_mut(c * LDAB);
+                    let l = &head[lo..lo + km];
+                    let t0 = Self::at(j + 1, c) - c * LDAB;
+                    for (x, &li) in tail[t0..t0 + km].iter_mut().zip(l) {
+                        *x -= li * u;
                     }
                 }
             }
@@ -94,24 +97,30 @@ impl BandedSolver {
 
     fn substitute(&self, n: usize, b: &mut [f64]) {
         let ab = &self.ab;
+        // Forward: L y = P b (unit lower band, column-oriented, contiguous column slices).
         for j in 0..n {
             let p = self.ipiv[j];
             if p != j {
                 b.swap(p, j);
             }
             let bj = b[j];
-            if bj != 0.0 {
-                for i in j + 1..=(j + KL).min(n - 1) {
-                    b[i] -= ab[Self::at(i, j)] * bj;
+            let km = KL.min(n - 1 - j);
+            if bj != 0.0 && km > 0 {
+                let lo = Self::at(j + 1, j);
+                for (x, &l) in b[j + 1..j + 1 + km].iter_mut().zip(&ab[lo..lo + km]) {
+                    *x -= l * bj;
                 }
             }
         }
+        // Backward: U x = y (upper band of width KV, column-oriented).
         for j in (0..n).rev() {
             b[j] /= ab[Self::at(j, j)];
             let bj = b[j];
-            if bj != 0.0 {
-                for i in j.saturating_sub(KV)..j {
-                    b[i] -= ab[Self::at(i, j)] * bj;
+            let i0 = j.saturating_sub(KV);
+            if bj != 0.0 && i0 < j {
+                let lo = Self::at(i0, j);
+                for (x, &u) in b[i0..j].iter_mut().zip(&ab[lo..lo + (j - i0)]) {
+                    *x -= u * bj;
                 }
             }
         }
