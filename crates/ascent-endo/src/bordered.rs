@@ -74,6 +74,7 @@ impl<'a, TC: TerminalConditions + ?Sized> FreeTimeSystem<'a, TC> {
         target_energy_nd: f64,
         energy_scale: f64,
         max_step_fraction: f64,
+        hints: Vec<Option<crate::control::AlphaHint>>,
     ) -> Self {
         let base = mesh.times_nd().to_vec();
         let m = base.len() - 1;
@@ -105,7 +106,7 @@ impl<'a, TC: TerminalConditions + ?Sized> FreeTimeSystem<'a, TC> {
             target_energy_nd,
             energy_scale,
             max_step_fraction,
-            hints: AlphaHints::new(m),
+            hints: if hints.len() == m { AlphaHints::from_vec(hints) } else { AlphaHints::new(m) },
         }
     }
 
@@ -115,6 +116,11 @@ impl<'a, TC: TerminalConditions + ?Sized> FreeTimeSystem<'a, TC> {
 
     fn t_s(&self) -> f64 {
         self.base[self.first_free]
+    }
+
+    /// The α hints of the last residual evaluation, one per interval.
+    pub(crate) fn hints(&self) -> Vec<Option<crate::control::AlphaHint>> {
+        self.hints.to_vec()
     }
 
     /// The mesh for final time τ (nd), `None` unless τ is finite and beyond t_s.
@@ -169,7 +175,7 @@ impl<'a, TC: TerminalConditions + ?Sized> FreeTimeSystem<'a, TC> {
     }
 
     /// The border (z = A⁻¹b, c, c·z) at (Y, τ) with the factors of A in `state`.
-    fn border(&self, y: &[f64], state: &NewtonState) -> Option<Border> {
+    pub(crate) fn border(&self, y: &[f64], state: &NewtonState) -> Option<Border> {
         let mut z = self.time_column(y)?;
         state.solver.solve_factored(&mut z).ok()?;
         let m = self.base.len() - 1;
@@ -299,6 +305,7 @@ mod tests {
             target_energy_nd(),
             1.0,
             0.2,
+            Vec::new(),
         );
         let mut y = sol.y.clone();
         let tau = *sol.mesh.times_nd().last().unwrap();

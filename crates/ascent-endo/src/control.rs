@@ -24,7 +24,9 @@
 //! little, so the root moves little. Given the root α_h and slope G_α of an earlier evaluation
 //! there, the bracket is found near α_h instead of [0, Φ]: G(α_h), then a step
 //! d = −1.1·G(α_h)/G_α (the secant prediction, 10 % past it so that it normally brackets the
-//! root) growing ×4 until G changes sign, then Brent on that small bracket with its end values.
+//! root) growing ×4 until G changes sign; then one regula-falsi point α_x of the bracket, kept
+//! if its Newton error estimate |G(α_x)/G_α| is below half of [`ALPHA_TOL_RAD`], else Brent on
+//! the sub-bracket with its end values.
 //! Every root is still **bracketed** and converged to [`ALPHA_TOL_RAD`]; if the search reaches
 //! 0 or Φ without a sign change, the full-bracket solve above runs (so the hint changes the cost,
 //! not the outcome: same root to the tolerance, test `hinted_alpha_root_equals_full_bracket_root`).
@@ -248,7 +250,20 @@ fn hinted_root(g: impl Fn(f64) -> f64, phi: f64, hint: &AlphaHint) -> Option<(f6
         }
         if gb * ga <= 0.0 {
             let slope = (gb - ga) / (b - a);
-            let (root, it) = brent_with_values(&g, (a, ga), (b, gb), ALPHA_TOL_RAD);
+            // One regula-falsi point; accepted if its Newton error estimate |G/G_α| is below
+            // half the tolerance (G is near-linear on the small bracket), else Brent on the
+            // sub-bracket that keeps the sign change.
+            let x = if slope != 0.0 { (a - ga / slope).clamp(a.min(b), a.max(b)) } else { b };
+            let gx = g(x);
+            evals += 1;
+            if !gx.is_finite() {
+                return None;
+            }
+            if gx.abs() <= 0.5 * ALPHA_TOL_RAD * slope.abs() {
+                return Some((x, evals, slope));
+            }
+            let (lo, hi) = if gx * ga > 0.0 { ((x, gx), (b, gb)) } else { ((a, ga), (x, gx)) };
+            let (root, it) = brent_with_values(&g, lo, hi, ALPHA_TOL_RAD);
             // `it` counts Brent's loop passes; the last one evaluates nothing.
             return Some((root, evals + it.saturating_sub(1), slope));
         }
@@ -277,6 +292,19 @@ pub(crate) fn optimal_control<D: DualNum<Primitive = f64> + Copy>(
     hint: Option<&AlphaHint>,
 ) -> Control<D> {
     let env = model.environment(t_nd, r, v);
+    optimal_control_with_env(model, t_nd, &env, r, p_v, hint)
+}
+
+/// [`optimal_control`] with the environment `env` at (t, r, V) already evaluated.
+pub(crate) fn optimal_control_with_env<D: DualNum<Primitive = f64> + Copy>(
+    model: &EndoModel,
+    t_nd: f64,
+    env: &Env<D>,
+    r: &V3<D>,
+    p_v: &V3<D>,
+    hint: Option<&AlphaHint>,
+) -> Control<D> {
+    let env = *env;
     // The f64 environment is the real part of the dual one: the Taylor wrappers of
     // `crate::dual` and the wind model are evaluated at the real parts (dx.re = 0 exactly).
     let env0 = env.re();

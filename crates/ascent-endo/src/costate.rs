@@ -22,9 +22,9 @@
 //! is smooth in (r, V); for sin α < [`SIN_ALPHA_SMALL`] the α-dependence of C_A and C_N/sin α is
 //! frozen at the current α (their α-derivatives vanish at α = 0 by symmetry; error O(α)).
 
-use crate::control::{AlphaHint, AlphaStatus, Control, optimal_control};
+use crate::control::{AlphaHint, AlphaStatus, Control, optimal_control_with_env};
 use crate::dual::V3;
-use crate::dynamics::EndoModel;
+use crate::dynamics::{EndoModel, Env};
 use nalgebra::Const;
 use num_dual::{Derivative, DualNum, DualVec};
 
@@ -44,24 +44,41 @@ pub(crate) fn hamiltonian<E: DualNum<Primitive = f64> + Copy>(
 ) -> (E, V3<E>) {
     let r = V3::from_slice(&x[0..3]);
     let v = V3::from_slice(&x[3..6]);
+    let env = model.environment(t_nd, &r, &v);
+    hamiltonian_with_env(model, t_nd, &env, x, p, one_b, lambda, constrained)
+}
+
+/// [`hamiltonian`] with the environment at (t, x) already evaluated.
+#[allow(clippy::too_many_arguments)]
+fn hamiltonian_with_env<E: DualNum<Primitive = f64> + Copy>(
+    model: &EndoModel,
+    t_nd: f64,
+    env: &Env<E>,
+    x: &[E; 6],
+    p: &[E; 6],
+    one_b: &V3<E>,
+    lambda: E,
+    constrained: bool,
+) -> (E, V3<E>) {
+    let r = V3::from_slice(&x[0..3]);
+    let v = V3::from_slice(&x[3..6]);
     let p_r = V3::from_slice(&p[0..3]);
     let p_v = V3::from_slice(&p[3..6]);
-    let acc = acceleration(model, t_nd, &r, &v, one_b, lambda, constrained);
+    let acc = acceleration(model, t_nd, env, &r, one_b, lambda, constrained);
     let h = p_r.dot(&v) + p_v.dot(&acc.0) + acc.1;
     (h, acc.0)
 }
 
-/// V' (eq. 10) and the path-constraint term λ(qα − Q_α).
+/// V' (eq. 10) and the path-constraint term λ(qα − Q_α), with the environment `env` at (t, r, V).
 fn acceleration<E: DualNum<Primitive = f64> + Copy>(
     model: &EndoModel,
     t_nd: f64,
+    env: &Env<E>,
     r: &V3<E>,
-    v: &V3<E>,
     one_b: &V3<E>,
     lambda: E,
     constrained: bool,
 ) -> (V3<E>, E) {
-    let env = model.environment(t_nd, r, v);
     let r3 = r.norm().powi(3);
     let grav = r.scale(-r3.recip());
     if env.kv2.re() == 0.0 || env.vr_norm.re() < crate::control::VR_MIN_ND {
@@ -100,16 +117,27 @@ pub(crate) fn costate_rate<D: DualNum<Primitive = f64> + Copy>(
     p: &[D; 6],
     ctrl: &Control<D>,
 ) -> (D, [D; 6]) {
-    let (h, pdot, _) = costate_rate_and_acceleration(model, t_nd, x, p, ctrl);
+    let xa = seed(x);
+    let env = model.environment(t_nd, &V3::from_slice(&xa[0..3]), &V3::from_slice(&xa[3..6]));
+    let (h, pdot, _) = costate_rate_and_acceleration(model, t_nd, &env, &xa, p, ctrl);
     (h, pdot)
 }
 
-/// [`costate_rate`] and V' (eq. 10) from the same AD evaluation of H: the real parts of the
-/// dual acceleration are V' itself, so f needs one evaluation of the models, not two.
+/// x as `DualVec<D, 6>` seeded as num_dual::gradient does (unit derivative directions).
+fn seed<D: DualNum<Primitive = f64> + Copy>(x: &[D; 6]) -> [DualVec<D, Const<6>>; 6] {
+    std::array::from_fn(|i| {
+        DualVec::new(x[i], Derivative::derivative_generic(Const::<6>, Const::<1>, i))
+    })
+}
+
+/// [`costate_rate`] and V' (eq. 10) from the same AD evaluation of H at the seeded x (`xa`,
+/// [`seed`]) with its environment `env`: the real parts of the dual acceleration are V'
+/// itself, so f needs one evaluation of the models, not two.
 fn costate_rate_and_acceleration<D: DualNum<Primitive = f64> + Copy>(
     model: &EndoModel,
     t_nd: f64,
-    x: &[D; 6],
+    env: &Env<DualVec<D, Const<6>>>,
+    xa: &[DualVec<D, Const<6>>; 6],
     p: &[D; 6],
     ctrl: &Control<D>,
 ) -> (D, [D; 6], [D; 3]) {
@@ -118,11 +146,7 @@ fn costate_rate_and_acceleration<D: DualNum<Primitive = f64> + Copy>(
     let pl: [DualVec<D, Const<6>>; 6] = std::array::from_fn(|i| lift(p[i]));
     let bl = ctrl.one_b.map(lift);
     let ll = lift(ctrl.lambda_q_alpha);
-    // Seed x as num_dual::gradient does (unit derivative directions).
-    let xa: [DualVec<D, Const<6>>; 6] = std::array::from_fn(|i| {
-        DualVec::new(x[i], Derivative::derivative_generic(Const::<6>, Const::<1>, i))
-    });
-    let (h, acc) = hamiltonian(model, t_nd, &xa, &pl, &bl, ll, constrained);
+    let (h, acc) = hamiltonian_with_env(model, t_nd, env, xa, &pl, &bl, ll, constrained);
     let g = h.eps.unwrap_generic(Const::<6>, Const::<1>);
     (h.re, std::array::from_fn(|i| -g[i]), std::array::from_fn(|i| acc.0[i].re))
 }
@@ -159,10 +183,15 @@ pub fn rhs_hinted<D: DualNum<Primitive = f64> + Copy>(
     let x: [D; 6] = std::array::from_fn(|i| y[i]);
     let p: [D; 6] = std::array::from_fn(|i| y[6 + i]);
     let r = V3::from_slice(&y[0..3]);
-    let v = V3::from_slice(&y[3..6]);
+    let v = V3::<D>::from_slice(&y[3..6]);
     let p_v = V3::from_slice(&y[9..12]);
-    let ctrl = optimal_control(model, t_nd, &r, &v, &p_v, hint);
-    let (h, pdot, acc) = costate_rate_and_acceleration(model, t_nd, &x, &p, &ctrl);
+    // One environment evaluation, in the seeded dual type of the costate AD: its real parts
+    // are the environment of the control law (the Taylor wrappers of `crate::dual` make them
+    // exactly the values an evaluation in `D` gives).
+    let xa = seed(&x);
+    let env6 = model.environment(t_nd, &V3::from_slice(&xa[0..3]), &V3::from_slice(&xa[3..6]));
+    let ctrl = optimal_control_with_env(model, t_nd, &env6.inner(), &r, &p_v, hint);
+    let (h, pdot, acc) = costate_rate_and_acceleration(model, t_nd, &env6, &xa, &p, &ctrl);
     let mut dy = [D::from(0.0); 12];
     dy[0..3].copy_from_slice(&v.0);
     dy[3..6].copy_from_slice(&acc);

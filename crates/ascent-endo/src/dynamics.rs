@@ -299,6 +299,20 @@ impl<D: DualNum<Primitive = f64> + Copy> Env<D> {
     }
 }
 
+impl<E: DualNum<Primitive = f64> + Copy> Env<num_dual::DualVec<E, nalgebra::Const<6>>> {
+    /// The outer real parts: the environment in `E` at the same point.
+    pub fn inner(&self) -> Env<E> {
+        Env {
+            vr: self.vr.map(|x| x.re),
+            vr_norm: self.vr_norm.re,
+            kv2: self.kv2.re,
+            thrust: self.thrust.re,
+            mach: self.mach.re,
+            q_pa: self.q_pa.re,
+        }
+    }
+}
+
 /// Aerodynamic coefficients (and α-derivatives) in dual type `D`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct AeroD<D> {

@@ -171,13 +171,24 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         Start::Warm(_) => opts.warm_method,
     };
     if method == FinalTimeMethod::Bordered {
-        let (mesh, y) = match (&first, start) {
-            (Some(s), _) => (s.mesh.clone(), s.y.clone()),
-            (None, Start::Warm(p)) => p.remesh(model, t0, t_f_guess_s, opts.n_intervals)?,
+        let (mesh, y, hints) = match (&first, start) {
+            (Some(s), _) => (s.mesh.clone(), s.y.clone(), Vec::new()),
+            (None, Start::Warm(p)) => {
+                let (mesh, y) = p.remesh(model, t0, t_f_guess_s, opts.n_intervals)?;
+                let hints = p.remesh_hints(model, t0, t_f_guess_s, &mesh);
+                (mesh, y, hints)
+            }
             (None, Start::Cold(_)) => return Err(missing_continuation(t_f_guess_s)),
         };
-        let (result, rep) =
-            solve_bordered(model, initial, terminal, target_energy_nd, mesh, y, opts, &mut state);
+        let (result, rep) = solve_bordered(
+            model,
+            initial,
+            terminal,
+            target_energy_nd,
+            (mesh, y, hints),
+            opts,
+            &mut state,
+        );
         add_report(&mut total, &rep);
         if let Some(s) = result {
             return Ok(finish(model, s, &state, total));
@@ -227,6 +238,42 @@ fn finish(
     s
 }
 
+/// After a secant solve (fixed-t_f Newton runs): the t_f border of the kept factors and the α
+/// hints at the solution, so that a bordered warm start from it begins with chord steps
+/// without computing them (the work moves from the next cycle into this solve: one residual
+/// and three f evaluations per stretched interval, [`crate::bordered`]).
+fn prepare_next_cycle<TC: TerminalConditions + ?Sized>(
+    model: &EndoModel,
+    initial: &InitialState,
+    terminal: &TC,
+    target_energy_nd: f64,
+    mut s: Solution,
+    opts: &FinalTimeOptions,
+    state: &mut NewtonState,
+) -> Solution {
+    if opts.warm_method != FinalTimeMethod::Bordered || !state.factored {
+        return s;
+    }
+    let nopts = &opts.continuation.newton;
+    let sys = FreeTimeSystem::new(
+        model,
+        initial.nd(model),
+        terminal,
+        &s.mesh,
+        target_energy_nd,
+        nopts.tolerance / opts.energy_tolerance_nd,
+        opts.max_step_fraction,
+        Vec::new(),
+    );
+    let mut yt = s.y.clone();
+    yt.push(*s.mesh.times_nd().last().unwrap_or(&f64::NAN));
+    let mut e = vec![0.0; yt.len()];
+    crate::newton::NewtonSystem::residual(&sys, &yt, &mut e);
+    state.border = sys.border(&yt, state);
+    s.alpha_hints = sys.hints();
+    s
+}
+
 /// One bordered Newton run from (Y on `mesh`, its final time); `None` unless it meets both the
 /// Newton and the energy tolerance.
 #[allow(clippy::too_many_arguments)]
@@ -235,8 +282,7 @@ fn solve_bordered<TC: TerminalConditions + ?Sized>(
     initial: &InitialState,
     terminal: &TC,
     target_energy_nd: f64,
-    mesh: Mesh,
-    y: Vec<f64>,
+    (mesh, y, hints): (Mesh, Vec<f64>, Vec<Option<crate::control::AlphaHint>>),
     opts: &FinalTimeOptions,
     state: &mut NewtonState,
 ) -> (Option<Solution>, NewtonReport) {
@@ -250,6 +296,7 @@ fn solve_bordered<TC: TerminalConditions + ?Sized>(
         target_energy_nd,
         scale,
         opts.max_step_fraction,
+        hints,
     );
     let tau0 = *mesh.times_nd().last().unwrap_or(&f64::NAN);
     let mut yt = y;
@@ -260,7 +307,8 @@ fn solve_bordered<TC: TerminalConditions + ?Sized>(
         return (None, rep);
     }
     let Some(mesh) = sys.mesh_at(tau) else { return (None, rep) };
-    let s = Solution::from_y_partial(model, mesh, yt, rep, SolveCounters::default());
+    let mut s = Solution::from_y_partial(model, mesh, yt, rep, SolveCounters::default());
+    s.alpha_hints = sys.hints();
     if (s.final_energy_nd - target_energy_nd).abs() > opts.energy_tolerance_nd {
         return (None, rep);
     }
@@ -305,6 +353,8 @@ fn secant<TC: TerminalConditions + ?Sized>(
     };
     let mut j_a = sol_a.final_energy_nd - target_energy_nd;
     if j_a.abs() <= opts.energy_tolerance_nd {
+        let sol_a =
+            prepare_next_cycle(model, initial, terminal, target_energy_nd, sol_a, opts, &mut state);
         return Ok(finish(model, sol_a, &state, total));
     }
     // Eq. (9): δt_f = (J − J*)/H (nd time).
@@ -325,6 +375,15 @@ fn secant<TC: TerminalConditions + ?Sized>(
         let j_b = sol_b.final_energy_nd - target_energy_nd;
         if j_b.abs() <= opts.energy_tolerance_nd {
             total.final_time_iterations = it;
+            let sol_b = prepare_next_cycle(
+                model,
+                initial,
+                terminal,
+                target_energy_nd,
+                sol_b,
+                opts,
+                &mut state,
+            );
             return Ok(finish(model, sol_b, &state, total));
         }
         // Secant, eq. (8).

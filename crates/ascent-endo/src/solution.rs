@@ -2,7 +2,7 @@
 //! the guidance command (first node), termination and counters; and the warm-start re-mesh of
 //! a previous solution onto a new [t₀, t_f] (closed-loop cycles).
 
-use crate::control::AlphaStatus;
+use crate::control::{AlphaHint, AlphaStatus, optimal_control};
 use crate::costate::rhs;
 use crate::dynamics::EndoModel;
 use crate::error::EndoError;
@@ -94,6 +94,9 @@ pub struct Solution {
     /// The banded LU factors of the last Jacobian of the solve, for chord steps in the next
     /// guidance cycle ([`crate::newton`], [`crate::final_time`]).
     pub(crate) factors: Option<KeptFactors>,
+    /// The α roots of the last residual at each interval midpoint (empty if not kept): hints
+    /// for the node table and the next cycle's first residual ([`crate::control`]).
+    pub(crate) alpha_hints: Vec<Option<AlphaHint>>,
 }
 
 /// LU factors carried by a [`Solution`], with the border of the free-t_f system if the last
@@ -150,6 +153,7 @@ impl Solution {
             y,
             mesh,
             factors: None,
+            alpha_hints: Vec::new(),
         }
     }
 
@@ -164,7 +168,11 @@ impl Solution {
             let yk: [f64; NY] = std::array::from_fn(|i| y[NY * k + i]);
             // Evaluate the phase of the interval the node starts (the last node: the one it ends).
             let t_eval = if k == m { t - 1e-12 } else { t + 1e-12 };
-            let ev = rhs(model, t_eval, &yk);
+            // Only the control is needed (not the costate rates of `rhs`); its α root starts
+            // from the last residual's root at the adjacent midpoint, if kept.
+            let v3 = |i: usize| crate::dual::V3([yk[i], yk[i + 1], yk[i + 2]]);
+            let hint = self.alpha_hints.get(k.min(m - 1)).copied().flatten();
+            let ctrl = optimal_control(model, t_eval, &v3(0), &v3(3), &v3(9), hint.as_ref());
             let env = model.environment(
                 t_eval,
                 &crate::dual::V3([yk[0], yk[1], yk[2]]),
@@ -178,13 +186,13 @@ impl Solution {
                 velocity_m_s: Vector3::new(yk[3], yk[4], yk[5]) * sc.speed_m_s(),
                 p_r: Vector3::new(yk[6], yk[7], yk[8]),
                 p_v: Vector3::new(yk[9], yk[10], yk[11]),
-                one_b: ev.control.one_b.re(),
-                alpha_rad: ev.control.alpha,
-                alpha_status: ev.control.status,
+                one_b: ctrl.one_b.re(),
+                alpha_rad: ctrl.alpha,
+                alpha_status: ctrl.status,
                 throttle: eta,
                 mass_kg: mass,
                 q_pa: env.q_pa,
-                q_alpha_pa_rad: env.q_pa * ev.control.alpha,
+                q_alpha_pa_rad: env.q_pa * ctrl.alpha,
                 thrust_accel_m_s2: env.thrust * sc.accel_m_s2(),
             });
         }
@@ -240,22 +248,10 @@ impl Solution {
         n_intervals: usize,
     ) -> Result<(Mesh, Vec<f64>), EndoError> {
         let mesh = Mesh::new(model, t0_s, tf_s, n_intervals)?;
-        let sc = model.scales();
         let old_t = self.mesh.times_nd();
-        let old_tf = *old_t.last().unwrap_or(&0.0);
-        let new_tf = sc.nd_time(tf_s);
-        let last_start = model
-            .staging_times_s()
-            .last()
-            .map_or(sc.nd_time(t0_s), |&s| sc.nd_time(s).max(sc.nd_time(t0_s)));
         let mut y = Vec::with_capacity(NY * (mesh.n_intervals() + 1));
         for &t in mesh.times_nd() {
-            let to = if t > last_start && new_tf > last_start {
-                last_start + (t - last_start) * (old_tf - last_start) / (new_tf - last_start)
-            } else {
-                t
-            };
-            let to = to.clamp(old_t[0], old_tf);
+            let to = self.old_time(model, t0_s, tf_s, t);
             let j = old_t.partition_point(|&s| s <= to).clamp(1, old_t.len() - 1);
             let (ta, tb) = (old_t[j - 1], old_t[j]);
             let w = if tb > ta { (to - ta) / (tb - ta) } else { 0.0 };
@@ -264,5 +260,48 @@ impl Solution {
             }
         }
         Ok((mesh, y))
+    }
+
+    /// The time of this solution that nd time `t` of a re-mesh onto [t0_s, tf_s] maps to
+    /// ([`Self::remesh`]: the last phase stretched, clamped to this solution's interval).
+    fn old_time(&self, model: &EndoModel, t0_s: f64, tf_s: f64, t: f64) -> f64 {
+        let sc = model.scales();
+        let old_t = self.mesh.times_nd();
+        let old_tf = *old_t.last().unwrap_or(&0.0);
+        let new_tf = sc.nd_time(tf_s);
+        let last_start = model
+            .staging_times_s()
+            .last()
+            .map_or(sc.nd_time(t0_s), |&s| sc.nd_time(s).max(sc.nd_time(t0_s)));
+        let to = if t > last_start && new_tf > last_start {
+            last_start + (t - last_start) * (old_tf - last_start) / (new_tf - last_start)
+        } else {
+            t
+        };
+        to.clamp(old_t[0], old_tf)
+    }
+
+    /// The kept α hints mapped onto the intervals of `mesh`, a re-mesh of this solution onto
+    /// [t0_s, tf_s]: each new midpoint takes the hint of the old interval it maps into (all
+    /// `None` if none were kept).
+    pub(crate) fn remesh_hints(
+        &self,
+        model: &EndoModel,
+        t0_s: f64,
+        tf_s: f64,
+        mesh: &Mesh,
+    ) -> Vec<Option<AlphaHint>> {
+        let old_t = self.mesh.times_nd();
+        let t = mesh.times_nd();
+        (1..t.len())
+            .map(|k| {
+                if self.alpha_hints.len() + 1 != old_t.len() {
+                    return None;
+                }
+                let to = self.old_time(model, t0_s, tf_s, 0.5 * (t[k - 1] + t[k]));
+                let j = old_t.partition_point(|&s| s <= to).clamp(1, old_t.len() - 1);
+                self.alpha_hints[j - 1]
+            })
+            .collect()
     }
 }

@@ -108,7 +108,8 @@ proptest! {
 
     /// The α root searched near a hint (the root at a perturbed point, as Newton's next
     /// evaluation sees it) is the full-bracket Brent root to the root tolerance, with the same
-    /// status and f, and costs fewer G evaluations when the hint is close.
+    /// status and f, and costs no more G evaluations when the hint is close (4 instead of ≈ 12
+    /// typically; equal where Brent converges at once, e.g. at negligible dynamic pressure).
     #[test]
     fn hinted_alpha_root_equals_full_bracket_root(
         alt in 500.0..70_000.0f64,
@@ -140,7 +141,7 @@ proptest! {
             let df = (0..NY).map(|i| (full.dy[i] - near.dy[i]).abs()).fold(0.0, f64::max);
             prop_assert!(df <= 1e-9, "f differs by {df:e}");
             if rel <= 1e-6 && hint.is_some_and(|h| h.slope.is_finite()) {
-                prop_assert!(near.control.root_iterations < full.control.root_iterations,
+                prop_assert!(near.control.root_iterations <= full.control.root_iterations,
                     "{} G evaluations with the hint vs {} without",
                     near.control.root_iterations, full.control.root_iterations);
             }

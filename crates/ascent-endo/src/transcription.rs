@@ -185,6 +185,16 @@ impl AlphaHints {
         Self(vec![Cell::new(None); n_intervals])
     }
 
+    /// Hints given per interval (e.g. a previous solution's, re-meshed).
+    pub fn from_vec(hints: Vec<Option<AlphaHint>>) -> Self {
+        Self(hints.into_iter().map(Cell::new).collect())
+    }
+
+    /// The current hints, one per interval.
+    pub fn to_vec(&self) -> Vec<Option<AlphaHint>> {
+        self.0.iter().map(Cell::get).collect()
+    }
+
     pub(crate) fn get(&self, i: usize) -> Option<AlphaHint> {
         self.0.get(i).and_then(Cell::get)
     }
