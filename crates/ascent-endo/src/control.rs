@@ -146,23 +146,25 @@ fn g_alpha_dual<D: DualNum<Primitive = f64> + Copy>(
 /// (R. P. Brent, *Algorithms for Minimization without Derivatives*, 1973, ch. 4.)
 pub fn brent(mut f: impl FnMut(f64) -> f64, a0: f64, b0: f64, tol: f64) -> (f64, usize) {
     let (fa, fb) = (f(a0), f(b0));
-    brent_with_values(f, (a0, fa), (b0, fb), tol)
+    let (x, it, _) = brent_with_values(f, (a0, fa), (b0, fb), tol);
+    (x, it)
 }
 
-/// [`brent`] with f(a), f(b) already known.
+/// [`brent`] with f(a), f(b) already known; also returns the slope of f over the final
+/// bracket (NaN if the root was an end point).
 fn brent_with_values(
     mut f: impl FnMut(f64) -> f64,
     (a0, fa0): (f64, f64),
     (b0, fb0): (f64, f64),
     tol: f64,
-) -> (f64, usize) {
+) -> (f64, usize, f64) {
     let (mut a, mut b) = (a0, b0);
     let (mut fa, mut fb) = (fa0, fb0);
     if fa == 0.0 {
-        return (a, 0);
+        return (a, 0, f64::NAN);
     }
     if fb == 0.0 {
-        return (b, 0);
+        return (b, 0, f64::NAN);
     }
     let (mut c, mut fc) = (a, fa);
     let mut d = b - a;
@@ -185,7 +187,8 @@ fn brent_with_values(
         let tol1 = 2.0 * f64::EPSILON * b.abs() + 0.5 * tol;
         let xm = 0.5 * (c - b);
         if xm.abs() <= tol1 || fb == 0.0 {
-            return (b, it);
+            let slope = if c != b { (fc - fb) / (c - b) } else { f64::NAN };
+            return (b, it, slope);
         }
         if e.abs() >= tol1 && fa.abs() > fb.abs() {
             let s = fb / fa;
@@ -219,7 +222,7 @@ fn brent_with_values(
         b += if d.abs() > tol1 { d } else { tol1.copysign(xm) };
         fb = f(b);
     }
-    (b, 100)
+    (b, 100, f64::NAN)
 }
 
 /// The root of `g` (decreasing through its root in [0, Φ]) bracketed near the hint (module doc):
@@ -263,7 +266,7 @@ fn hinted_root(g: impl Fn(f64) -> f64, phi: f64, hint: &AlphaHint) -> Option<(f6
                 return Some((x, evals, slope));
             }
             let (lo, hi) = if gx * ga > 0.0 { ((x, gx), (b, gb)) } else { ((a, ga), (x, gx)) };
-            let (root, it) = brent_with_values(&g, lo, hi, ALPHA_TOL_RAD);
+            let (root, it, _) = brent_with_values(&g, lo, hi, ALPHA_TOL_RAD);
             // `it` counts Brent's loop passes; the last one evaluates nothing.
             return Some((root, evals + it.saturating_sub(1), slope));
         }
@@ -351,15 +354,18 @@ pub(crate) fn optimal_control_with_env<D: DualNum<Primitive = f64> + Copy>(
     let g = |a: f64| g_alpha_f64(model, t_nd, &env0, phi0, a);
     let (mut alpha0, mut status, mut iters) = (0.0, AlphaStatus::Root, 0);
     let mut root = None;
-    if let Some((a, it, slope)) = hint.and_then(|h| hinted_root(g, phi0, h)) {
+    let near = hint.and_then(|h| hinted_root(g, phi0, h));
+    // The full bracket [0, Φ] only without a usable hint (its end values are passed to Brent).
+    let ends = if near.is_none() { (g(0.0), g(phi0)) } else { (0.0, 0.0) };
+    if let Some((a, it, slope)) = near {
         alpha0 = a;
         iters = it;
         root = Some(AlphaHint { alpha_rad: a, slope });
-    } else if g(0.0) * g(phi0) <= 0.0 {
-        let (a, it) = brent(g, 0.0, phi0, ALPHA_TOL_RAD);
+    } else if ends.0 * ends.1 <= 0.0 {
+        let (a, it, slope) = brent_with_values(g, (0.0, ends.0), (phi0, ends.1), ALPHA_TOL_RAD);
         alpha0 = a;
         iters = (it + 1).max(2);
-        root = Some(AlphaHint { alpha_rad: a, slope: f64::NAN });
+        root = Some(AlphaHint { alpha_rad: a, slope });
     } else {
         status = AlphaStatus::NoBracket;
         let mut best = f64::NEG_INFINITY;

@@ -80,12 +80,25 @@ impl HermiteSurface {
     }
 
     /// Value and first derivatives at (xq, yq), clamped outside the grid (module doc).
-    /// Callers handle NaN queries; any finite or infinite query is safe.
+    /// Callers handle NaN queries; any finite or infinite query is safe. (The tables evaluate
+    /// their two surfaces together, `eval_pair`; this single form is the tests' reference.)
+    #[cfg(test)]
     pub(super) fn eval(&self, xq: f64, yq: f64) -> SurfaceValue {
-        let (i, tx, hx, outside_x) = locate(&self.x, xq);
-        let (j, ty, hy, outside_y) = locate(&self.y, yq);
-        let bx = HermiteBasis::new(tx, hx);
-        let by = HermiteBasis::new(ty, hy);
+        self.eval_at(&Query::new(&self.x, &self.y, xq, yq))
+    }
+
+    /// `eval` of this surface and of `other` at the same point, locating the cell and
+    /// building the Hermite bases once. Precondition: `other` has the same axes (the C_A and
+    /// C_N surfaces of one table, built together by [`super::AeroTable::new`]). Bit-identical
+    /// to two `eval` calls (test `surface_pair_equals_two_evaluations`).
+    pub(super) fn eval_pair(&self, other: &Self, xq: f64, yq: f64) -> (SurfaceValue, SurfaceValue) {
+        debug_assert!(self.x == other.x && self.y == other.y, "surfaces on different axes");
+        let q = Query::new(&self.x, &self.y, xq, yq);
+        (self.eval_at(&q), other.eval_at(&q))
+    }
+
+    fn eval_at(&self, q: &Query) -> SurfaceValue {
+        let (i, j, bx, by) = (q.i, q.j, &q.bx, &q.by);
         let ny = self.y.len();
         let (mut f, mut df_dx, mut df_dy) = (0.0, 0.0, 0.0);
         for a in 0..2 {
@@ -108,8 +121,33 @@ impl HermiteSurface {
         }
         SurfaceValue {
             f,
-            df_dx: if outside_x { 0.0 } else { df_dx },
-            df_dy: if outside_y { 0.0 } else { df_dy },
+            df_dx: if q.outside_x { 0.0 } else { df_dx },
+            df_dy: if q.outside_y { 0.0 } else { df_dy },
+        }
+    }
+}
+
+/// A located query point: cell (i, j), Hermite bases along both axes, clamping flags.
+struct Query {
+    i: usize,
+    j: usize,
+    bx: HermiteBasis,
+    by: HermiteBasis,
+    outside_x: bool,
+    outside_y: bool,
+}
+
+impl Query {
+    fn new(x: &[f64], y: &[f64], xq: f64, yq: f64) -> Self {
+        let (i, tx, hx, outside_x) = locate(x, xq);
+        let (j, ty, hy, outside_y) = locate(y, yq);
+        Self {
+            i,
+            j,
+            bx: HermiteBasis::new(tx, hx),
+            by: HermiteBasis::new(ty, hy),
+            outside_x,
+            outside_y,
         }
     }
 }

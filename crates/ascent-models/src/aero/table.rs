@@ -119,8 +119,7 @@ impl AeroTable {
         if mach.is_nan() || alpha_rad.is_nan() {
             return AeroCoefficients::NAN;
         }
-        let a = self.surfaces.c_a.eval(mach, alpha_rad);
-        let n = self.surfaces.c_n.eval(mach, alpha_rad);
+        let (a, n) = self.surfaces.c_a.eval_pair(&self.surfaces.c_n, mach, alpha_rad);
         AeroCoefficients {
             c_a: a.f,
             c_n: n.f,

@@ -490,3 +490,21 @@ fn surrogate_fixture_files_build_valid_physical_tables() {
         assert!((0.9..=1.5).contains(&peak_mach), "{name}: C_A0 peak at Mach {peak_mach}");
     }
 }
+
+/// The paired evaluation of two surfaces on the same axes (one cell search, one set of Hermite
+/// bases) returns bit for bit what two separate evaluations return, inside and outside the grid.
+#[test]
+fn surface_pair_equals_two_evaluations() {
+    use super::surface::HermiteSurface;
+    let (mach, alpha, c_a, c_n) = sample_grid();
+    let sa = HermiteSurface::new(mach.clone(), alpha.clone(), &c_a);
+    let sn = HermiteSurface::new(mach, alpha, &c_n);
+    for i in 0..=60 {
+        for j in 0..=40 {
+            let (m, a) = (-0.5 + 6.0 * i as f64 / 60.0, -0.1 + 0.5 * j as f64 / 40.0);
+            let (pa, pn) = sa.eval_pair(&sn, m, a);
+            assert_eq!(pa, sa.eval(m, a), "C_A at ({m}, {a})");
+            assert_eq!(pn, sn.eval(m, a), "C_N at ({m}, {a})");
+        }
+    }
+}
