@@ -1,8 +1,9 @@
 //! The endo guidance cycle on the X-33 §6.2 mission (i = 51.6°, `ascent_endo::example`):
 //! (a) one **warm closed-loop cycle** at 30 nodes (§6.3): the previous cycle's solution, the
 //! vehicle's state 1 s later, and the call the closed loop makes — `solve_free_final_time`
-//! warm-started from the previous solution (re-mesh, `solve_warm` at ε = 1, the §6.1 secant on
-//! t_f) — at two points of the flight (t = 5 s, the start of guidance, and t = 100 s);
+//! warm-started from the previous solution (re-mesh at ε = 1, one Newton run on (Y, t_f) with
+//! the §6.1 condition J = J* bordered onto the system, `ascent_endo::bordered`) — at two points
+//! of the flight (t = 5 s, the start of guidance, and t = 100 s);
 //! (b) the **cold solve** (§5.4 vacuum guess, density continuation, secant) at 30 and 100
 //! nodes. Target of issue #4: (a) ≤ 1 ms median on the 2-core dev machine.
 

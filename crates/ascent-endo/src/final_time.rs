@@ -10,14 +10,18 @@
 //! H > 0). We implement eq. (9) as printed.
 //!
 //! # Methods ([`FinalTimeMethod`])
-//! - [`FinalTimeMethod::Bordered`] (the default, warm and cold): J(t_f) = J* is appended to the
+//! - [`FinalTimeMethod::Bordered`]: J(t_f) = J* is appended to the
 //!   Newton system and t_f solved for with Y in **one** Newton run ([`crate::bordered`]); a
-//!   warm cycle takes ≈ 4–6 chord steps instead of the secant's 3 solves (10–26 steps). A cold
-//!   start first solves the continuation at the guessed t_f (fixed), then the bordered system
-//!   from there. If the bordered run fails, the secant below runs from the same start (the
-//!   continuation is not repeated), so the bordered default is never less robust than the
+//!   warm X-33 cycle (30 nodes) takes 4–9 chord steps instead of the secant's 3 solves (10–23
+//!   steps, `docs/benchmarks.md`). Default for warm starts ([`FinalTimeOptions::auto`]). A cold
+//!   start with this method first solves the continuation at the guessed t_f (fixed), then the
+//!   bordered system from there (not the default: from a t_f guess 12 s off it stalled on the
+//!   X-33 case). If the bordered run fails, the secant below runs from the same start (the
+//!   continuation is not repeated), so the bordered method is never less robust than the
 //!   secant; the fallback is counted in [`crate::SolveCounters::final_time_fallbacks`].
-//! - [`FinalTimeMethod::Secant`]: the report's method above, a fixed-t_f solve per t_f.
+//! - [`FinalTimeMethod::Secant`]: the report's method above, a fixed-t_f solve per t_f; the
+//!   default after a cold start's continuation. Its solution carries the t_f border of its last
+//!   factors and the α hints, so the next (bordered) warm cycle starts with chord steps.
 //!
 //! Both stop on the same conditions (‖E‖₂ ≤ Newton tolerance, |J − J*| ≤ energy tolerance) on
 //! the same equations, so they return the same extremal to those tolerances.

@@ -7,7 +7,9 @@
 //! finite-difference scheme of §5.1 and solved by the modified Newton method of §5.2 with a
 //! halving line search. A cold start needs no hand-made guess: a vacuum problem (ε = 0) is
 //! solved from a linear interpolation (§5.4) and the density is phased in by continuation
-//! ρ̂ = ερ (eq. 19). The final time is found by the secant search of §6.1 on the orbital energy.
+//! ρ̂ = ερ (eq. 19). The final time is found by the secant search of §6.1 on the orbital energy
+//! (cold starts), or — warm starts, the default — as an unknown of the Newton system itself, the
+//! §6.1 condition J = J* appended as a bordered row ([`bordered`]).
 //! A closed-loop caller re-solves from the current state every cycle, warm-started from the
 //! previous solution ([`Solution::remesh`], ε = 1 directly), and flies the first node's 1_b and
 //! throttle ([`Solution::command`]).
@@ -26,6 +28,7 @@
 //! | sparse LU (faer, symbolic reuse) and banded elimination | §5.3 | [`linear`] |
 //! | density continuation, vacuum guess | §5.4 (19) | [`continuation`] |
 //! | four/five-constraint terminal sets (from `ascent-modes`), secant on t_f | §6.1 (1)–(15) | [`final_time`] |
+//! | t_f as a Newton unknown: J = J* bordered onto the band, block elimination | §6.1 (1), §5.2 | [`bordered`] |
 //! | the 5 s vertical rise from the pad before guidance | §6.2 | [`rise`] |
 //! | the X-33 surrogate of the §6.2 missions as a ready model (benches, tests, users) | §6.2 | [`example`] |
 //!
@@ -44,20 +47,25 @@
 //!   f matches central differences of f to < 1e-6 relative, on and off the qα arc.
 //! - The f64-only models enter AD through second-order local Taylor wrappers ([`dual`]); their
 //!   second derivatives are central differences of the analytic first derivatives.
-//! - The α root is found by Brent's method in f64; the AD derivative is that of the implicit
-//!   function via one dual Newton correction ([`control`]).
+//! - The α root is found by Brent's method in f64 — from the full bracket [0, Φ] the first time
+//!   at a midpoint, then bracketed near the previous root there ([`control::AlphaHint`]: ≈ 4 G
+//!   evaluations instead of ≈ 12, the same root to 1e-12 rad, property test); the AD derivative
+//!   is that of the implicit function via one dual Newton correction ([`control`]).
 //! - Defaults ([`NewtonOptions::auto`]): forward-AD Jacobian (5.1 ms vs 8.8 ms for the FD
 //!   block Jacobian at M = 40 with 12 seeded directions; now 9, [`transcription`]) and the
 //!   banded solver (3.1 ms vs 11.0 ms for faer sparse LU at M = 200), and **chord steps**
 //!   ([`newton`]): the LU factors are kept across iterations, across the secant's solves and,
-//!   carried in the [`Solution`], into the next warm guidance cycle; a chord step is kept if it
-//!   contracts ‖E‖ by θ_max = 0.5, else J is re-evaluated.
-//! - Warm closed-loop cycle (30 nodes, X-33 surrogate, `benches/endo_cycle.rs`): 2 secant
-//!   steps (3 solves), 10–23 chord steps and **no** Jacobian (the previous cycle's factors),
-//!   10.9–21.7 M instructions, 2.2–4.0 ms median on the 2-core dev machine at load ≈ 5 (first
-//!   version: 5–7 Jacobians, 72–100 M instructions, 17.5–25 ms); the target of 1 ms is
-//!   not met — the residual (Brent's α root, the aero tables) is now ≈ 70 % of a cycle
-//!   (`docs/benchmarks.md`).
+//!   carried in the [`Solution`] (with the t_f border and the α hints), into the next warm
+//!   guidance cycle; a chord step is kept if it contracts ‖E‖ by θ_max = 0.5, else J is
+//!   re-evaluated. [`FinalTimeOptions::auto`]: bordered t_f for warm starts, the report's secant
+//!   after a cold start's continuation (a bordered run from the continuation's t_f guess failed
+//!   its line search on the X-33 case, test `cold_bordered_start_falls_back_to_the_same_extremal`);
+//!   a failed bordered run falls back to the secant.
+//! - Warm closed-loop cycle (30 nodes, X-33 surrogate, `benches/endo_cycle.rs`): one bordered
+//!   Newton run of 4–9 chord steps and **no** Jacobian, 3.0–5.6 M instructions, 0.38–0.50 ms
+//!   (t = 100 s) and 0.84–0.90 ms (t = 5 s) median on the 2-core dev machine at load ≈ 4: the
+//!   issue's 1 ms target is met (before: the secant's 3 solves, 10.9–21.7 M instructions,
+//!   1.5–3.5 ms in the same runs; first version 72–100 M, 17.5–25 ms; `docs/benchmarks.md`).
 //! - X-33-class surrogate ([`example`], the numbers of the committed fixtures: launch mass
 //!   139,926 kg, LC-39B, US-76, no wind, |qα| ≤ 626.74 N·rad/m², T ≤ 4 g), §6.2 four-constraint
 //!   mission i = 51.6°: cold start, 11 ε steps, 4 secant steps, 141 Newton iterations with 12
@@ -81,6 +89,13 @@
 //! - The secant on t_f is sensitive to its first guess on the five-constraint X-33 mission:
 //!   from t_f = 336 s it fails (M = 40: the last solve stalls at ‖E‖ = 8.3e-8 with a failed
 //!   line search; M = 100: the back-off loop runs out of iterations), from 330 s it converges.
+//! - The bordered t_f run is a local Newton method on (Y, t_f): from a cold start's
+//!   continuation at a t_f guess 12 s off it stalls (line search, ‖(E, g)‖ = 0.037), hence the
+//!   secant there. Bordered and secant warm cycles meet the same tolerances but are not
+//!   bit-identical, so closed-loop flights differ at that level: through winds (Table 3, FD
+//!   Jacobian, Newton tolerance 1e-10 with stalls accepted at 1e-7) 4 of 30 flights cut off
+//!   0.017–0.05 s later with 0.3–1.5 kg less m_f, the other 26 within 0.01 s
+//!   (`docs/vv/endo.md`, regenerated).
 //!
 //! ## Interfaces
 //! Inputs: an [`EndoModel`] (scales, atmosphere, wind, Earth rate, phases, Q_α), an

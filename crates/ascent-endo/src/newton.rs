@@ -15,9 +15,17 @@
 //! (`docs/benchmarks.md`), so a contraction rate 0.5 still reaches the tolerance sooner than
 //! fresh Jacobians. θ_max = 0 disables chord steps (every iteration is a full Newton step).
 //! The rule does not look at the age of the factors: factors from earlier cycles are used as
-//! long as they contract by θ_max (20 chained X-33 cycles needed 12 Jacobians, test
+//! long as they contract by θ_max (20 chained X-33 cycles, 10 s apart, need 10 Jacobians with
+//! carried factors and 21 with fresh ones per cycle, bordered t_f; 12 and 22 with the secant; test
 //! `warm_cycles_with_carried_factors_match_fresh_jacobians`). The converged Y meets the same
 //! ‖E‖₂ ≤ tolerance as a full Newton run, so the solution is the same to that tolerance.
+//!
+//! # Systems
+//! The loop (`run`) solves any `NewtonSystem`: the fixed-t_f transcription
+//! ([`FdSystem`], E(Y) = 0) and the free-t_f system of [`crate::bordered`] ((Y, t_f) with the
+//! J = J* row), whose step is the block elimination with the t_f column kept with the factors
+//! (`Border`), and whose `max_step` shortens a step that would move t_f by more than the
+//! secant's limit.
 
 use crate::linear::{AnySolver, BandedSolver, LinearSolverKind};
 use crate::transcription::{FdSystem, JacobianMethod};
