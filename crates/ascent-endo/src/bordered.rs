@@ -418,4 +418,63 @@ mod tests {
         // Both meet ‖E‖ ≤ 1e-9 nd (≈ 6 mm in length).
         assert!((a.position_m - b.position_m).norm() < 1e-2);
     }
+
+    /// A two-stage vehicle (3 t dropped at 150 s): a warm cycle before staging (the stretched
+    /// piece starts at the staging node, which stays a node) and one after it (the whole mesh
+    /// stretches) give the secant's extremal.
+    #[test]
+    fn bordered_two_stage_warm_cycles_match_the_secant() {
+        use crate::dynamics::{EndoModel, ModelParams, PhaseParams};
+        use crate::testkit::*;
+        let one = x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT));
+        let (site, omega, north) = ksc();
+        let staging_s = 150.0;
+        let (m_stage, _, _) = one.mass_throttle(staging_s);
+        let phase = |m0: f64, burn: Option<f64>| PhaseParams {
+            engine: x33_engine(),
+            engine_count: crate::example::ENGINE_COUNT,
+            aero: x33_aero().unwrap(),
+            initial_mass_kg: m0,
+            burn_time_s: burn,
+            throttle: 1.0,
+            acceleration_limit_m_s2: Some(ACCEL_LIMIT),
+        };
+        let model = EndoModel::new(ModelParams {
+            scales: *one.scales(),
+            atmosphere: std::sync::Arc::new(ascent_models::atmosphere::Us76::new()),
+            wind: std::sync::Arc::new(crate::dynamics::Calm),
+            earth_rotation_rad_s: omega,
+            surface_radius_m: site.radius_m(),
+            phases: vec![phase(LAUNCH_MASS_KG, Some(staging_s)), phase(m_stage - 3000.0, None)],
+            start_time_s: 0.0,
+            q_alpha_limit_pa_rad: Some(Q_ALPHA_LIMIT),
+        })
+        .unwrap();
+        let tc = ascent_modes::FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, north).unwrap();
+        let j_star = crate::final_time::target_energy_nd(r_star(), 1.0 / r_star().sqrt());
+        let init = initial_state();
+        let solve = |s: &crate::InitialState, tf: f64, start: Start<'_>, method| {
+            let mut o = FinalTimeOptions::auto(40);
+            o.warm_method = method;
+            solve_free_final_time(&model, s, &tc, j_star, tf, start, &o).unwrap()
+        };
+        let cold = solve(&init, 340.0, Start::Cold(&cold_guess()), FinalTimeMethod::Secant);
+        for t in [100.0, 200.0] {
+            let next = cold.interpolated_state(t);
+            let tf = cold.final_time_s();
+            let sec = solve(&next, tf, Start::Warm(&cold), FinalTimeMethod::Secant);
+            let bor = solve(&next, tf, Start::Warm(&cold), FinalTimeMethod::Bordered);
+            assert_eq!(bor.counters.final_time_fallbacks, 0, "t = {t}: bordered run failed");
+            let dt = (sec.final_time_s() - bor.final_time_s()).abs();
+            let (a, b) = (sec.nodes.last().unwrap(), bor.nodes.last().unwrap());
+            let dr = (a.position_m - b.position_m).norm();
+            println!("two-stage, t = {t} s: |dt_f| {dt:e} s, |dr_f| {dr:e} m, {:?}", bor.counters);
+            // Both meet ‖E‖ ≤ 1e-9 nd (≈ 6 mm) and |J − J*| ≤ 1e-9.
+            assert!(dt < 1e-3 && dr < 1e-2, "t = {t}: different extremals");
+            if t < staging_s {
+                let on_node = bor.nodes.iter().any(|n| (n.time_s - staging_s).abs() < 1e-9);
+                assert!(on_node, "staging time is not a node of the bordered solution");
+            }
+        }
+    }
 }
