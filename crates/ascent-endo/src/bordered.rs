@@ -477,4 +477,47 @@ mod tests {
             }
         }
     }
+
+    /// Through a wind profile with the closed loop's settings (FD Jacobian, Newton tolerance
+    /// 1e-10 with stalls accepted at 1e-7, energy tolerance 1e-7: `ascent-sim` `setup::endo`):
+    /// 12 chained warm cycles (10 s apart, each from the bordered solution), solved by both
+    /// methods from the same previous solution, agree in t_f and final state, without fallback.
+    #[test]
+    fn bordered_and_secant_agree_in_wind_with_closed_loop_settings() {
+        use crate::testkit::*;
+        let model = x33_model_full(LAUNCH_MASS_KG, Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT), true);
+        let (_, _, north) = ksc();
+        let tc = ascent_modes::FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, north).unwrap();
+        let j_star = crate::final_time::target_energy_nd(r_star(), 1.0 / r_star().sqrt());
+        let opts = |method| {
+            let mut o = FinalTimeOptions::auto(30);
+            o.warm_method = method;
+            o.continuation.newton.jacobian = crate::JacobianMethod::FiniteDifference;
+            o.continuation.newton.tolerance = 1e-10;
+            o.continuation.newton.acceptable_tolerance = 1e-7;
+            o.energy_tolerance_nd = 1e-7;
+            o
+        };
+        let solve = |s: &crate::InitialState, tf: f64, start: Start<'_>, method| {
+            solve_free_final_time(&model, s, &tc, j_star, tf, start, &opts(method)).unwrap()
+        };
+        let init = initial_state();
+        let mut prev =
+            solve(&init, T_F_GUESS_S, Start::Cold(&cold_guess()), FinalTimeMethod::Secant);
+        let (mut worst_dt, mut worst_dr) = (0.0_f64, 0.0_f64);
+        for _ in 0..12 {
+            let next = prev.interpolated_state(prev.nodes[0].time_s + 10.0);
+            let tf = prev.final_time_s();
+            let sec = solve(&next, tf, Start::Warm(&prev), FinalTimeMethod::Secant);
+            let bor = solve(&next, tf, Start::Warm(&prev), FinalTimeMethod::Bordered);
+            assert_eq!(bor.counters.final_time_fallbacks, 0, "t = {}: fallback", next.time_s);
+            let (a, b) = (sec.nodes.last().unwrap(), bor.nodes.last().unwrap());
+            worst_dt = worst_dt.max((sec.final_time_s() - bor.final_time_s()).abs());
+            worst_dr = worst_dr.max((a.position_m - b.position_m).norm());
+            prev = bor;
+        }
+        println!("wind, 12 cycles: max |dt_f| {worst_dt:e} s, max |dr_f| {worst_dr:e} m");
+        // |J − J*| ≤ 1e-7 allows δt_f ≈ 1e-7/H ≈ 0.1 ms; ‖E‖ ≤ 1e-7 ≈ 0.6 m in length.
+        assert!(worst_dt < 1e-3 && worst_dr < 1.0, "different extremals");
+    }
 }

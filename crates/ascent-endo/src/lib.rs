@@ -95,7 +95,9 @@
 //!   bit-identical, so closed-loop flights differ at that level: through winds (Table 3, FD
 //!   Jacobian, Newton tolerance 1e-10 with stalls accepted at 1e-7) 4 of 30 flights cut off
 //!   0.017–0.05 s later with 0.3–1.5 kg less m_f, the other 26 within 0.01 s
-//!   (`docs/vv/endo.md`, regenerated).
+//!   (`docs/vv/endo.md`, regenerated); per cycle, with those settings, the two agree to 17 µs in
+//!   t_f and 0.15 m in the final position (test
+//!   `bordered_and_secant_agree_in_wind_with_closed_loop_settings`).
 //!
 //! ## Interfaces
 //! Inputs: an [`EndoModel`] (scales, atmosphere, wind, Earth rate, phases, Q_α), an
