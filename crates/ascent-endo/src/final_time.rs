@@ -164,7 +164,7 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
             let s = solve_with_continuation(model, initial, terminal, mesh, y, &opts.continuation)?;
             add_counters(&mut total, &s.counters);
             if (s.final_energy_nd - target_energy_nd).abs() <= opts.energy_tolerance_nd {
-                return Ok(finish(model, s, &state, total));
+                return Ok(finish(model, s, state, total));
             }
             Some(s)
         }
@@ -195,7 +195,7 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         );
         add_report(&mut total, &rep);
         if let Some(s) = result {
-            return Ok(finish(model, s, &state, total));
+            return Ok(finish(model, s, state, total));
         }
         total.final_time_fallbacks += 1;
         // The secant starts without the failed run's factors.
@@ -229,7 +229,7 @@ fn missing_continuation(t_f_s: f64) -> EndoError {
 fn finish(
     model: &EndoModel,
     mut s: Solution,
-    state: &NewtonState,
+    state: NewtonState,
     counters: SolveCounters,
 ) -> Solution {
     if s.nodes.is_empty() {
@@ -237,7 +237,7 @@ fn finish(
     }
     s.counters = counters;
     s.factors = state
-        .banded_factors()
+        .into_banded_factors()
         .map(|(b, border)| KeptFactors { lu: std::sync::Arc::new(b), border });
     s
 }
@@ -359,7 +359,7 @@ fn secant<TC: TerminalConditions + ?Sized>(
     if j_a.abs() <= opts.energy_tolerance_nd {
         let sol_a =
             prepare_next_cycle(model, initial, terminal, target_energy_nd, sol_a, opts, &mut state);
-        return Ok(finish(model, sol_a, &state, total));
+        return Ok(finish(model, sol_a, state, total));
     }
     // Eq. (9): δt_f = (J − J*)/H (nd time).
     let h = sol_a.final_hamiltonian_nd;
@@ -388,7 +388,7 @@ fn secant<TC: TerminalConditions + ?Sized>(
                 opts,
                 &mut state,
             );
-            return Ok(finish(model, sol_b, &state, total));
+            return Ok(finish(model, sol_b, state, total));
         }
         // Secant, eq. (8).
         let denom = j_b - j_a;

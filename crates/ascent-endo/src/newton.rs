@@ -142,10 +142,10 @@ impl NewtonState {
         Self { solver: AnySolver::new(kind), factored: false, border: None }
     }
 
-    /// A copy of the kept banded LU factors (and the border), if any (for the next cycle).
-    pub(crate) fn banded_factors(&self) -> Option<(BandedSolver, Option<Border>)> {
-        match (&self.solver, self.factored) {
-            (AnySolver::Banded(b), true) => Some((b.clone(), self.border.clone())),
+    /// The kept banded LU factors (and the border), if any (for the next cycle).
+    pub(crate) fn into_banded_factors(self) -> Option<(BandedSolver, Option<Border>)> {
+        match (self.solver, self.factored) {
+            (AnySolver::Banded(b), true) => Some((b, self.border)),
             _ => None,
         }
     }
