@@ -62,10 +62,11 @@
 //!   its line search on the X-33 case, test `cold_bordered_start_falls_back_to_the_same_extremal`);
 //!   a failed bordered run falls back to the secant.
 //! - Warm closed-loop cycle (30 nodes, X-33 surrogate, `benches/endo_cycle.rs`): one bordered
-//!   Newton run of 4–9 chord steps and **no** Jacobian, 3.0–5.6 M instructions, 0.38–0.50 ms
-//!   (t = 100 s) and 0.84–0.90 ms (t = 5 s) median on the 2-core dev machine at load ≈ 4: the
-//!   issue's 1 ms target is met (before: the secant's 3 solves, 10.9–21.7 M instructions,
-//!   1.5–3.5 ms in the same runs; first version 72–100 M, 17.5–25 ms; `docs/benchmarks.md`).
+//!   Newton run of 4–9 chord steps and **no** Jacobian, 2.9–5.4 M instructions, 0.30 ms
+//!   (t = 100 s) and 0.57 ms (t = 5 s) median on the 2-core dev machine at load 2.3, up to
+//!   0.90 ms at load ≈ 4: the 1 ms target is met (before: the secant's 3 solves,
+//!   10.9–21.7 M instructions, 1.14–2.27 ms in the same runs; first version 72–100 M,
+//!   17.5–25 ms; `docs/benchmarks.md`).
 //! - X-33-class surrogate ([`example`], the numbers of the committed fixtures: launch mass
 //!   139,926 kg, LC-39B, US-76, no wind, |qα| ≤ 626.74 N·rad/m², T ≤ 4 g), §6.2 four-constraint
 //!   mission i = 51.6°: cold start, 11 ε steps, 4 secant steps, 141 Newton iterations with 12
