@@ -35,6 +35,10 @@
 //!   start of every integration step and holds over the step; each stage's core ignites once
 //!   and shuts down once (no restarts), so coast/burn never chatters. Strap-on boosters fly
 //!   their nominal throttle.
+//! - **Attitude** is the commanded direction law of time, unless the command carries an
+//!   [`AirRelativeAttitude`]: then the simulator flies the planned angle of attack about the
+//!   vehicle's air-relative velocity with a q·α load-relief limiter, a state feedback evaluated
+//!   at every derivative evaluation (perfect air data).
 //!
 //! ## Event model
 //! The discrete state (stage, core on/off, propellant levels, boosters, jettisons, throttle) is
@@ -74,6 +78,7 @@
 //!   (staging, SRB thrust curves, wind pairs, dispersions).
 //! - Basilisk (`sec2nano`) and hifitime for integer simulation time (style.md L7).
 
+mod air_relative;
 mod command;
 mod dynamics;
 mod events;
@@ -90,6 +95,7 @@ mod time;
 #[cfg(test)]
 mod tests;
 
+pub use air_relative::AirRelativeAttitude;
 pub use command::{Command, CommandError, DirectionLaw, GuidanceFailure, MIN_DIRECTION_NORM};
 pub use events::{CutoffCause, EventKind, FlightEvent};
 pub use guidance::{

@@ -10,6 +10,7 @@
 //! over its node values ([`DirectionLaw::Polyline`]). Every law is closure-free plain data, so a
 //! command can be logged, compared and replayed.
 
+use super::air_relative::AirRelativeAttitude;
 use super::throttle::ThrottleLaw;
 use nalgebra::Vector3;
 
@@ -248,6 +249,10 @@ pub struct Command {
     /// flown, replacing `throttle` (`None`: `throttle` is held over the cycle). The endo
     /// guidance's acceleration limit and q ≤ q_max feedback (§4.7 eqs. (42), (49)–(52)).
     pub throttle_law: Option<ThrottleLaw>,
+    /// Fly the planned α of `direction` about the sensed air-relative velocity with a q·α
+    /// limiter, evaluated at every derivative evaluation ([`AirRelativeAttitude`]; `None`:
+    /// `direction` is the body axis flown).
+    pub air_relative: Option<AirRelativeAttitude>,
 }
 
 impl Command {
@@ -260,6 +265,7 @@ impl Command {
             cutoff_at_s: None,
             ignition_at_s: None,
             throttle_law: None,
+            air_relative: None,
         }
     }
 
@@ -272,6 +278,7 @@ impl Command {
             cutoff_at_s: None,
             ignition_at_s: None,
             throttle_law: None,
+            air_relative: None,
         }
     }
 
@@ -295,10 +302,20 @@ impl Command {
         self
     }
 
-    /// Checks the direction law, the throttle, the throttle law and the scheduled times.
+    /// The same command flown about the sensed air-relative velocity ([`AirRelativeAttitude`]).
+    pub fn with_air_relative(mut self, law: AirRelativeAttitude) -> Self {
+        self.air_relative = Some(law);
+        self
+    }
+
+    /// Checks the direction law, the throttle, the throttle and attitude laws and the scheduled
+    /// times.
     pub fn validate(&self) -> Result<(), CommandError> {
         self.direction.validate()?;
         if let Some(law) = &self.throttle_law {
+            law.validate()?;
+        }
+        if let Some(law) = &self.air_relative {
             law.validate()?;
         }
         finite("throttle", self.throttle)?;

@@ -15,6 +15,7 @@
 //! coefficients are evaluated at the total angle of attack |α| and the normal force points away
 //! from the cross-flow, whatever the sign convention of α.
 
+use super::air_relative::AirRelativeAttitude;
 use super::command::DirectionLaw;
 use super::guidance::ActuatorModel;
 use super::options::{AltitudeModel, Environment};
@@ -33,6 +34,8 @@ pub(crate) struct Segment<'a> {
     /// Aero data of the stack flying (`None`: no aerodynamic force).
     pub(crate) aero: Option<&'a AeroData>,
     pub(crate) direction: &'a DirectionLaw,
+    /// The command's air-relative attitude law, if any (flown about the sensed V_r and q).
+    pub(crate) air: Option<&'a AirRelativeAttitude>,
     pub(crate) actuator: &'a dyn ActuatorModel,
     /// Direction flown where the law degenerates.
     pub(crate) fallback_u: Vector3<f64>,
@@ -83,12 +86,61 @@ fn fallback_lateral(u: &Vector3<f64>) -> Vector3<f64> {
 }
 
 impl Segment<'_> {
-    /// The flown unit body axis at `t_s`.
-    pub(crate) fn body_axis(&self, t_s: f64) -> Vector3<f64> {
-        let u_cmd = self.direction.direction_at(t_s).unwrap_or(self.fallback_u);
+    /// The commanded unit direction at `t_s` with the sensed air-relative velocity and dynamic
+    /// pressure `sensed` (`None`: no air data; only used by an [`AirRelativeAttitude`]).
+    pub(crate) fn commanded_axis(
+        &self,
+        t_s: f64,
+        sensed: Option<(&Vector3<f64>, f64)>,
+    ) -> Option<Vector3<f64>> {
+        let u = self.direction.direction_at(t_s)?;
+        Some(match self.air {
+            Some(law) => law.body_axis(t_s, &u, sensed),
+            None => u,
+        })
+    }
+
+    /// The flown unit body axis at `t_s` (through the actuator).
+    fn body_axis(&self, t_s: f64, sensed: Option<(&Vector3<f64>, f64)>) -> Vector3<f64> {
+        let u_cmd = self.commanded_axis(t_s, sensed).unwrap_or(self.fallback_u);
         let b = self.actuator.body_axis(t_s, &u_cmd);
         let n = b.norm();
         if n > 0.0 && n.is_finite() { b / n } else { u_cmd }
+    }
+
+    /// The air-relative velocity V_r = V − ω_E × r − V_w (§4.4 eq. (14); the wind only with an
+    /// atmosphere) at (r, V), ECI.
+    fn v_rel(&self, r: &Vector3<f64>, v: &Vector3<f64>, alt_m: f64) -> Vector3<f64> {
+        let env = self.env;
+        let mut v_rel = v - earth_rotation_eci_rad_s().cross(r);
+        if let (Some(w), true) = (&env.wind, env.atmosphere.is_some())
+            && let Ok(iw) = w.inertial(r, alt_m, &Vector3::z())
+        {
+            v_rel -= iw.v_w_m_s;
+        }
+        v_rel
+    }
+
+    /// The commanded unit direction at `t_s` and (r, V) (with the air data an air-relative law
+    /// needs), `None` where the law degenerates.
+    pub(crate) fn commanded_axis_at(
+        &self,
+        t_s: f64,
+        r: &Vector3<f64>,
+        v: &Vector3<f64>,
+    ) -> Option<Vector3<f64>> {
+        let env = self.env;
+        let sensed = match (self.air, &env.atmosphere) {
+            (Some(_), Some(atm)) => {
+                let alt_m = altitude_m(env.altitude, r, t_s);
+                let v_rel = self.v_rel(r, v, alt_m);
+                let speed = v_rel.norm();
+                (speed >= self.min_airspeed_m_s)
+                    .then(|| (v_rel, 0.5 * atm.sample(alt_m).density_kg_m3 * speed * speed))
+            }
+            _ => None,
+        };
+        self.commanded_axis(t_s, sensed.as_ref().map(|(w, q)| (w, *q)))
     }
 
     /// Forces and flight quantities at `t_s` (s since lift-off) and (r, V). With `full`, the
@@ -102,7 +154,6 @@ impl Segment<'_> {
     ) -> PointEval {
         let env = self.env;
         let mass_kg = self.mass_start_kg - self.burners.total_burned_kg(t_s);
-        let u_b = self.body_axis(t_s);
         let mut accel = env.gravity.acceleration_m_s2(r);
         let aero_on = env.atmosphere.is_some() && self.aero.is_some();
         let need_alt = env.atmosphere.is_some() || full;
@@ -111,6 +162,16 @@ impl Segment<'_> {
         let p_a = sample.map_or(0.0, |s| s.pressure_pa.max(0.0));
         let thrust_newton =
             if self.burners.is_empty() { 0.0 } else { self.burners.thrust_newton(t_s, p_a) };
+        let need_air = aero_on || full || self.air.is_some();
+        let v_rel = if need_air { self.v_rel(r, v, alt_m) } else { Vector3::zeros() };
+        let speed = v_rel.norm();
+        let q_air = match sample {
+            Some(s) if speed >= self.min_airspeed_m_s => {
+                Some(0.5 * s.density_kg_m3 * speed * speed)
+            }
+            _ => None,
+        };
+        let u_b = self.body_axis(t_s, q_air.map(|q| (&v_rel, q)));
 
         let mut out = PointEval {
             accel_m_s2: accel,
@@ -128,14 +189,6 @@ impl Segment<'_> {
         };
         let mut force = u_b * thrust_newton;
         if aero_on || full {
-            // V_r = V − ω_E × r − V_w, §4.4 eq. (14).
-            let mut v_rel = v - earth_rotation_eci_rad_s().cross(r);
-            if let (Some(w), true) = (&env.wind, env.atmosphere.is_some())
-                && let Ok(iw) = w.inertial(r, alt_m, &Vector3::z())
-            {
-                v_rel -= iw.v_w_m_s;
-            }
-            let speed = v_rel.norm();
             let v_frame = if speed >= self.min_airspeed_m_s { v_rel } else { Vector3::zeros() };
             let y_ref = heads_up_y_axis(&u_b, r).unwrap_or_else(|_| fallback_lateral(&u_b));
             let frame = ZeroSideslipFrame::new(&u_b, &v_frame, &y_ref).ok();
@@ -149,7 +202,7 @@ impl Segment<'_> {
             if let (true, Some(s), Some(aero), Some(f)) = (aero_on, sample, self.aero, frame)
                 && speed >= self.min_airspeed_m_s
             {
-                let q = 0.5 * s.density_kg_m3 * speed * speed;
+                let q = q_air.unwrap_or(0.5 * s.density_kg_m3 * speed * speed);
                 let mach = speed / s.speed_of_sound_m_s;
                 let alpha_t = f.alpha_rad.abs();
                 let c = match &env.aero_dispersion {

@@ -517,6 +517,7 @@ impl<'a> Sim<'a> {
             burners: &burners,
             aero: self.stage.stage(vehicle).aero(),
             direction: &dir,
+            air: self.command.as_ref().and_then(|c| c.air_relative.as_ref()),
             actuator,
             fallback_u: fallback,
             mass_start_kg: self.mass_kg(),
@@ -592,6 +593,7 @@ impl<'a> Sim<'a> {
             burners: &burners,
             aero: stage.aero(),
             direction,
+            air: self.command.as_ref().and_then(|c| c.air_relative.as_ref()),
             actuator,
             fallback_u: fallback,
             mass_start_kg: self.mass_kg(),
@@ -665,6 +667,7 @@ impl<'a> Sim<'a> {
             burners: &burners,
             aero: self.stage.stage(vehicle).aero(),
             direction,
+            air: self.command.as_ref().and_then(|c| c.air_relative.as_ref()),
             actuator: &*actuator,
             fallback_u: fallback,
             mass_start_kg: self.mass_kg(),
@@ -697,7 +700,7 @@ impl<'a> Sim<'a> {
         }
         let t_b_s = t_b.seconds();
         let end_eval = seg.evaluate(t_b_s, &x1.r, &x1.v, false);
-        let u_end = direction.direction_at(t_b_s);
+        let u_end = seg.commanded_axis_at(t_b_s, &x1.r, &x1.v);
         n_evals += 1;
         if !(x1.r.iter().chain(x1.v.iter()).all(|c| c.is_finite())) {
             return Err(FlightError::NonFiniteState { t_s: t_a_s });

@@ -137,8 +137,8 @@ use nalgebra::Vector3;
 
 use super::{CycleKind, CycleRecord, GuidanceStats};
 use crate::flight::{
-    Command, DirectionLaw, FlightPhase, Guidance, GuidanceFailure, NavState, ThrottleLaw,
-    VehicleStatus,
+    AirRelativeAttitude, Command, DirectionLaw, FlightPhase, Guidance, GuidanceFailure, NavState,
+    ThrottleLaw, VehicleStatus,
 };
 use crate::setup::EndoSetup;
 
@@ -160,6 +160,11 @@ pub enum AttitudeLaw {
     Nodes,
     /// The first node's 1_b, held until the next cycle (§6.3 literally).
     FirstNode,
+    /// The nodes' angle of attack flown about the vehicle's sensed air-relative velocity, with
+    /// the |qα| ≤ Q_α load-relief limiter ([`crate::flight::AirRelativeAttitude`], module doc
+    /// "Winds"): the planned 1_b and V̂_r at the nodes, linearly interpolated. The terminal
+    /// hold flies the node polyline of 1_b.
+    AirRelative,
 }
 
 /// Options of [`EndoGuidance`].
@@ -331,7 +336,8 @@ impl EndoGuidance {
     fn command(&self, sol: &Solution, t_s: f64, hold: bool) -> Result<Command, GuidanceFailure> {
         let back = self.setup.dcm_p_eci.transpose();
         let to_eci = |u: &Vector3<f64>| back.apply(u);
-        let direction = if hold || self.options.attitude == AttitudeLaw::Nodes {
+        let attitude = if hold { AttitudeLaw::Nodes } else { self.options.attitude };
+        let polyline = |f: &dyn Fn(&ascent_endo::NodeSolution) -> Vector3<f64>| {
             let mut times_s = Vec::with_capacity(sol.nodes.len());
             let mut directions_eci = Vec::with_capacity(sol.nodes.len());
             for n in &sol.nodes {
@@ -339,19 +345,39 @@ impl EndoGuidance {
                     continue;
                 }
                 times_s.push(n.time_s);
-                directions_eci.push(to_eci(&n.one_b));
+                directions_eci.push(to_eci(&f(n)));
             }
             DirectionLaw::Polyline { times_s, directions_eci }
-        } else {
-            let first = sol.nodes.iter().rev().find(|n| n.time_s <= t_s + 1e-9);
-            let n = first.unwrap_or(&sol.nodes[0]);
-            DirectionLaw::fixed(to_eci(&n.one_b))
+        };
+        let direction = match attitude {
+            AttitudeLaw::Nodes | AttitudeLaw::AirRelative => polyline(&|n| n.one_b),
+            AttitudeLaw::FirstNode => {
+                let first = sol.nodes.iter().rev().find(|n| n.time_s <= t_s + 1e-9);
+                let n = first.unwrap_or(&sol.nodes[0]);
+                DirectionLaw::fixed(to_eci(&n.one_b))
+            }
         };
         direction.validate().map_err(GuidanceFailure::from)?;
         let law = self.setup.throttle_law;
-        Ok(Command::burn(direction, law.prescribed)
+        let cmd = Command::burn(direction, law.prescribed)
             .with_throttle_law(law)
-            .with_cutoff_at(sol.final_time_s()))
+            .with_cutoff_at(sol.final_time_s());
+        if attitude != AttitudeLaw::AirRelative {
+            return Ok(cmd);
+        }
+        let air = AirRelativeAttitude {
+            planned_v_rel: polyline(&|n| self.planned_v_rel_p(n)),
+            q_alpha_limit_pa_rad: self.setup.q_alpha_limit_pa_rad,
+        };
+        air.validate().map_err(GuidanceFailure::from)?;
+        Ok(cmd.with_air_relative(air))
+    }
+
+    /// The air-relative velocity the solution plans at node `n` with the told wind, V − ω_E × r
+    /// − V_w (§4.4 eq. (14)), plumbline frame, m/s.
+    pub(super) fn planned_v_rel_p(&self, n: &ascent_endo::NodeSolution) -> Vector3<f64> {
+        let w = self.setup.guidance_wind.wind(&n.position_m).velocity_m_s;
+        n.velocity_m_s - self.setup.earth_rotation_p_rad_s.cross(&n.position_m) - w
     }
 
     fn hold(

@@ -220,6 +220,7 @@ fn diag_wind_flight() {
     let m = std::env::var("ASCENT_DIAG_MISSION").unwrap_or_else(|_| "endo/x33-i51.6.ron".into());
     let attitude = match std::env::var("ASCENT_DIAG_ATTITUDE").as_deref() {
         Ok("first") => crate::guidance::AttitudeLaw::FirstNode,
+        Ok("air") => crate::guidance::AttitudeLaw::AirRelative,
         _ => crate::guidance::AttitudeLaw::Nodes,
     };
     let r = fly_endo_with_wind(
