@@ -95,7 +95,7 @@ mod time;
 #[cfg(test)]
 mod tests;
 
-pub use air_relative::AirRelativeAttitude;
+pub use air_relative::{AirData, AirRelativeAttitude, AlphaBlend};
 pub use command::{Command, CommandError, DirectionLaw, GuidanceFailure, MIN_DIRECTION_NORM};
 pub use events::{CutoffCause, EventKind, FlightEvent};
 pub use guidance::{

@@ -15,7 +15,7 @@
 //! coefficients are evaluated at the total angle of attack |α| and the normal force points away
 //! from the cross-flow, whatever the sign convention of α.
 
-use super::air_relative::AirRelativeAttitude;
+use super::air_relative::{AirData, AirRelativeAttitude};
 use super::command::DirectionLaw;
 use super::guidance::ActuatorModel;
 use super::options::{AltitudeModel, Environment};
@@ -86,13 +86,9 @@ fn fallback_lateral(u: &Vector3<f64>) -> Vector3<f64> {
 }
 
 impl Segment<'_> {
-    /// The commanded unit direction at `t_s` with the sensed air-relative velocity and dynamic
-    /// pressure `sensed` (`None`: no air data; only used by an [`AirRelativeAttitude`]).
-    pub(crate) fn commanded_axis(
-        &self,
-        t_s: f64,
-        sensed: Option<(&Vector3<f64>, f64)>,
-    ) -> Option<Vector3<f64>> {
+    /// The commanded unit direction at `t_s` with the sensed air data (`None`: no air data;
+    /// only used by an [`AirRelativeAttitude`]).
+    fn commanded_axis(&self, t_s: f64, sensed: Option<&AirData>) -> Option<Vector3<f64>> {
         let u = self.direction.direction_at(t_s)?;
         Some(match self.air {
             Some(law) => law.body_axis(t_s, &u, sensed),
@@ -101,7 +97,7 @@ impl Segment<'_> {
     }
 
     /// The flown unit body axis at `t_s` (through the actuator).
-    fn body_axis(&self, t_s: f64, sensed: Option<(&Vector3<f64>, f64)>) -> Vector3<f64> {
+    fn body_axis(&self, t_s: f64, sensed: Option<&AirData>) -> Vector3<f64> {
         let u_cmd = self.commanded_axis(t_s, sensed).unwrap_or(self.fallback_u);
         let b = self.actuator.body_axis(t_s, &u_cmd);
         let n = b.norm();
@@ -121,6 +117,42 @@ impl Segment<'_> {
         v_rel
     }
 
+    /// The air data of an [`AirRelativeAttitude`] at `t_s` (`None` without one, without air or
+    /// below the minimum air speed): V_r, q and the normal-force slope and T − A at the angle
+    /// of attack the planned body axis would have.
+    fn air_data(
+        &self,
+        t_s: f64,
+        v_rel: &Vector3<f64>,
+        sample: Option<&ascent_models::atmosphere::AtmosphereSample>,
+        thrust_newton: f64,
+    ) -> Option<AirData> {
+        let (_, s) = (self.air?, sample?);
+        let speed = v_rel.norm();
+        if speed < self.min_airspeed_m_s {
+            return None;
+        }
+        let q_pa = 0.5 * s.density_kg_m3 * speed * speed;
+        let (mut slope, mut axial) = (0.0, 0.0);
+        if let (Some(aero), Some(u)) = (self.aero, self.direction.direction_at(t_s)) {
+            let alpha = u.cross(v_rel).norm().atan2(u.dot(v_rel));
+            let mach = speed / s.speed_of_sound_m_s;
+            let c = match &self.env.aero_dispersion {
+                Some(d) => aero.coefficients_dispersed(mach, alpha, d),
+                None => aero.coefficients(mach, alpha),
+            };
+            let qs = q_pa * aero.reference_area_m2();
+            slope = qs * c.dc_n_dalpha;
+            axial = qs * c.c_a;
+        }
+        Some(AirData {
+            v_rel_m_s: *v_rel,
+            q_pa,
+            normal_force_slope_newton_rad: slope,
+            thrust_minus_axial_newton: thrust_newton - axial,
+        })
+    }
+
     /// The commanded unit direction at `t_s` and (r, V) (with the air data an air-relative law
     /// needs), `None` where the law degenerates.
     pub(crate) fn commanded_axis_at(
@@ -130,17 +162,20 @@ impl Segment<'_> {
         v: &Vector3<f64>,
     ) -> Option<Vector3<f64>> {
         let env = self.env;
-        let sensed = match (self.air, &env.atmosphere) {
+        let air = match (self.air, &env.atmosphere) {
             (Some(_), Some(atm)) => {
                 let alt_m = altitude_m(env.altitude, r, t_s);
-                let v_rel = self.v_rel(r, v, alt_m);
-                let speed = v_rel.norm();
-                (speed >= self.min_airspeed_m_s)
-                    .then(|| (v_rel, 0.5 * atm.sample(alt_m).density_kg_m3 * speed * speed))
+                let s = atm.sample(alt_m);
+                let thrust = if self.burners.is_empty() {
+                    0.0
+                } else {
+                    self.burners.thrust_newton(t_s, s.pressure_pa.max(0.0))
+                };
+                self.air_data(t_s, &self.v_rel(r, v, alt_m), Some(&s), thrust)
             }
             _ => None,
         };
-        self.commanded_axis(t_s, sensed.as_ref().map(|(w, q)| (w, *q)))
+        self.commanded_axis(t_s, air.as_ref())
     }
 
     /// Forces and flight quantities at `t_s` (s since lift-off) and (r, V). With `full`, the
@@ -165,13 +200,8 @@ impl Segment<'_> {
         let need_air = aero_on || full || self.air.is_some();
         let v_rel = if need_air { self.v_rel(r, v, alt_m) } else { Vector3::zeros() };
         let speed = v_rel.norm();
-        let q_air = match sample {
-            Some(s) if speed >= self.min_airspeed_m_s => {
-                Some(0.5 * s.density_kg_m3 * speed * speed)
-            }
-            _ => None,
-        };
-        let u_b = self.body_axis(t_s, q_air.map(|q| (&v_rel, q)));
+        let air = self.air_data(t_s, &v_rel, sample.as_ref(), thrust_newton);
+        let u_b = self.body_axis(t_s, air.as_ref());
 
         let mut out = PointEval {
             accel_m_s2: accel,
@@ -202,7 +232,7 @@ impl Segment<'_> {
             if let (true, Some(s), Some(aero), Some(f)) = (aero_on, sample, self.aero, frame)
                 && speed >= self.min_airspeed_m_s
             {
-                let q = q_air.unwrap_or(0.5 * s.density_kg_m3 * speed * speed);
+                let q = 0.5 * s.density_kg_m3 * speed * speed;
                 let mach = speed / s.speed_of_sound_m_s;
                 let alpha_t = f.alpha_rad.abs();
                 let c = match &env.aero_dispersion {

@@ -137,8 +137,8 @@ use nalgebra::Vector3;
 
 use super::{CycleKind, CycleRecord, GuidanceStats};
 use crate::flight::{
-    AirRelativeAttitude, Command, DirectionLaw, FlightPhase, Guidance, GuidanceFailure, NavState,
-    ThrottleLaw, VehicleStatus,
+    AirRelativeAttitude, AlphaBlend, Command, DirectionLaw, FlightPhase, Guidance, GuidanceFailure,
+    NavState, ThrottleLaw, VehicleStatus,
 };
 use crate::setup::EndoSetup;
 
@@ -165,6 +165,11 @@ pub enum AttitudeLaw {
     /// "Winds"): the planned 1_b and V̂_r at the nodes, linearly interpolated. The terminal
     /// hold flies the node polyline of 1_b.
     AirRelative,
+    /// Between [`AttitudeLaw::Nodes`] and [`AttitudeLaw::AirRelative`]: the body axis turns
+    /// from the planned 1_b towards the planned α about the sensed air-relative velocity by the
+    /// weight N_α/(T − A + N_α) that keeps the planned normal specific force to first order,
+    /// with the same limiter ([`crate::flight::AlphaBlend::NormalForce`]).
+    NormalForce,
 }
 
 /// Options of [`EndoGuidance`].
@@ -350,7 +355,9 @@ impl EndoGuidance {
             DirectionLaw::Polyline { times_s, directions_eci }
         };
         let direction = match attitude {
-            AttitudeLaw::Nodes | AttitudeLaw::AirRelative => polyline(&|n| n.one_b),
+            AttitudeLaw::Nodes | AttitudeLaw::AirRelative | AttitudeLaw::NormalForce => {
+                polyline(&|n| n.one_b)
+            }
             AttitudeLaw::FirstNode => {
                 let first = sol.nodes.iter().rev().find(|n| n.time_s <= t_s + 1e-9);
                 let n = first.unwrap_or(&sol.nodes[0]);
@@ -362,12 +369,15 @@ impl EndoGuidance {
         let cmd = Command::burn(direction, law.prescribed)
             .with_throttle_law(law)
             .with_cutoff_at(sol.final_time_s());
-        if attitude != AttitudeLaw::AirRelative {
-            return Ok(cmd);
-        }
+        let blend = match attitude {
+            AttitudeLaw::AirRelative => AlphaBlend::Alpha,
+            AttitudeLaw::NormalForce => AlphaBlend::NormalForce,
+            AttitudeLaw::Nodes | AttitudeLaw::FirstNode => return Ok(cmd),
+        };
         let air = AirRelativeAttitude {
             planned_v_rel: polyline(&|n| self.planned_v_rel_p(n)),
             q_alpha_limit_pa_rad: self.setup.q_alpha_limit_pa_rad,
+            blend,
         };
         air.validate().map_err(GuidanceFailure::from)?;
         Ok(cmd.with_air_relative(air))

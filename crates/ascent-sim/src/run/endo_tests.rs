@@ -221,6 +221,7 @@ fn diag_wind_flight() {
     let attitude = match std::env::var("ASCENT_DIAG_ATTITUDE").as_deref() {
         Ok("first") => crate::guidance::AttitudeLaw::FirstNode,
         Ok("air") => crate::guidance::AttitudeLaw::AirRelative,
+        Ok("force") => crate::guidance::AttitudeLaw::NormalForce,
         _ => crate::guidance::AttitudeLaw::Nodes,
     };
     let r = fly_endo_with_wind(
