@@ -132,7 +132,7 @@
 
 use std::time::Instant;
 
-use ascent_endo::{EndoError, Solution};
+use ascent_endo::{EndoError, Solution, WindField};
 use nalgebra::Vector3;
 
 use super::{CycleKind, CycleRecord, GuidanceStats};
@@ -191,6 +191,9 @@ pub struct EndoGuidanceOptions {
     pub nodes: Option<usize>,
     /// Warm retries with one more mesh interval each before a cold start (module doc).
     pub mesh_retries: usize,
+    /// Update the told wind near the vehicle with the sensed one every cycle
+    /// ([`crate::setup::sensed_wind::BiasedWind`], module doc "Winds").
+    pub sensed_wind_update: bool,
 }
 
 impl EndoGuidanceOptions {
@@ -203,6 +206,7 @@ impl EndoGuidanceOptions {
             attitude: AttitudeLaw::Nodes,
             nodes: None,
             mesh_retries: DEFAULT_MESH_RETRIES,
+            sensed_wind_update: false,
         }
     }
 }
@@ -235,6 +239,10 @@ impl Guidance for VerticalRise {
 /// The closed-loop endo guidance (module doc).
 pub struct EndoGuidance {
     setup: EndoSetup,
+    /// The wind the guidance is told before any sensed update.
+    told_wind: std::sync::Arc<dyn ascent_endo::WindField>,
+    /// The wind the vehicle flies, as its air data sense it (`None`: calm or no update).
+    sensed_wind: Option<ascent_endo::ProfileWind>,
     options: EndoGuidanceOptions,
     last: Option<Solution>,
     in_terminal_phase: bool,
@@ -266,7 +274,17 @@ fn endo_failure(e: EndoError) -> GuidanceFailure {
 impl EndoGuidance {
     /// A guidance for the mission set up in `setup` ([`crate::setup::endo_setup`]).
     pub fn new(setup: EndoSetup, options: EndoGuidanceOptions) -> Self {
+        let told_wind = setup.guidance_wind.clone();
+        let sensed_wind = setup.wind.as_ref().filter(|_| options.sensed_wind_update).map(|w| {
+            ascent_endo::ProfileWind {
+                profile: w.pair.actual.clone(),
+                pole_unit: setup.north_p,
+                surface_radius_m: setup.surface_radius_m,
+            }
+        });
         Self {
+            told_wind,
+            sensed_wind,
             setup,
             options,
             last: None,
@@ -309,6 +327,22 @@ impl EndoGuidance {
     /// The vertical-rise command.
     fn vertical(&self, nav: &NavState) -> Command {
         vertical_command(nav, self.setup.throttle_law)
+    }
+
+    /// The told wind biased by the sensed − told difference at the vehicle (module doc
+    /// "Winds"; perfect air data: the sensed wind is the flown profile at the vehicle).
+    fn update_told_wind(&mut self, nav: &NavState) {
+        use crate::setup::sensed_wind::{BIAS_CORRELATION_LENGTH_M, BiasedWind};
+        let Some(sensed) = &self.sensed_wind else { return };
+        let r_p = self.setup.dcm_p_eci.apply(&nav.r_eci_m);
+        let bias = sensed.wind(&r_p).velocity_m_s - self.told_wind.wind(&r_p).velocity_m_s;
+        self.setup.guidance_wind = std::sync::Arc::new(BiasedWind {
+            told: self.told_wind.clone(),
+            bias_p_m_s: bias,
+            alt0_m: r_p.norm() - self.setup.surface_radius_m,
+            surface_radius_m: self.setup.surface_radius_m,
+            length_m: BIAS_CORRELATION_LENGTH_M,
+        });
     }
 
     fn solve(
@@ -440,6 +474,7 @@ impl Guidance for EndoGuidance {
             });
         }
         let start = Instant::now();
+        self.update_told_wind(nav);
         let t_go = self.last.as_ref().map(|p| p.final_time_s() - t_s);
         if let Some(t_go) = t_go
             && (self.in_terminal_phase || t_go < self.options.terminal_hold_s)

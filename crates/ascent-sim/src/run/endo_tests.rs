@@ -228,6 +228,7 @@ fn diag_wind_flight() {
         &mission(&m),
         &FlyOptions {
             endo_attitude: attitude,
+            endo_sensed_wind: std::env::var_os("ASCENT_DIAG_SENSED").is_some(),
             endo_nodes: std::env::var("ASCENT_DIAG_NODES").ok().and_then(|s| s.parse().ok()),
             ..FlyOptions::standard()
         },
