@@ -569,8 +569,9 @@ impl Guidance for ExoGuidance {
 pub mod endo;
 
 pub use endo::{
-    AttitudeLaw, DEFAULT_ENDO_TERMINAL_HOLD_S, DEFAULT_ENDO_TERMINAL_WINDOW_S, EndoGuidance,
-    EndoGuidanceOptions, VerticalRise, vertical_command,
+    AttitudeLaw, DEFAULT_ENDO_ATTITUDE, DEFAULT_ENDO_TERMINAL_HOLD_S,
+    DEFAULT_ENDO_TERMINAL_WINDOW_S, EndoGuidance, EndoGuidanceOptions, VerticalRise,
+    vertical_command,
 };
 
 #[cfg(test)]

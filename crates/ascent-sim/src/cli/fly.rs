@@ -1,5 +1,5 @@
 //! `ascent fly MISSION.ron [--json] [--out DIR] [--j2] [--hold S] [--wind-pair N
-//! [--wind-library FILE]]`: the closed-loop flight of a mission ([`crate::run::fly`]: 100 Hz
+//! [--wind-library FILE] [--perfect-wind]] [--attitude LAW]`: the closed-loop flight of a mission ([`crate::run::fly`]: 100 Hz
 //! simulation, 1 Hz guidance): exo-atmospheric (report §11) or, for `EndoOnly` missions,
 //! endo-atmospheric from the pad through the atmosphere and winds (§6.3; `--out` writes the
 //! Figs. 7–13 set). Output and exit codes as `ascent plan` ([`super::plan`]); exit
@@ -45,6 +45,34 @@ pub struct FlyArgs {
     /// wind information, the report's Table 3 setting, §6.3).
     #[arg(long)]
     pub perfect_wind: bool,
+    /// Endo missions: the attitude law (default normal-force; `nodes` is the report's pure-1_b
+    /// law, see the `ascent-sim` endo guidance doc, "Winds").
+    #[arg(long, value_enum, value_name = "LAW", default_value = "normal-force")]
+    pub attitude: AttitudeArg,
+}
+
+/// The endo attitude laws of `--attitude` ([`crate::guidance::AttitudeLaw`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AttitudeArg {
+    /// The solution's 1_b at its nodes, as a polyline (the report's law).
+    Nodes,
+    /// The first node's 1_b held over the cycle.
+    FirstNode,
+    /// The planned α about the sensed air-relative velocity, |qα| limiter.
+    AirRelative,
+    /// 1_b turned towards the planned α about the sensed V_r by N_α/(T − A + N_α), |qα| limiter.
+    NormalForce,
+}
+
+impl From<AttitudeArg> for crate::guidance::AttitudeLaw {
+    fn from(a: AttitudeArg) -> Self {
+        match a {
+            AttitudeArg::Nodes => Self::Nodes,
+            AttitudeArg::FirstNode => Self::FirstNode,
+            AttitudeArg::AirRelative => Self::AirRelative,
+            AttitudeArg::NormalForce => Self::NormalForce,
+        }
+    }
 }
 
 /// The human summary of a flight.
@@ -137,6 +165,7 @@ pub fn execute(args: &FlyArgs) -> CliOutput {
         wind_pair: args.wind_pair,
         wind_library: args.wind_library.clone(),
         perfect_wind_knowledge: args.perfect_wind,
+        endo_attitude: args.attitude.into(),
         ..FlyOptions::standard()
     };
     let report = match fly(&mission, &options) {

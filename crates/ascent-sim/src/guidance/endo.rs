@@ -153,10 +153,15 @@ pub const DEFAULT_ENDO_TERMINAL_WINDOW_S: f64 = 30.0;
 /// Default warm retries on a shifted mesh ([`EndoGuidanceOptions::mesh_retries`]).
 pub const DEFAULT_MESH_RETRIES: usize = 2;
 
+/// The default attitude law of the endo guidance (module doc "Winds": the one that flies the
+/// told ≠ flown wind pairs).
+pub const DEFAULT_ENDO_ATTITUDE: AttitudeLaw = AttitudeLaw::NormalForce;
+
 /// How the attitude command is built from a solution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AttitudeLaw {
-    /// The solution's 1_b at all its nodes, linearly interpolated (default).
+    /// The solution's 1_b at all its nodes, linearly interpolated (the report's law, §6.3,
+    /// flown as a polyline).
     Nodes,
     /// The first node's 1_b, held until the next cycle (§6.3 literally).
     FirstNode,
@@ -197,13 +202,13 @@ pub struct EndoGuidanceOptions {
 }
 
 impl EndoGuidanceOptions {
-    /// [`DEFAULT_ENDO_TERMINAL_HOLD_S`], [`DEFAULT_ENDO_TERMINAL_WINDOW_S`], node polyline, the
-    /// mission's nodes.
+    /// [`DEFAULT_ENDO_TERMINAL_HOLD_S`], [`DEFAULT_ENDO_TERMINAL_WINDOW_S`],
+    /// [`DEFAULT_ENDO_ATTITUDE`], the mission's nodes, no sensed-wind update.
     pub fn standard() -> Self {
         Self {
             terminal_hold_s: DEFAULT_ENDO_TERMINAL_HOLD_S,
             terminal_window_s: DEFAULT_ENDO_TERMINAL_WINDOW_S,
-            attitude: AttitudeLaw::Nodes,
+            attitude: DEFAULT_ENDO_ATTITUDE,
             nodes: None,
             mesh_retries: DEFAULT_MESH_RETRIES,
             sensed_wind_update: false,

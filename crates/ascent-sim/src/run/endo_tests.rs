@@ -18,8 +18,9 @@ fn mission(name: &str) -> crate::config::MissionConfig {
 const DR_TOL_M: f64 = 1.0;
 const DV_TOL_M_S: f64 = 0.5;
 const DI_TOL_DEG: f64 = 1e-3;
-/// Slack on the path limits: the guidance enforces |qα| at its 30 nodes and the q feedback
-/// is a first-order prediction, so the flown peaks may exceed the limits by a little (1 %).
+/// Slack on the path limits: the q feedback is a first-order prediction and the load-relief
+/// limiter of the default attitude law holds |qα| at the limit, so the flown peaks may exceed
+/// the limits by a little (1 %).
 const LIMIT_SLACK: f64 = 0.01;
 
 /// The throttle is held over each 10 ms step from the mass at its start, so (T − A)/m creeps
@@ -90,14 +91,13 @@ fn print(r: &FlyReport) {
     );
 }
 
-/// Slack on |qα| in the flights with winds: the guidance enforces |qα| ≤ Q_α at its 30 nodes
-/// (11 s apart) and the vehicle flies the linear attitude polyline between them through the
-/// wind shear. Measured with perfect wind knowledge on x33-i51.6 (pairs 0, 1, 2 of
-/// ksc-february-114): peaks 1,712.0 / 1,782.1 / 1,800.2 Pa·rad (+2.4 / +6.6 / +7.7 %); the
-/// report's Table 3 peaks reach 1,690.3 (+1.1 %). Pair 0 on x33-i51.6-raan-104: 1,821.0
-/// (+9.0 %); pairs 3 and 4 on x33-i51.6: +10.9 / +8.9 % (the 1 km resampling of the told
-/// profile is most of it, guidance module doc). This test flies pair 0 only.
-const Q_ALPHA_WIND_SLACK: f64 = 0.10;
+/// Slack on |qα| with the report's pure-1_b law ([`crate::guidance::AttitudeLaw::Nodes`]):
+/// the guidance enforces |qα| ≤ Q_α at its 30 nodes (11 s apart) and the vehicle flies the
+/// linear attitude polyline between them through the wind shear (perfect knowledge, pair 0 of
+/// ksc-february-114 on x33-i51.6: 1,712.0 Pa·rad, +2.4 %; up to +17 % over the 30 flights of
+/// Table 3, `docs/vv/endo.md`). The default law holds |qα| at the limit by its load-relief
+/// limiter ([`LIMIT_SLACK`]).
+const Q_ALPHA_NODES_SLACK: f64 = 0.10;
 
 fn check(r: &FlyReport) {
     check_with(r, LIMIT_SLACK);
@@ -148,7 +148,8 @@ fn library_pair(index: usize) -> ascent_models::wind::WindPair {
 }
 
 /// Report §6.3 Table 3 setting: "the same smoothed wind profile was used in both the guidance
-/// solution and simulation" (perfect wind information), pair 0, |qα| ≤ 1671.32 Pa·rad.
+/// solution and simulation" (perfect wind information), pair 0, |qα| ≤ 1671.32 Pa·rad, with the
+/// default attitude law (|qα| held at the limit by the load-relief limiter).
 #[test]
 fn fly_x33_i51_6_wind_pair_perfect_knowledge_inserts_on_target() {
     let pair = ascent_models::wind::WindPair::same(library_pair(0).guidance);
@@ -157,16 +158,28 @@ fn fly_x33_i51_6_wind_pair_perfect_knowledge_inserts_on_target() {
         fly_endo_with_wind(&mission("endo/x33-i51.6.ron"), &FlyOptions::standard(), wind).unwrap();
     assert_eq!(r.wind_pair, Some(0));
     assert_eq!(r.limits.q_alpha_max_pa_rad, Some(1671.32));
-    check_with(&r, Q_ALPHA_WIND_SLACK);
+    check(&r);
+}
+
+/// The same flight with the report's pure-1_b law still inserts; its |qα| peak exceeds the
+/// limit (by 2.4 %, [`Q_ALPHA_NODES_SLACK`]).
+#[test]
+fn fly_x33_i51_6_wind_pair_perfect_knowledge_report_law_inserts() {
+    let pair = ascent_models::wind::WindPair::same(library_pair(0).guidance);
+    let wind = Some(crate::setup::FlownWind { index: 0, pair });
+    let opts =
+        FlyOptions { endo_attitude: crate::guidance::AttitudeLaw::Nodes, ..FlyOptions::standard() };
+    let r = fly_endo_with_wind(&mission("endo/x33-i51.6.ron"), &opts, wind).unwrap();
+    check_with(&r, Q_ALPHA_NODES_SLACK);
+    assert!(r.peaks.max_q_alpha_pa_rad > 1671.32 * (1.0 + LIMIT_SLACK));
 }
 
 /// The guidance told the smoothed profile, the vehicle flying the raw one 2 h later (the
-/// report's untabulated "correlated but not exactly the same" case). Fails: from ≈ 24 s the
-/// first nodes sit on the |qα| limit, the flown α falls short of the planned one by
-/// ≈ ΔV_w/V_r, the flight-path angle drifts below the plan cycle after cycle and the re-solved
-/// optimum degenerates (guidance module doc, "Winds").
+/// report's untabulated "correlated but not exactly the same" case), default attitude law: the
+/// planned α flown about the sensed air-relative velocity by the normal-force weight, with the
+/// |qα| limiter (guidance module doc, "Winds"; with the report's pure-1_b law this flight fails
+/// every cycle from ≈ 48 s).
 #[test]
-#[ignore = "told != flown wind: the guidance diverges from ~48 s (guidance/endo.rs module doc)"]
 fn fly_x33_i51_6_wind_pair_inserts_on_target() {
     let opts = FlyOptions {
         wind_pair: Some(0),
@@ -176,7 +189,7 @@ fn fly_x33_i51_6_wind_pair_inserts_on_target() {
     let r = fly(&mission("endo/x33-i51.6.ron"), &opts).unwrap();
     assert_eq!(r.wind_pair, Some(0));
     assert_eq!(r.limits.q_alpha_max_pa_rad, Some(1671.32));
-    check_with(&r, Q_ALPHA_WIND_SLACK);
+    check(&r);
 }
 
 #[test]
@@ -222,7 +235,8 @@ fn diag_wind_flight() {
         Ok("first") => crate::guidance::AttitudeLaw::FirstNode,
         Ok("air") => crate::guidance::AttitudeLaw::AirRelative,
         Ok("force") => crate::guidance::AttitudeLaw::NormalForce,
-        _ => crate::guidance::AttitudeLaw::Nodes,
+        Ok("nodes") => crate::guidance::AttitudeLaw::Nodes,
+        _ => crate::guidance::DEFAULT_ENDO_ATTITUDE,
     };
     let r = fly_endo_with_wind(
         &mission(&m),

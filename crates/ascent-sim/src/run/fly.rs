@@ -53,6 +53,9 @@ pub struct FlyOptions {
     /// >= 2 if given
     /// ```
     pub endo_nodes: Option<usize>,
+    /// End the flight ([`crate::flight::FlightOutcome::GuidanceLost`]) after more than this many
+    /// consecutive failed guidance cycles (`None`: fly on the last good command to the end).
+    pub max_consecutive_failures: Option<u32>,
     /// Trajectory sample period, s (events are sampled too).
     /// ```text
     /// finite, > 0
@@ -66,7 +69,8 @@ pub struct FlyOptions {
 }
 
 impl FlyOptions {
-    /// Inverse-square gravity, the guidance's default terminal hold, the mission's winds, 1 s
+    /// Inverse-square gravity, the guidance's default terminal hold, the mission's winds, the
+    /// endo guidance's default attitude law ([`crate::guidance::DEFAULT_ENDO_ATTITUDE`]), 1 s
     /// samples, 3600 s limit.
     pub fn standard() -> Self {
         Self {
@@ -75,8 +79,9 @@ impl FlyOptions {
             wind_pair: None,
             wind_library: None,
             perfect_wind_knowledge: false,
-            endo_attitude: crate::guidance::AttitudeLaw::Nodes,
+            endo_attitude: crate::guidance::DEFAULT_ENDO_ATTITUDE,
             endo_sensed_wind: false,
+            max_consecutive_failures: None,
             endo_nodes: None,
             sample_period_s: 1.0,
             max_flight_s: 3600.0,
@@ -288,7 +293,7 @@ pub(super) fn sim_options(
         sample_period: Some(seconds("sample period (s)", options.sample_period_s)?),
         time_limit: start.saturating_add(seconds("max flight (s)", options.max_flight_s)?),
         impact_altitude_m: 0.0,
-        max_consecutive_failures: None,
+        max_consecutive_failures: options.max_consecutive_failures,
         min_airspeed_m_s: 0.1,
     };
     Ok((sim, period_s))

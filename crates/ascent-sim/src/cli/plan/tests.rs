@@ -81,6 +81,7 @@ fn fly_json_has_the_required_keys_and_out_writes_files() {
         wind_pair: None,
         wind_library: None,
         perfect_wind: false,
+        attitude: crate::cli::fly::AttitudeArg::NormalForce,
     };
     let out = fly_execute(&args);
     assert_eq!(out.code, EXIT_OK, "{out:?}");
@@ -114,6 +115,7 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         wind_pair: None,
         wind_library: None,
         perfect_wind: false,
+        attitude: crate::cli::fly::AttitudeArg::NormalForce,
     });
     assert_eq!(endo.code, EXIT_INVALID, "{endo:?}");
     assert!(
@@ -130,6 +132,7 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         wind_pair: None,
         wind_library: None,
         perfect_wind: false,
+        attitude: crate::cli::fly::AttitudeArg::NormalForce,
     });
     assert_eq!(bad_hold.code, EXIT_INVALID, "{bad_hold:?}");
 }
@@ -147,10 +150,32 @@ fn fly_perfect_wind_flies_a_library_pair_to_orbit() {
         wind_pair: Some(0),
         wind_library: Some(mission_path("../winds/ksc-february-114.ron")),
         perfect_wind: true,
+        attitude: crate::cli::fly::AttitudeArg::NormalForce,
     });
     assert_eq!(out.code, EXIT_OK, "{out:?}");
     let v = json_of(&out);
     assert_eq!(v["converged"], true);
     assert_eq!(v["failed_cycles"], 0);
     assert_eq!(v["wind_pair"], 0);
+}
+
+#[test]
+fn fly_wind_pair_told_not_flown_flies_to_orbit() {
+    // `ascent fly x33-i51.6.ron --wind-pair 0`: the guidance told the smoothed profile, the
+    // vehicle flying the raw one (default attitude law, guidance module doc "Winds").
+    let out = fly_execute(&FlyArgs {
+        mission: mission_path("endo/x33-i51.6.ron"),
+        json: true,
+        out: None,
+        j2: false,
+        hold: None,
+        wind_pair: Some(0),
+        wind_library: Some(mission_path("../winds/ksc-february-114.ron")),
+        perfect_wind: false,
+        attitude: crate::cli::fly::AttitudeArg::NormalForce,
+    });
+    assert_eq!(out.code, EXIT_OK, "{out:?}");
+    let v = json_of(&out);
+    assert_eq!(v["converged"], true);
+    assert_eq!(v["failed_cycles"], 0);
 }
