@@ -288,8 +288,9 @@ fn launch_mass_study(root: &Path, base: &Mission) -> anyhow::Result<Option<Launc
     }))
 }
 
-/// Runs the three missions and builds the record.
-pub fn build() -> anyhow::Result<EndoVvRecord> {
+/// Runs the three missions and builds the record; with `check`, the told ≠ flown table flies
+/// [`super::endo_closed::TOLD_CHECK_PAIRS`] only.
+pub fn build(check: bool) -> anyhow::Result<EndoVvRecord> {
     let clock = std::time::Instant::now();
     let root = super::workspace_root();
     let cc_path = root.join("docs/vv/endo-crosscheck.json");
@@ -341,10 +342,23 @@ pub fn build() -> anyhow::Result<EndoVvRecord> {
     let launch_mass_study = launch_mass_study(&root, &missions[0])?;
     let closed_loop_calm = super::endo_closed::table2(&root);
     let closed_loop_winds = super::endo_closed::table3(&root);
+    let closed_loop_told_not_flown = if check {
+        super::endo_closed::table3_told_not_flown(
+            &root,
+            super::endo_closed::TOLD_CHECK_PAIRS.into_iter(),
+        )
+    } else {
+        super::endo_closed::table3_told_not_flown(&root, super::endo_closed::TABLE3_PAIRS)
+    };
     let mut targets = targets(&missions);
     targets.push(closed_loop_target(&closed_loop_calm, "without wind"));
     targets
         .push(closed_loop_target(&closed_loop_winds, "through winds (Table 3, perfect knowledge)"));
+    targets.push(closed_loop_target(
+        &closed_loop_told_not_flown,
+        "through winds, guidance told the smoothed profile, vehicle flying the raw one",
+    ));
+    targets.push(q_alpha_target(&closed_loop_winds, &closed_loop_told_not_flown));
     Ok(EndoVvRecord {
         schema: SCHEMA,
         generated_by: "cargo xtask vv endo".into(),
@@ -353,6 +367,7 @@ pub fn build() -> anyhow::Result<EndoVvRecord> {
         launch_mass_study,
         closed_loop_calm,
         closed_loop_winds,
+        closed_loop_told_not_flown,
         runtime_s: clock.elapsed().as_secs_f64(),
     })
 }
@@ -437,12 +452,40 @@ pub fn closed_loop_target(rows: &[super::endo_closed::ClosedLoopRow], what: &str
     }
 }
 
+/// Target: the flown peak |qα| within this fraction of the limit through winds (issue #4; the
+/// report's Table 3 reaches +1.1 %).
+pub const Q_ALPHA_WIND_TARGET: f64 = 0.01;
+
+/// The issue's |qα| target over the flights through winds (both settings) that inserted.
+pub fn q_alpha_target(
+    perfect: &[super::endo_closed::ClosedLoopRow],
+    told: &[super::endo_closed::ClosedLoopRow],
+) -> TargetRow {
+    let ratio = |rows: &[super::endo_closed::ClosedLoopRow]| {
+        rows.iter()
+            .filter(|r| r.inserted)
+            .filter_map(|r| Some(r.peak_q_alpha_pa_rad / r.q_alpha_max_pa_rad?))
+            .fold(f64::NAN, f64::max)
+    };
+    let (p, t) = (ratio(perfect), ratio(told));
+    TargetRow {
+        requirement: format!(
+            "peak |qα| through winds within {:.0} % of the 1671.32 N·rad/m² limit (both settings)",
+            Q_ALPHA_WIND_TARGET * 100.0
+        ),
+        measured: format!(
+            "max peak / limit: perfect knowledge {p:.5}, told ≠ flown {t:.5} (every 10 ms step)"
+        ),
+        pass: Some(p <= 1.0 + Q_ALPHA_WIND_TARGET && t <= 1.0 + Q_ALPHA_WIND_TARGET),
+    }
+}
+
 /// The command.
 pub fn run(args: &[String]) -> anyhow::Result<()> {
     let o = parse(args)?;
     let root = super::workspace_root();
     let json_path = root.join("docs/vv/endo.json");
-    let rec = build()?;
+    let rec = build(o.check)?;
     if o.check {
         let text = std::fs::read_to_string(&json_path).map_err(|e| {
             anyhow::anyhow!("vv endo --check: cannot read {}: {e}", json_path.display())

@@ -8,7 +8,10 @@
 //! guidance solution and simulation of the launch vehicle dynamics" (§6.3, perfect wind
 //! information), |qα| ≤ 1671.32 N·rad/m² (eq. 19). The harder case the report mentions only in
 //! words — the guidance told the smoothed profile while the vehicle flies the raw one of about
-//! two hours later — is `ascent fly --wind-pair N`; see the `ascent-sim` endo guidance doc.
+//! two hours later (`ascent fly --wind-pair N`) — is the told ≠ flown table
+//! ([`table3_told_not_flown`]), the same pairs with the same default attitude law (see the
+//! `ascent-sim` endo guidance doc, "Winds"). `--check` flies [`TOLD_CHECK_PAIRS`] of it only
+//! (CI time); the regeneration flies all [`TABLE3_PAIRS`].
 //!
 //! The report's numbers are typed in from the report text (Tables 2–3); the surrogate vehicle
 //! makes ours differ (Table 1 discussion in `docs/vv/endo.md`).
@@ -68,6 +71,10 @@ pub struct ClosedLoopRow {
     pub mission: String,
     /// Wind-library pair flown (`None`: calm).
     pub wind_pair: Option<usize>,
+    /// The guidance was told the pair's smoothed profile and the vehicle flew its raw one
+    /// (`false`: calm, or perfect wind knowledge).
+    #[serde(default)]
+    pub told_not_flown: bool,
     /// The guidance cut the engine off on target.
     pub inserted: bool,
     /// Error of the run, if it did not complete.
@@ -124,10 +131,11 @@ impl ClosedLoopRow {
     }
 }
 
-fn nan_row(mission: &str, wind_pair: Option<usize>, error: String) -> ClosedLoopRow {
+fn nan_row(mission: &str, wind: Wind, error: String) -> ClosedLoopRow {
     ClosedLoopRow {
         mission: mission.into(),
-        wind_pair,
+        wind_pair: wind.pair(),
+        told_not_flown: wind.told_not_flown(),
         inserted: false,
         error: Some(error),
         t_f_s: f64::NAN,
@@ -158,34 +166,71 @@ pub const WIND_LIBRARY: &str = "fixtures/winds/ksc-february-114.ron";
 /// The library pairs flown per mission in Table 3 (the report flies ten per mission).
 pub const TABLE3_PAIRS: std::ops::Range<usize> = 0..10;
 
-/// Flies mission `name` (its file under `fixtures/missions/endo/`) in closed loop, calm
-/// (`wind_pair = None`) or with perfect knowledge of the smoothed profile of library pair
-/// `wind_pair` (guidance and vehicle, §6.3).
-pub fn fly_mission(root: &Path, name: &str, wind_pair: Option<usize>) -> ClosedLoopRow {
+/// The wind of a closed-loop flight.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Wind {
+    /// No wind (Table 2).
+    Calm,
+    /// Library pair N, the vehicle flying the smoothed profile the guidance is told (Table 3).
+    Perfect(usize),
+    /// Library pair N, the guidance told the smoothed profile, the vehicle flying the raw one.
+    ToldNotFlown(usize),
+}
+
+impl Wind {
+    /// The library pair, if any.
+    pub fn pair(self) -> Option<usize> {
+        match self {
+            Self::Calm => None,
+            Self::Perfect(i) | Self::ToldNotFlown(i) => Some(i),
+        }
+    }
+
+    /// Whether the guidance is told another profile than the vehicle flies.
+    pub fn told_not_flown(self) -> bool {
+        matches!(self, Self::ToldNotFlown(_))
+    }
+}
+
+/// Pairs of the told ≠ flown table flown by `vv endo --check` (CI time; the regeneration flies
+/// all of [`TABLE3_PAIRS`]).
+pub const TOLD_CHECK_PAIRS: [usize; 2] = [0, 1];
+
+/// A told ≠ flown flight ends ([`ascent_sim::flight::FlightOutcome::GuidanceLost`]) after more
+/// than this many consecutive failed cycles: a V&V run-time bound (a failed cycle re-tries warm
+/// and cold solves, seconds each), not a flight rule; such a flight counts as not inserted.
+pub const MAX_CONSECUTIVE_FAILURES: u32 = 10;
+
+/// Flies mission `name` (its file under `fixtures/missions/endo/`) in closed loop through
+/// `wind`, with the default attitude law, as `ascent fly` does.
+pub fn fly_mission(root: &Path, name: &str, wind: Wind) -> ClosedLoopRow {
     let clock = std::time::Instant::now();
     let path = root.join(super::endo::mission_path(name));
     let mission = match load_mission_file(&path) {
         Ok(m) => m,
-        Err(e) => return nan_row(name, wind_pair, e.to_string()),
+        Err(e) => return nan_row(name, wind, e.to_string()),
     };
     // Perfect wind knowledge (§6.3): the vehicle flies the smoothed profile the guidance is
-    // told, as `ascent fly --wind-pair N --perfect-wind`.
+    // told, as `ascent fly --wind-pair N --perfect-wind`; told != flown as `--wind-pair N`.
+    let wind_pair = wind.pair();
     let opts = FlyOptions {
         wind_pair,
         wind_library: wind_pair.map(|_| root.join(WIND_LIBRARY)),
-        perfect_wind_knowledge: true,
+        perfect_wind_knowledge: !wind.told_not_flown(),
+        max_consecutive_failures: wind.told_not_flown().then_some(MAX_CONSECUTIVE_FAILURES),
         ..FlyOptions::standard()
     };
     let flown = fly(&mission, &opts);
     let r = match flown {
         Ok(r) => r,
-        Err(e) => return nan_row(name, wind_pair, e.to_string()),
+        Err(e) => return nan_row(name, wind, e.to_string()),
     };
     let e = &r.insertion_error;
     let nan = f64::NAN;
     ClosedLoopRow {
         mission: name.into(),
         wind_pair,
+        told_not_flown: wind.told_not_flown(),
         inserted: r.inserted,
         error: None,
         t_f_s: r.final_state.t_s,
@@ -215,7 +260,7 @@ pub fn table2(root: &Path) -> Vec<ClosedLoopRow> {
     TABLE2
         .iter()
         .map(|(name, _)| {
-            let row = fly_mission(root, name, None);
+            let row = fly_mission(root, name, Wind::Calm);
             eprintln!(
                 "{name} closed loop (calm): {} t_f {:.3} s, m_f {:.1} kg, Δr {:+.2e} m, ΔV {:+.2e} m/s, \
                  {} cycles, {} failed, {:.1} s",
@@ -235,12 +280,30 @@ pub fn table2(root: &Path) -> Vec<ClosedLoopRow> {
 
 /// Table 3: each mission through each of [`TABLE3_PAIRS`] with perfect wind knowledge.
 pub fn table3(root: &Path) -> Vec<ClosedLoopRow> {
+    winds(root, TABLE3_PAIRS, Wind::Perfect)
+}
+
+/// The told ≠ flown table: each mission through `pairs`, the guidance told the smoothed
+/// profile, the vehicle flying the raw one.
+pub fn table3_told_not_flown(
+    root: &Path,
+    pairs: impl Iterator<Item = usize> + Clone,
+) -> Vec<ClosedLoopRow> {
+    winds(root, pairs, Wind::ToldNotFlown)
+}
+
+fn winds(
+    root: &Path,
+    pairs: impl Iterator<Item = usize> + Clone,
+    wind: fn(usize) -> Wind,
+) -> Vec<ClosedLoopRow> {
     let mut rows = Vec::new();
     for (name, _) in TABLE2 {
-        for i in TABLE3_PAIRS {
-            let row = fly_mission(root, name, Some(i));
+        for i in pairs.clone() {
+            let w = wind(i);
+            let row = fly_mission(root, name, w);
             eprintln!(
-                "{name} closed loop (pair {i}): {} t_f {:.3} s, m_f {:.1} kg, Δr {:+.2e} m, ΔV {:+.2e} \
+                "{name} closed loop ({w:?}): {} t_f {:.3} s, m_f {:.1} kg, Δr {:+.2e} m, ΔV {:+.2e} \
                  m/s, peak |qα| {:.0}, {} failed, {:.1} s",
                 if row.inserted { "inserted" } else { "NOT inserted" },
                 row.t_f_s,

@@ -31,17 +31,20 @@ pub fn drifts(committed: &EndoVvRecord, new: &EndoVvRecord) -> Vec<String> {
             None => out.push(format!("{}: not in the committed docs/vv/endo.json", n.name)),
         }
     }
-    let keyed = |r: &super::endo_closed::ClosedLoopRow| (r.mission.clone(), r.wind_pair);
-    for n in new.closed_loop_calm.iter().chain(&new.closed_loop_winds) {
-        let id = match n.wind_pair {
-            None => format!("{} closed loop", n.mission),
-            Some(i) => format!("{} closed loop, wind pair {i}", n.mission),
+    let keyed =
+        |r: &super::endo_closed::ClosedLoopRow| (r.mission.clone(), r.wind_pair, r.told_not_flown);
+    let rows = |r: &EndoVvRecord| {
+        let all = r.closed_loop_calm.iter().chain(&r.closed_loop_winds);
+        all.chain(&r.closed_loop_told_not_flown).cloned().collect::<Vec<_>>()
+    };
+    let committed_rows = rows(committed);
+    for n in &rows(new) {
+        let id = match (n.wind_pair, n.told_not_flown) {
+            (None, _) => format!("{} closed loop", n.mission),
+            (Some(i), false) => format!("{} closed loop, wind pair {i}", n.mission),
+            (Some(i), true) => format!("{} closed loop, wind pair {i} told != flown", n.mission),
         };
-        let committed_row = committed
-            .closed_loop_calm
-            .iter()
-            .chain(&committed.closed_loop_winds)
-            .find(|c| keyed(c) == keyed(n));
+        let committed_row = committed_rows.iter().find(|c| keyed(c) == keyed(n));
         match committed_row {
             Some(c) => closed_loop_drifts(c, n, &id, &mut out),
             None => out.push(format!("{id}: not in the committed docs/vv/endo.json")),
@@ -217,6 +220,7 @@ mod tests {
             launch_mass_study: None,
             closed_loop_calm: Vec::new(),
             closed_loop_winds: Vec::new(),
+            closed_loop_told_not_flown: Vec::new(),
             runtime_s: 1.0,
         }
     }

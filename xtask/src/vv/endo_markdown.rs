@@ -261,27 +261,57 @@ type Quantity<'a> =
     (&'a str, &'a dyn Fn(&super::endo_closed::ClosedLoopRow) -> f64, usize, Option<usize>);
 
 fn table3(w: &mut String, r: &EndoVvRecord) {
-    use super::endo_closed::{ClosedLoopRow, TABLE3, TABLE3_PAIRS, WIND_LIBRARY};
+    use super::endo_closed::{TABLE3_PAIRS, WIND_LIBRARY};
     let _ = writeln!(
         w,
         "\n## Table 3: closed loop with winds (§6.3)\n\nAs Table 2, through pairs {}–{} of \
          `{WIND_LIBRARY}` per mission, in the report's setting: the same smoothed profile (the \
          pair's `guidance` profile) in the guidance solution and in the simulated dynamics \
          (\"perfect wind information\"; one flight: `ascent fly MISSION --wind-pair N --perfect-wind`), \
-         |qα| ≤ 1671.32 N·rad/m² (eq. 19). Our library is synthetic \
-         (`fixtures/winds/PROVENANCE.md`), so the pairs are not the report's. Min / mean / max over \
-         the flights that inserted; report values from its Table 3.\n",
+         |qα| ≤ 1671.32 N·rad/m² (eq. 19), the default attitude law (`normal-force`: the planned \
+         α flown about the sensed air-relative velocity by the normal-force weight, with a \
+         |qα| load-relief limiter; `ascent-sim` endo guidance doc, \"Winds\"). Our library is \
+         synthetic (`fixtures/winds/PROVENANCE.md`), so the pairs are not the report's. Min / \
+         mean / max over the flights that inserted; report values from its Table 3.\n",
         TABLE3_PAIRS.start,
         TABLE3_PAIRS.end - 1
     );
+    summary_table(w, &r.closed_loop_winds, true);
+    peak_note(w, &r.closed_loop_winds);
+    per_flight(w, &r.closed_loop_winds);
+    if r.closed_loop_told_not_flown.is_empty() {
+        return;
+    }
     let _ = writeln!(
         w,
-        "| mission | quantity | ours min | ours mean | ours max | report min | report mean | report max |\n|---|---|---|---|---|---|---|---|"
+        "\n## Told ≠ flown: closed loop with winds the guidance does not know\n\nThe case the \
+         report describes in words only (§6.3: the wind \"correlated but not exactly the same\"): \
+         the same pairs, the guidance told the pair's smoothed `guidance` profile while the \
+         vehicle flies its raw `actual` profile of about two hours later (one flight: `ascent fly \
+         MISSION --wind-pair N`), default attitude law. A flight that fails more than {} \
+         consecutive cycles is stopped (V&V run-time bound) and counts as not inserted. No \
+         report values exist for this table.\n",
+        super::endo_closed::MAX_CONSECUTIVE_FAILURES
     );
+    summary_table(w, &r.closed_loop_told_not_flown, false);
+    peak_note(w, &r.closed_loop_told_not_flown);
+    per_flight(w, &r.closed_loop_told_not_flown);
+}
+
+fn summary_table(w: &mut String, rows_all: &[super::endo_closed::ClosedLoopRow], report: bool) {
+    use super::endo_closed::{ClosedLoopRow, TABLE3};
+    if report {
+        let _ = writeln!(
+            w,
+            "| mission | quantity | ours min | ours mean | ours max | report min | report mean | report max |\n|---|---|---|---|---|---|---|---|"
+        );
+    } else {
+        let _ = writeln!(w, "| mission | quantity | min | mean | max |\n|---|---|---|---|---|");
+    }
     for (name, rep) in TABLE3 {
         let rows: Vec<&ClosedLoopRow> =
-            r.closed_loop_winds.iter().filter(|c| c.mission == name && c.inserted).collect();
-        let n_all = r.closed_loop_winds.iter().filter(|c| c.mission == name).count();
+            rows_all.iter().filter(|c| c.mission == name && c.inserted).collect();
+        let n_all = rows_all.iter().filter(|c| c.mission == name).count();
         let q: [Quantity; 9] = [
             ("Δr_f (m)", &|c| c.d_r_m, 4, Some(0)),
             ("ΔV_f (m/s)", &|c| c.d_v_m_s, 4, Some(1)),
@@ -297,28 +327,32 @@ fn table3(w: &mut String, r: &EndoVvRecord) {
             let ours = stats(rows.iter().map(|c| get(c)));
             let cellv = |i: usize| ours.map_or("—".into(), |o| f(o[i], p));
             let repv = |i: usize| ri.map_or("—".into(), |k| f(rep[k][i], p));
-            let _ = writeln!(
+            let _ = write!(
                 w,
-                "| {name} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {name} | {} | {} | {} | {} |",
                 cell(label),
                 cellv(0),
                 cellv(1),
-                cellv(2),
-                repv(0),
-                repv(1),
-                repv(2)
+                cellv(2)
             );
+            if report {
+                let _ = write!(w, " {} | {} | {} |", repv(0), repv(1), repv(2));
+            }
+            let _ = writeln!(w);
         }
         let failed: usize =
-            r.closed_loop_winds.iter().filter(|c| c.mission == name).map(|c| c.failed_cycles).sum();
+            rows_all.iter().filter(|c| c.mission == name).map(|c| c.failed_cycles).sum();
         let _ = writeln!(
             w,
-            "| {name} | flights inserted / failed guidance cycles | {} / {n_all} | {failed} | | | | |",
-            rows.len()
+            "| {name} | flights inserted / failed guidance cycles | {} / {n_all} | {failed} | |{}",
+            rows.len(),
+            if report { " | | |" } else { "" }
         );
     }
-    let over: Vec<f64> = r
-        .closed_loop_winds
+}
+
+fn peak_note(w: &mut String, rows: &[super::endo_closed::ClosedLoopRow]) {
+    let over: Vec<f64> = rows
         .iter()
         .filter(|c| c.inserted)
         .filter_map(|c| Some(c.peak_q_alpha_pa_rad / c.q_alpha_max_pa_rad?))
@@ -326,23 +360,23 @@ fn table3(w: &mut String, r: &EndoVvRecord) {
     if let Some(worst) = over.iter().copied().reduce(f64::max) {
         let _ = writeln!(
             w,
-            "\n**Peak |qα| over the flown trajectory exceeds the guidance's limit** in {} of {} flights, \
-             by up to {:+.1} % (the report: up to +1.1 %, \"essentially all within the specified \
-             range\"). Our peaks are taken at every 10 ms integration step of the flown trajectory. \
-             The cause is not yet isolated; candidates: the guidance enforces |qα| ≤ Q_α only at \
-             its 30 nodes and midpoints and the flown attitude is interpolated between node \
-             directions, and the guidance is told the profile resampled to a 1 km grid (setup doc) \
-             while the vehicle flies the original profile. Not yet addressed.",
-            over.iter().filter(|&&x| x > 1.0).count(),
+            "\nPeak |qα| over the flown trajectory (every 10 ms integration step) / limit: at most \
+             {worst:.5} ({:+.3} %) over the {} flights that inserted (the report's Table 3: up to \
+             +1.1 %). The load-relief limiter of the attitude law holds |qα| ≤ Q_α with the sensed q \
+             at every derivative evaluation; with the report's pure-1_b law (`--attitude nodes`) the \
+             peaks of the perfect-knowledge flights exceed the limit by 2–17 % (guidance doc).",
+            (worst - 1.0) * 100.0,
             over.len(),
-            (worst - 1.0) * 100.0
         );
     }
+}
+
+fn per_flight(w: &mut String, rows: &[super::endo_closed::ClosedLoopRow]) {
     let _ = writeln!(
         w,
         "\nPer flight:\n\n| mission | pair | inserted | t_f (s) | m_f (kg) | Δr (m) | ΔV (m/s) | Δi (°) | ΔΩ (°) | peak \\|qα\\| | peak q (Pa) | cycles (cold) | failed | wall (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
-    for c in &r.closed_loop_winds {
+    for c in rows {
         let _ = writeln!(
             w,
             "| {} | {} | {} | {} | {} | {:+.1e} | {:+.1e} | {:+.1e} | {} | {} | {} | {} ({}) | {} | {} |",

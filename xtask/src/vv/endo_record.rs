@@ -237,6 +237,10 @@ pub struct EndoVvRecord {
     /// Table 3 (§6.3): closed loop with winds (perfect knowledge), ten pairs per mission.
     #[serde(default)]
     pub closed_loop_winds: Vec<super::endo_closed::ClosedLoopRow>,
+    /// The told ≠ flown table: the Table 3 pairs with the guidance told the smoothed profile and
+    /// the vehicle flying the raw one.
+    #[serde(default)]
+    pub closed_loop_told_not_flown: Vec<super::endo_closed::ClosedLoopRow>,
     /// Wall time of the run, s (informative).
     pub runtime_s: f64,
 }
