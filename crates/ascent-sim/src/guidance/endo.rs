@@ -132,13 +132,13 @@
 
 use std::time::Instant;
 
-use ascent_endo::{EndoError, Solution};
+use ascent_endo::{EndoError, Solution, WindField};
 use nalgebra::Vector3;
 
 use super::{CycleKind, CycleRecord, GuidanceStats};
 use crate::flight::{
-    Command, DirectionLaw, FlightPhase, Guidance, GuidanceFailure, NavState, ThrottleLaw,
-    VehicleStatus,
+    AirRelativeAttitude, AlphaBlend, Command, DirectionLaw, FlightPhase, Guidance, GuidanceFailure,
+    NavState, ThrottleLaw, VehicleStatus,
 };
 use crate::setup::EndoSetup;
 
@@ -153,13 +153,28 @@ pub const DEFAULT_ENDO_TERMINAL_WINDOW_S: f64 = 30.0;
 /// Default warm retries on a shifted mesh ([`EndoGuidanceOptions::mesh_retries`]).
 pub const DEFAULT_MESH_RETRIES: usize = 2;
 
+/// The default attitude law of the endo guidance (module doc "Winds": the one that flies the
+/// told ≠ flown wind pairs).
+pub const DEFAULT_ENDO_ATTITUDE: AttitudeLaw = AttitudeLaw::NormalForce;
+
 /// How the attitude command is built from a solution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AttitudeLaw {
-    /// The solution's 1_b at all its nodes, linearly interpolated (default).
+    /// The solution's 1_b at all its nodes, linearly interpolated (the report's law, §6.3,
+    /// flown as a polyline).
     Nodes,
     /// The first node's 1_b, held until the next cycle (§6.3 literally).
     FirstNode,
+    /// The nodes' angle of attack flown about the vehicle's sensed air-relative velocity, with
+    /// the |qα| ≤ Q_α load-relief limiter ([`crate::flight::AirRelativeAttitude`], module doc
+    /// "Winds"): the planned 1_b and V̂_r at the nodes, linearly interpolated. The terminal
+    /// hold flies the node polyline of 1_b.
+    AirRelative,
+    /// Between [`AttitudeLaw::Nodes`] and [`AttitudeLaw::AirRelative`]: the body axis turns
+    /// from the planned 1_b towards the planned α about the sensed air-relative velocity by the
+    /// weight N_α/(T − A + N_α) that keeps the planned normal specific force to first order,
+    /// with the same limiter ([`crate::flight::AlphaBlend::NormalForce`]).
+    NormalForce,
 }
 
 /// Options of [`EndoGuidance`].
@@ -181,18 +196,22 @@ pub struct EndoGuidanceOptions {
     pub nodes: Option<usize>,
     /// Warm retries with one more mesh interval each before a cold start (module doc).
     pub mesh_retries: usize,
+    /// Update the told wind near the vehicle with the sensed one every cycle
+    /// ([`crate::setup::sensed_wind::BiasedWind`], module doc "Winds").
+    pub sensed_wind_update: bool,
 }
 
 impl EndoGuidanceOptions {
-    /// [`DEFAULT_ENDO_TERMINAL_HOLD_S`], [`DEFAULT_ENDO_TERMINAL_WINDOW_S`], node polyline, the
-    /// mission's nodes.
+    /// [`DEFAULT_ENDO_TERMINAL_HOLD_S`], [`DEFAULT_ENDO_TERMINAL_WINDOW_S`],
+    /// [`DEFAULT_ENDO_ATTITUDE`], the mission's nodes, no sensed-wind update.
     pub fn standard() -> Self {
         Self {
             terminal_hold_s: DEFAULT_ENDO_TERMINAL_HOLD_S,
             terminal_window_s: DEFAULT_ENDO_TERMINAL_WINDOW_S,
-            attitude: AttitudeLaw::Nodes,
+            attitude: DEFAULT_ENDO_ATTITUDE,
             nodes: None,
             mesh_retries: DEFAULT_MESH_RETRIES,
+            sensed_wind_update: false,
         }
     }
 }
@@ -225,6 +244,10 @@ impl Guidance for VerticalRise {
 /// The closed-loop endo guidance (module doc).
 pub struct EndoGuidance {
     setup: EndoSetup,
+    /// The wind the guidance is told before any sensed update.
+    told_wind: std::sync::Arc<dyn ascent_endo::WindField>,
+    /// The wind the vehicle flies, as its air data sense it (`None`: calm or no update).
+    sensed_wind: Option<ascent_endo::ProfileWind>,
     options: EndoGuidanceOptions,
     last: Option<Solution>,
     in_terminal_phase: bool,
@@ -256,7 +279,17 @@ fn endo_failure(e: EndoError) -> GuidanceFailure {
 impl EndoGuidance {
     /// A guidance for the mission set up in `setup` ([`crate::setup::endo_setup`]).
     pub fn new(setup: EndoSetup, options: EndoGuidanceOptions) -> Self {
+        let told_wind = setup.guidance_wind.clone();
+        let sensed_wind = setup.wind.as_ref().filter(|_| options.sensed_wind_update).map(|w| {
+            ascent_endo::ProfileWind {
+                profile: w.pair.actual.clone(),
+                pole_unit: setup.north_p,
+                surface_radius_m: setup.surface_radius_m,
+            }
+        });
         Self {
+            told_wind,
+            sensed_wind,
             setup,
             options,
             last: None,
@@ -301,6 +334,22 @@ impl EndoGuidance {
         vertical_command(nav, self.setup.throttle_law)
     }
 
+    /// The told wind biased by the sensed − told difference at the vehicle (module doc
+    /// "Winds"; perfect air data: the sensed wind is the flown profile at the vehicle).
+    fn update_told_wind(&mut self, nav: &NavState) {
+        use crate::setup::sensed_wind::{BIAS_CORRELATION_LENGTH_M, BiasedWind};
+        let Some(sensed) = &self.sensed_wind else { return };
+        let r_p = self.setup.dcm_p_eci.apply(&nav.r_eci_m);
+        let bias = sensed.wind(&r_p).velocity_m_s - self.told_wind.wind(&r_p).velocity_m_s;
+        self.setup.guidance_wind = std::sync::Arc::new(BiasedWind {
+            told: self.told_wind.clone(),
+            bias_p_m_s: bias,
+            alt0_m: r_p.norm() - self.setup.surface_radius_m,
+            surface_radius_m: self.setup.surface_radius_m,
+            length_m: BIAS_CORRELATION_LENGTH_M,
+        });
+    }
+
     fn solve(
         &self,
         t_s: f64,
@@ -331,7 +380,8 @@ impl EndoGuidance {
     fn command(&self, sol: &Solution, t_s: f64, hold: bool) -> Result<Command, GuidanceFailure> {
         let back = self.setup.dcm_p_eci.transpose();
         let to_eci = |u: &Vector3<f64>| back.apply(u);
-        let direction = if hold || self.options.attitude == AttitudeLaw::Nodes {
+        let attitude = if hold { AttitudeLaw::Nodes } else { self.options.attitude };
+        let polyline = |f: &dyn Fn(&ascent_endo::NodeSolution) -> Vector3<f64>| {
             let mut times_s = Vec::with_capacity(sol.nodes.len());
             let mut directions_eci = Vec::with_capacity(sol.nodes.len());
             for n in &sol.nodes {
@@ -339,19 +389,44 @@ impl EndoGuidance {
                     continue;
                 }
                 times_s.push(n.time_s);
-                directions_eci.push(to_eci(&n.one_b));
+                directions_eci.push(to_eci(&f(n)));
             }
             DirectionLaw::Polyline { times_s, directions_eci }
-        } else {
-            let first = sol.nodes.iter().rev().find(|n| n.time_s <= t_s + 1e-9);
-            let n = first.unwrap_or(&sol.nodes[0]);
-            DirectionLaw::fixed(to_eci(&n.one_b))
+        };
+        let direction = match attitude {
+            AttitudeLaw::Nodes | AttitudeLaw::AirRelative | AttitudeLaw::NormalForce => {
+                polyline(&|n| n.one_b)
+            }
+            AttitudeLaw::FirstNode => {
+                let first = sol.nodes.iter().rev().find(|n| n.time_s <= t_s + 1e-9);
+                let n = first.unwrap_or(&sol.nodes[0]);
+                DirectionLaw::fixed(to_eci(&n.one_b))
+            }
         };
         direction.validate().map_err(GuidanceFailure::from)?;
         let law = self.setup.throttle_law;
-        Ok(Command::burn(direction, law.prescribed)
+        let cmd = Command::burn(direction, law.prescribed)
             .with_throttle_law(law)
-            .with_cutoff_at(sol.final_time_s()))
+            .with_cutoff_at(sol.final_time_s());
+        let blend = match attitude {
+            AttitudeLaw::AirRelative => AlphaBlend::Alpha,
+            AttitudeLaw::NormalForce => AlphaBlend::NormalForce,
+            AttitudeLaw::Nodes | AttitudeLaw::FirstNode => return Ok(cmd),
+        };
+        let air = AirRelativeAttitude {
+            planned_v_rel: polyline(&|n| self.planned_v_rel_p(n)),
+            q_alpha_limit_pa_rad: self.setup.q_alpha_limit_pa_rad,
+            blend,
+        };
+        air.validate().map_err(GuidanceFailure::from)?;
+        Ok(cmd.with_air_relative(air))
+    }
+
+    /// The air-relative velocity the solution plans at node `n` with the told wind, V − ω_E × r
+    /// − V_w (§4.4 eq. (14)), plumbline frame, m/s.
+    pub(super) fn planned_v_rel_p(&self, n: &ascent_endo::NodeSolution) -> Vector3<f64> {
+        let w = self.setup.guidance_wind.wind(&n.position_m).velocity_m_s;
+        n.velocity_m_s - self.setup.earth_rotation_p_rad_s.cross(&n.position_m) - w
     }
 
     fn hold(
@@ -404,6 +479,7 @@ impl Guidance for EndoGuidance {
             });
         }
         let start = Instant::now();
+        self.update_told_wind(nav);
         let t_go = self.last.as_ref().map(|p| p.final_time_s() - t_s);
         if let Some(t_go) = t_go
             && (self.in_terminal_phase || t_go < self.options.terminal_hold_s)
