@@ -196,9 +196,11 @@ impl Wind {
 /// all of [`TABLE3_PAIRS`]).
 pub const TOLD_CHECK_PAIRS: [usize; 2] = [0, 1];
 
-/// A told ≠ flown flight ends ([`ascent_sim::flight::FlightOutcome::GuidanceLost`]) after more
-/// than this many consecutive failed cycles: a V&V run-time bound (a failed cycle re-tries warm
-/// and cold solves, seconds each), not a flight rule; such a flight counts as not inserted.
+/// A closed-loop V&V flight (calm, perfect knowledge or told ≠ flown) ends
+/// ([`ascent_sim::flight::FlightOutcome::GuidanceLost`]) after more than this many consecutive
+/// failed cycles: a V&V run-time bound (a failed cycle re-tries warm and cold solves, seconds
+/// each; one such flight flown to ground impact took 408 s), not a flight rule; such a flight
+/// counts as not inserted.
 pub const MAX_CONSECUTIVE_FAILURES: u32 = 10;
 
 /// Flies mission `name` (its file under `fixtures/missions/endo/`) in closed loop through
@@ -217,7 +219,7 @@ pub fn fly_mission(root: &Path, name: &str, wind: Wind) -> ClosedLoopRow {
         wind_pair,
         wind_library: wind_pair.map(|_| root.join(WIND_LIBRARY)),
         perfect_wind_knowledge: !wind.told_not_flown(),
-        max_consecutive_failures: wind.told_not_flown().then_some(MAX_CONSECUTIVE_FAILURES),
+        max_consecutive_failures: Some(MAX_CONSECUTIVE_FAILURES),
         ..FlyOptions::standard()
     };
     let flown = fly(&mission, &opts);

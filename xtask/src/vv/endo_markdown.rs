@@ -271,10 +271,15 @@ fn table3(w: &mut String, r: &EndoVvRecord) {
          |qα| ≤ 1671.32 N·rad/m² (eq. 19), the default attitude law (`normal-force`: the planned \
          α flown about the sensed air-relative velocity by the normal-force weight, with a \
          |qα| load-relief limiter; `ascent-sim` endo guidance doc, \"Winds\"). Our library is \
-         synthetic (`fixtures/winds/PROVENANCE.md`), so the pairs are not the report's. Min / \
-         mean / max over the flights that inserted; report values from its Table 3.\n",
+         synthetic (`fixtures/winds/PROVENANCE.md`), so the pairs are not the report's. A flight \
+         that fails more than {} consecutive cycles is stopped (V&V run-time bound) and counts as \
+         not inserted; why the flights that do not insert fail (warm re-solves that start next \
+         to a switch of the |qα|-limited arc) is in the `ascent-sim` endo guidance doc, \
+         \"Winds\". Min / mean / max over the flights that inserted; report values from its \
+         Table 3.\n",
         TABLE3_PAIRS.start,
-        TABLE3_PAIRS.end - 1
+        TABLE3_PAIRS.end - 1,
+        super::endo_closed::MAX_CONSECUTIVE_FAILURES
     );
     summary_table(w, &r.closed_loop_winds, true);
     peak_note(w, &r.closed_loop_winds);

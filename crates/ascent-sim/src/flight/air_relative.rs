@@ -155,7 +155,10 @@ fn limit_alpha(u: &Vector3<f64>, w: &Vector3<f64>, alpha_max_rad: f64) -> Vector
     let perp = u - w * u.dot(w);
     let sin_a = perp.norm();
     let alpha = sin_a.atan2(u.dot(w));
-    if !(alpha > alpha_max_rad) || sin_a < MIN_PLANE_NORM {
+    // Within the limit, or NaN (no limit can be applied): unchanged.
+    if alpha.partial_cmp(&alpha_max_rad) != Some(std::cmp::Ordering::Greater)
+        || sin_a < MIN_PLANE_NORM
+    {
         return *u;
     }
     let (s, c) = alpha_max_rad.sin_cos();

@@ -8,17 +8,20 @@
 //!   final-time secant of §6.1 ([`ascent_endo::solve_free_final_time`] with `Start::Cold`,
 //!   t_f guesses from [`crate::setup::endo::COLD_FINAL_TIME_OFFSETS_S`]);
 //! - **later cycles, warm**: the previous solution re-meshed onto [t, t_f] (ε = 1 directly,
-//!   §5.4 last sentence) and the secant on t_f started from the previous t_f
-//!   (`Start::Warm`); if the warm solve fails it is retried on a mesh with one more interval
+//!   §5.4 last sentence) and t_f solved with Y in one bordered Newton run from the previous
+//!   t_f (`Start::Warm`, [`ascent_endo::FinalTimeMethod::Bordered`]; the secant if that run
+//!   fails); if the warm solve fails it is retried on a mesh with one more interval
 //!   ([`EndoGuidanceOptions::mesh_retries`], default 2), then a cold solve is tried in the
 //!   same cycle;
 //! - **model**: rebuilt every cycle from the current mass ([`EndoSetup::model`]): the q ≤ q_max
 //!   feedback throttles below the prescribed schedule, so the flown mass drifts from the one the
 //!   previous solution assumed;
 //! - **attitude**: the solution's body axis 1_b at its nodes (plumbline → ECI with T_EPᵀ), as a
-//!   [`DirectionLaw::Polyline`] ([`AttitudeLaw::Nodes`], default), or the first node's 1_b held
-//!   over the cycle ([`AttitudeLaw::FirstNode`], the report's literal "first data … as the
-//!   guidance commands", §6.3);
+//!   [`DirectionLaw::Polyline`] ([`AttitudeLaw::Nodes`]), or the first node's 1_b held over the
+//!   cycle ([`AttitudeLaw::FirstNode`], the report's literal "first data … as the guidance
+//!   commands", §6.3), or either of the air-relative laws that fly the planned α about the
+//!   sensed air-relative velocity with a |qα| limiter ([`AttitudeLaw::AirRelative`],
+//!   [`AttitudeLaw::NormalForce`], the default; "Winds" below);
 //! - **throttle**: not a per-cycle value but the setup's [`crate::flight::ThrottleLaw`] (η_prb,
 //!   the T ≤ 4 g limit of eq. (42) and the q ≤ q_max feedback of eqs. (49)–(52)), evaluated by
 //!   the simulator at every integration step;
@@ -47,7 +50,9 @@
 //! | x33-i51.6-raan-104 (ΔΩ 1.5e-5°) | 347.532 | 33,792.5 | −5.5e-4 | +0.0105 | 1.2e-5 | 332 / 1 / 10 / 0 | 4.39 / 39 | 10.9 / 278 ms |
 //!
 //! (Load average 2.7–4.3 during the measurement; the wall times are indicative only, the
-//! criterion benches are the reference for speed.) The whole flight takes 3.4–4.4 s of wall
+//! criterion benches are the reference for speed. Measured before the bordered t_f and the
+//! normal-force attitude law; the current calm flights are in `docs/vv/endo.md`, Table 2:
+//! t_f 345.622 / 342.744 / 347.469 s, m_f 34,114.7 / 34,672.5 / 33,793.7 kg, 0 failed.) The whole flight takes 3.4–4.4 s of wall
 //! time in the dev profile.
 //!
 //! The cold first cycle takes 58–65 Newton iterations (0.1–1.1 s); the q feedback holds q at
@@ -59,76 +64,59 @@
 //! solution): it is below the 0.5 m/s target, so the hold was not tuned further.
 //!
 //! ## Winds
-//! **Perfect wind knowledge (the report's Table 3 setting, §6.3: "the same smoothed wind
-//! profile was used in both the guidance solution and simulation") works.** The guidance is
-//! told the pair's smoothed profile (resampled to 1 km, [`crate::setup::endo::GUIDANCE_WIND_STEP_M`],
-//! FD Jacobian, [`crate::setup::endo::EndoSetup::final_time_options`]) and the vehicle flies the
-//! same smoothed profile (library 100 m grid) with Q_α = 1671.32 Pa·rad (eq. 19); x33-i51.6,
-//! pairs of `fixtures/winds/ksc-february-114.ron` (`ASCENT_DIAG_PAIR=k ASCENT_DIAG_PERFECT=smoothed
-//! cargo test -p ascent-sim --lib diag_wind_flight -- --ignored --nocapture`):
+//! The default attitude law is [`AttitudeLaw::NormalForce`] ([`DEFAULT_ENDO_ATTITUDE`]): the
+//! body axis turns from the planned 1_b towards the planned α about the *sensed* air-relative
+//! velocity by the weight N_α/(T − A + N_α) that keeps the planned normal specific force to
+//! first order, and a load-relief limiter holds |qα| ≤ Q_α with the sensed q at every
+//! derivative evaluation ([`crate::flight::AirRelativeAttitude`]). The told wind is the
+//! pair's smoothed profile resampled to 1 km ([`crate::setup::endo::GUIDANCE_WIND_STEP_M`],
+//! FD Jacobian, [`crate::setup::endo::EndoSetup::final_time_options`]).
 //!
-//! | pair | t_f (s) | m_f (kg) | Δr (m) | ΔV (m/s) | Δi (°) | failed cycles | peak \|qα\| (Pa·rad) | peak q (Pa) |
-//! |---|---|---|---|---|---|---|---|---|
-//! | 0 | 346.107 | 34,172.7 | −9.8e-4 | +0.0103 | 1.9e-6 | 0 / 342 | 1,712.0 | 18,195 |
-//! | 1 | 345.667 | 34,199.7 | +3.9e-4 | +0.0109 | 2.0e-6 | 0 / 341 | 1,782.1 | 18,195 |
-//! | 2 | 346.509 | 34,185.0 | −5.8e-5 | +0.0107 | 2.0e-6 | 0 / 342 | 1,800.2 | 18,195 |
+//! Measured by `cargo xtask vv endo` (`docs/vv/endo.md`, pairs 0–9 of
+//! `fixtures/winds/ksc-february-114.ron` on each of the three missions, Q_α = 1671.32 Pa·rad,
+//! eq. 19):
+//! - **perfect knowledge** (the report's Table 3 setting, §6.3: the vehicle flies the smoothed
+//!   profile the guidance is told): 29 of 30 flights insert, each with 0 failed cycles,
+//!   |Δr| ≤ 1.5 mm, ΔV 0.010–0.011 m/s, peak |qα| = 1671.3 Pa·rad (the limit; the report:
+//!   up to +1.1 %); x33-i51.6-raan-104 pair 7 does not insert (below);
+//! - **told ≠ flown** (the guidance told the smoothed profile, the vehicle flying the raw one
+//!   about 2 h later, the report's untabulated "correlated but not exactly the same" case):
+//!   28 of 30 insert, each with 0 failed cycles and peak |qα| at the limit; x33-i51.6 pair 2
+//!   (failures from 30 s) and x33-i51.6-raan-104 pair 7 (from 21 s, as with perfect knowledge)
+//!   do not; two that insert fly a long |qα|-limited arc and lose mass (x33-i51.6 pair 3:
+//!   t_f 359.4 s, m_f 32,637.8 kg against 345.8 s, 34,214.4 kg with perfect knowledge;
+//!   x33-i28.5 pair 2: 31,712.0 against 34,777.6 kg).
 //!
+//! With the report's pure-1_b law ([`AttitudeLaw::Nodes`]) the perfect-knowledge flights all
+//! inserted but their |qα| peaks exceeded the limit by 2.4–17 % (the plan holds the limit at
+//! the 30 nodes only, and the 1 km told profile differs from the flown one by 1–2 m/s at the
+//! shear peaks), and told ≠ flown pair 0 failed from 48 s: with the first nodes on the |qα|
+//! limit the vehicle turned less than planned every cycle (the flown α differs from the
+//! planned one by ≈ ΔV_w/V_r, 2–3°), each re-solve accepted the lower path, the plan's
+//! qα-limited arc grew from 4 to 19 nodes, t_f climbed 342.0 → 370.4 s and the solves failed.
+//! The normal-force law removes that drift for 28 of 30 pairs. The optional sensed-wind update
+//! of the told wind ([`EndoGuidanceOptions::sensed_wind_update`],
+//! [`crate::setup::sensed_wind::BiasedWind`]) is not used in the tables: on x33-i51.6 pair 2
+//! told ≠ flown it fails earlier (from 18 s).
 //!
-//! The other two missions, pair 0, perfect knowledge (`ASCENT_DIAG_MISSION=endo/x33-i28.5.ron`
-//! etc.): x33-i28.5 343.204 s, 34,740.5 kg, Δr −1.1e-3 m, ΔV +0.0104 m/s, Δi 2.5e-8°, 0 / 339
-//! failed, peak |qα| 1,716.2, q 18,195 Pa; x33-i51.6-raan-104 348.426 s, 33,850.9 kg, Δr
-//! −7.9e-4 m, ΔV +0.0104 m/s, Δi 1.2e-5°, 0 / 344 failed, peak |qα| 1,821.0 (+9.0 %), q 18,195 Pa.
-//!
-//! (calm: 345.642 s, 34,114.4 kg.) The |qα| peaks exceed the limit by 2.4–9.0 % (the report's
-//! Table 3: up to +1.1 %): the limit is enforced at the 30 nodes, 11 s apart, and the attitude
-//! polyline between them crosses the wind shear; on pair 2 the excess sits at the entry of the
-//! qα arc (≈ 22 s, 1,752) and where the q feedback throttles (55–58 s, 1,735).
-//! [`AttitudeLaw::FirstNode`] lowers the pair-2 peak to 1,752.2 (Δr +0.74 m, ΔV +0.040 m/s)
-//! but not the pair-3 one (1,807.7 vs 1,854.0; the 1 Hz samples exceed the limit at 37–42 s
-//! and 60–80 s with both laws alike), so most of the excess is not the polyline: it is the
-//! 1 km resampling of the told profile (up to ≈ 1–2 m/s from the flown smoothed profile at
-//! the shear peaks, δα ≈ ΔV_w/V_r). Flying the vehicle through the resampled profile itself
-//! (`ASCENT_DIAG_PERFECT=resampled`) lowers the peaks to 1,750.4 (pair 2) and 1,766.0 (pair 3,
-//! +5.7 %), with no 1 Hz sample above 1,690 (the rest is sub-second, not located yet). Pairs
-//! 3 and 4 (smoothed profile flown): 345.804 / 346.915 s, 34,218.4 / 34,156.0 kg, Δr +7.9e-4 /
-//! +1.0e-3 m, ΔV +0.011 m/s, 0 failed, peaks 1,854.0 / 1,819.6 Pa·rad (+10.9 / +8.9 %).
-//!
-//! **Told ≠ flown (guidance told the smoothed profile, vehicle flying the raw one 2 h later —
-//! the report's untabulated "correlated but not exactly the same" case) does not work**; pair
-//! 0: 0 failures to 47 s, then every cycle fails (the test
-//! `fly_x33_i51_6_wind_pair_inserts_on_target` is `#[ignore]`d). Measured with the per-cycle
-//! diagnostics of `guidance/endo/diag.rs` (`ASCENT_ENDO_TRACE=1`):
-//! - the solver is not the cause: with perfect knowledge the same pair flies to orbit with 0
-//!   failures (table above); every warm solution of the told ≠ flown flight is the one a cold
-//!   start finds from the same state (same t_f to 1 ms at 6, 9, …, 45 s); J(t_f) − J* is
-//!   monotone over t_f ± 18 s around the secant's root at 40 s (one root); no wind frame or
-//!   altitude mismatch (perfect knowledge: prediction errors 0.1–0.5 m along the whole flight);
-//! - the per-cycle prediction error stays small (|Δr| 0.2–0.7 m, |ΔV| 0.3–1.4 m/s per second,
-//!   like the perfect-knowledge flight), but from 24 s the first two nodes sit on the |qα|
-//!   limit, so the guidance cannot turn harder, while the flown α (relative to the *actual*
-//!   wind) differs from the planned one by ≈ ΔV_w/V_r (3–7 m/s at 100–150 m/s: 2–3°, a
-//!   fifth of α). The vehicle turns less than planned every cycle, in the same direction: its
-//!   Earth-relative flight-path angle falls 52.8° → 46.7° from 29 to 47 s where the
-//!   perfect-knowledge flight rises 54.9° → 62.0°. Each re-solve accepts the lower path; the
-//!   solution's qα-limited arc grows from 4 nodes (to 60 s) to 19 nodes (to 241 s: the plan
-//!   stays in the dense air), t_f climbs 342.0 → 370.4 s between 24 and 47 s and the predicted
-//!   m_f falls from 34,221 kg to below 31,400 kg. From 48 s the warm and cold solves fail.
-//!   Not a mesh artefact: with 60 intervals (`ASCENT_DIAG_NODES=60`) the same happens (γ
-//!   52.5° → 47.1° from 29 to 45 s, the qα arc reaching 225 s, failures from 49 s);
-//! - near that branch the Newton iteration itself breaks down: at 40 s, warm-started from the
-//!   converged solution with the initial velocity moved by 0.1 m/s (any direction) or the
-//!   position by 1 m, Newton makes no progress at all (‖E‖ stays at the perturbation,
-//!   1.26e-5; FD and AD Jacobians alike), whereas from the perfect-knowledge state at 40 s
-//!   the same perturbations converge in 2–25 iterations (∂t_f/∂V_up = −0.046 s per m/s).
-//!
-//! So the told ≠ flown failure is a saturation of the only control (α at the |qα| bound)
-//! against a persistent wind error the guidance does not see, which drives the re-solved
-//! trajectories onto a degenerate, long-qα-arc branch where the Newton linearisation no
-//! longer holds. Not tried yet (next steps): an attitude law that flies the planned α about
-//! the sensed air-relative velocity (needs an air-data/wind estimate), or updating the told
-//! wind at the vehicle's altitude from the estimated wind; a q·α margin below the limit for
-//! the plan; the non-uniform mesh. The wind-rate term of the q feedback and the q limit are
-//! not the cause (measured earlier: without the q limit t_f climbs 345.7 → 384.7 s).
+//! **Why the flights that do not insert fail** (x33-i51.6-raan-104 pair 7, perfect knowledge,
+//! per-cycle traces of `ASCENT_ENDO_TRACE=1 ASCENT_DIAG_PAIR=7 ASCENT_DIAG_PERFECT=smoothed
+//! ASCENT_DIAG_MISSION=endo/x33-i51.6-raan-104.ron ASCENT_DIAG_MAX_FAILURES=1 cargo test -p
+//! ascent-sim --lib diag_wind_flight -- --ignored --nocapture`): the t = 20 s cycle converges
+//! (‖E‖ 7.5e-11; the flown state is 0.7 m and 1.3 m/s from its prediction), but re-meshed
+//! onto [21 s, t_f] the warm start begins with ‖E‖ = 1.14, 0.99 of it in one p_r row of
+//! interval 6, the interval after the last |qα|-limited node, where a one-second shift of a
+//! smooth solution gives O(1e-3); meshes of 31 and 32 intervals start at 1.77 and 3.50 at the
+//! same arc. A re-mesh that kept the previous node times (tried, not kept) moved the defect to
+//! the first interval (0.41, the arc entry). So the costate rate changes by O(50) (nd) for a
+//! small move of a midpoint next to the switch of the |qα|-limited arc (the zeroth-order
+//! constraint of §4.7 eqs. 35–41): Newton then crawls (σ = 2⁻⁷) and stops, the cold
+//! continuation stalls at ε ≈ 0.95–0.98, the vehicle flies the stale plan for 8 s and the
+//! next successful (cold) solve is on the long-arc branch (t_f 404.5 s), where the cycles
+//! fail again from 69 s. The α-root hints are not the cause (the same defects without them), nor
+//! the bordered t_f (the same failure with the secant warm start). Next steps: a treatment of
+//! the arc switch that keeps f smooth in y (a smooth saturation of α), or arc junctions kept
+//! on nodes.
 
 use std::time::Instant;
 
@@ -362,8 +350,13 @@ impl EndoGuidance {
             && prev.final_time_s() > t_s
         {
             for k in 0..=self.options.mesh_retries {
-                if let Ok(s) = self.setup.solve_warm(prev, t_s, r, v, m, n + k) {
-                    return Ok((s, CycleKind::Warm));
+                match self.setup.solve_warm(prev, t_s, r, v, m, n + k) {
+                    Ok(s) => return Ok((s, CycleKind::Warm)),
+                    Err(e) => {
+                        if std::env::var_os("ASCENT_ENDO_TRACE").is_some() {
+                            eprintln!("TRACE t {t_s:.0} warm (n = {}) failed: {e}", n + k);
+                        }
+                    }
                 }
             }
         }

@@ -244,6 +244,9 @@ fn diag_wind_flight() {
             endo_attitude: attitude,
             endo_sensed_wind: std::env::var_os("ASCENT_DIAG_SENSED").is_some(),
             endo_nodes: std::env::var("ASCENT_DIAG_NODES").ok().and_then(|s| s.parse().ok()),
+            max_consecutive_failures: std::env::var("ASCENT_DIAG_MAX_FAILURES")
+                .ok()
+                .and_then(|s| s.parse().ok()),
             ..FlyOptions::standard()
         },
         Some(crate::setup::FlownWind { index, pair }),
