@@ -5,14 +5,11 @@
 //! cycle). The block structure should make both linear in M (`docs/benchmarks.md` fits them).
 
 use ascent_endo::example::{
-    COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_initial_state,
-    x33_surrogate, x33_terminal,
+    X33Mission, x33_cold_solution, x33_initial_state, x33_surrogate, x33_terminal,
 };
 use ascent_endo::linear::{BandedSolver, BlockSolver};
 use ascent_endo::transcription::{FdSystem, JacobianMethod, Mesh};
-use ascent_endo::{
-    FinalTimeOptions, InitialState, NewtonOptions, Start, solve_free_final_time, solve_warm,
-};
+use ascent_endo::{FinalTimeOptions, InitialState, NewtonOptions, solve_warm};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
@@ -22,17 +19,8 @@ fn bench(c: &mut Criterion) {
     let model = x33_surrogate(mission).expect("model");
     let tc = x33_terminal(mission).expect("terminal");
     let init = x33_initial_state(&model).expect("rise");
-    let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
-    let base = solve_free_final_time(
-        &model,
-        &init,
-        tc.as_ref(),
-        target_energy_nd(),
-        T_F_GUESS_S,
-        Start::Cold(&guess),
-        &FinalTimeOptions::auto(100),
-    )
-    .expect("cold solve");
+    let base = x33_cold_solution(&model, &init, tc.as_ref(), &FinalTimeOptions::auto(100))
+        .expect("cold solve");
     let tf = base.final_time_s();
     let mut g = c.benchmark_group("endo_scaling");
     g.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(6));

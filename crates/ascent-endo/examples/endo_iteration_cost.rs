@@ -10,12 +10,11 @@
 //! (I(K = 10) − I(K = 0)) / 10 is the instruction count of one iteration.
 
 use ascent_endo::example::{
-    COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_initial_state,
-    x33_surrogate, x33_terminal,
+    X33Mission, x33_cold_solution, x33_initial_state, x33_surrogate, x33_terminal,
 };
 use ascent_endo::linear::{BandedSolver, BlockSolver};
 use ascent_endo::transcription::{FdSystem, JacobianMethod, Mesh};
-use ascent_endo::{FinalTimeOptions, NewtonOptions, Start, solve_free_final_time, solve_warm};
+use ascent_endo::{FinalTimeOptions, NewtonOptions, solve_warm};
 use std::hint::black_box;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -26,16 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = x33_surrogate(mission)?;
     let tc = x33_terminal(mission)?;
     let init = x33_initial_state(&model)?;
-    let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
-    let base = solve_free_final_time(
-        &model,
-        &init,
-        tc.as_ref(),
-        target_energy_nd(),
-        T_F_GUESS_S,
-        Start::Cold(&guess),
-        &FinalTimeOptions::auto(30),
-    )?;
+    let base = x33_cold_solution(&model, &init, tc.as_ref(), &FinalTimeOptions::auto(30))?;
     let tf = base.final_time_s();
     let (mesh, y0) = base.remesh(&model, init.time_s, tf, m)?;
     let sol = solve_warm(&model, &init, tc.as_ref(), mesh, y0, &NewtonOptions::auto())?;

@@ -268,8 +268,8 @@ impl<TC: TerminalConditions + ?Sized> NewtonSystem for FreeTimeSystem<'_, TC> {
 mod tests {
     use super::*;
     use crate::example::{
-        COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_initial_state,
-        x33_surrogate, x33_terminal,
+        COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_cold_solution,
+        x33_initial_state, x33_surrogate, x33_terminal,
     };
     use crate::final_time::{FinalTimeMethod, FinalTimeOptions, Start, solve_free_final_time};
     use crate::newton::NewtonSystem;
@@ -286,17 +286,7 @@ mod tests {
         let init = x33_initial_state(&model).unwrap();
         let mut opts = FinalTimeOptions::auto(30);
         opts.cold_method = FinalTimeMethod::Secant;
-        let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
-        let sol = solve_free_final_time(
-            &model,
-            &init,
-            tc.as_ref(),
-            target_energy_nd(),
-            T_F_GUESS_S,
-            Start::Cold(&guess),
-            &opts,
-        )
-        .unwrap();
+        let sol = x33_cold_solution(&model, &init, tc.as_ref(), &opts).unwrap();
         let sys = FreeTimeSystem::new(
             &model,
             init.nd(&model),
@@ -424,32 +414,10 @@ mod tests {
     /// stretches) give the secant's extremal.
     #[test]
     fn bordered_two_stage_warm_cycles_match_the_secant() {
-        use crate::dynamics::{EndoModel, ModelParams, PhaseParams};
         use crate::testkit::*;
-        let one = x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT));
-        let (site, omega, north) = ksc();
+        let (_, _, north) = ksc();
         let staging_s = 150.0;
-        let (m_stage, _, _) = one.mass_throttle(staging_s);
-        let phase = |m0: f64, burn: Option<f64>| PhaseParams {
-            engine: x33_engine(),
-            engine_count: crate::example::ENGINE_COUNT,
-            aero: x33_aero().unwrap(),
-            initial_mass_kg: m0,
-            burn_time_s: burn,
-            throttle: 1.0,
-            acceleration_limit_m_s2: Some(ACCEL_LIMIT),
-        };
-        let model = EndoModel::new(ModelParams {
-            scales: *one.scales(),
-            atmosphere: std::sync::Arc::new(ascent_models::atmosphere::Us76::new()),
-            wind: std::sync::Arc::new(crate::dynamics::Calm),
-            earth_rotation_rad_s: omega,
-            surface_radius_m: site.radius_m(),
-            phases: vec![phase(LAUNCH_MASS_KG, Some(staging_s)), phase(m_stage - 3000.0, None)],
-            start_time_s: 0.0,
-            q_alpha_limit_pa_rad: Some(Q_ALPHA_LIMIT),
-        })
-        .unwrap();
+        let model = x33_two_stage_model(staging_s, 3000.0);
         let tc = ascent_modes::FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, north).unwrap();
         let j_star = crate::final_time::target_energy_nd(r_star(), 1.0 / r_star().sqrt());
         let init = initial_state();

@@ -301,6 +301,30 @@ pub const COLD_GUESS: (f64, f64) = (0.15, 2.0);
 /// A first guess of t_f for the secant search, mission s.
 pub const T_F_GUESS_S: f64 = 330.0;
 
+/// The cold-start optimum of `model` from `initial` to `terminal` (the §6.2 target energy):
+/// the [`COLD_GUESS`] vacuum guess, continuation and the final-time search of `opts` from
+/// [`T_F_GUESS_S`] (the reference solution of the benches, examples and tests).
+///
+/// # Errors
+/// The solver's error.
+pub fn x33_cold_solution<TC: ascent_modes::TerminalConditions + ?Sized>(
+    model: &EndoModel,
+    initial: &InitialState,
+    terminal: &TC,
+    opts: &crate::final_time::FinalTimeOptions,
+) -> Result<crate::solution::Solution, EndoError> {
+    let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
+    crate::final_time::solve_free_final_time(
+        model,
+        initial,
+        terminal,
+        target_energy_nd(),
+        T_F_GUESS_S,
+        crate::final_time::Start::Cold(&guess),
+        opts,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

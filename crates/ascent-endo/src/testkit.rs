@@ -67,6 +67,35 @@ pub fn x33_model_full(
     example::x33_model(X33Mission::I51_6, launch_mass_kg, q_alpha, accel_limit, wind).unwrap()
 }
 
+/// A two-stage variant of the full-limit [`x33_model`]: the same engine and aero, `dropped_kg`
+/// jettisoned at `staging_s` (the first stage burns for `staging_s`, the second to depletion).
+pub fn x33_two_stage_model(staging_s: f64, dropped_kg: f64) -> EndoModel {
+    use ascent_endo::dynamics::{ModelParams, PhaseParams};
+    let one = x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT));
+    let (site, omega, _) = ksc();
+    let (m_stage, _, _) = one.mass_throttle(staging_s);
+    let phase = |m0: f64, burn: Option<f64>| PhaseParams {
+        engine: x33_engine(),
+        engine_count: example::ENGINE_COUNT,
+        aero: x33_aero().unwrap(),
+        initial_mass_kg: m0,
+        burn_time_s: burn,
+        throttle: 1.0,
+        acceleration_limit_m_s2: Some(ACCEL_LIMIT),
+    };
+    EndoModel::new(ModelParams {
+        scales: *one.scales(),
+        atmosphere: Arc::new(ascent_models::atmosphere::Us76::new()),
+        wind: Arc::new(Calm),
+        earth_rotation_rad_s: omega,
+        surface_radius_m: site.radius_m(),
+        phases: vec![phase(LAUNCH_MASS_KG, Some(staging_s)), phase(m_stage - dropped_kg, None)],
+        start_time_s: 0.0,
+        q_alpha_limit_pa_rad: Some(Q_ALPHA_LIMIT),
+    })
+    .unwrap()
+}
+
 /// State after the 5 s vertical rise from the pad (§6.2), flown by the full-limit model.
 pub fn initial_state() -> InitialState {
     example::x33_initial_state(&x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT))).unwrap()

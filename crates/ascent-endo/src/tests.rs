@@ -522,31 +522,10 @@ fn warm_cycles_with_carried_factors_match_fresh_jacobians() {
 /// node and the free-t_f problem still converges from a cold start.
 #[test]
 fn two_stage_vehicle_stages_on_a_node_and_converges() {
-    use crate::dynamics::{ModelParams, PhaseParams};
-    let one = x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT));
-    let (site, omega, north) = ksc();
+    let (_, _, north) = ksc();
     let staging_s = 150.0;
-    let (m_stage, _, _) = one.mass_throttle(staging_s);
-    let phase = |m0: f64, burn: Option<f64>| PhaseParams {
-        engine: x33_engine(),
-        engine_count: crate::example::ENGINE_COUNT,
-        aero: x33_aero().unwrap(),
-        initial_mass_kg: m0,
-        burn_time_s: burn,
-        throttle: 1.0,
-        acceleration_limit_m_s2: Some(ACCEL_LIMIT),
-    };
-    let model = EndoModel::new(ModelParams {
-        scales: *one.scales(),
-        atmosphere: std::sync::Arc::new(ascent_models::atmosphere::Us76::new()),
-        wind: std::sync::Arc::new(crate::dynamics::Calm),
-        earth_rotation_rad_s: omega,
-        surface_radius_m: site.radius_m(),
-        phases: vec![phase(LAUNCH_MASS_KG, Some(staging_s)), phase(m_stage - 3000.0, None)],
-        start_time_s: 0.0,
-        q_alpha_limit_pa_rad: Some(Q_ALPHA_LIMIT),
-    })
-    .unwrap();
+    let model = x33_two_stage_model(staging_s, 3000.0);
+    let one = x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT));
     let init = initial_state();
     let mesh = Mesh::new(&model, init.time_s, 340.0, 40).unwrap();
     let sc = *model.scales();

@@ -137,10 +137,9 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
     assert_eq!(bad_hold.code, EXIT_INVALID, "{bad_hold:?}");
 }
 
-#[test]
-fn fly_perfect_wind_flies_a_library_pair_to_orbit() {
-    // The report's Table 3 setting from the command line: the vehicle flies the smoothed
-    // profile the guidance is told (pair 0 of the committed library).
+/// `ascent fly x33-i51.6.ron --json --wind-pair 0` with the committed library and the default
+/// attitude law; `perfect_wind`: `--perfect-wind`.
+fn fly_library_pair_0(perfect_wind: bool) -> serde_json::Value {
     let out = fly_execute(&FlyArgs {
         mission: mission_path("endo/x33-i51.6.ron"),
         json: true,
@@ -149,11 +148,18 @@ fn fly_perfect_wind_flies_a_library_pair_to_orbit() {
         hold: None,
         wind_pair: Some(0),
         wind_library: Some(mission_path("../winds/ksc-february-114.ron")),
-        perfect_wind: true,
+        perfect_wind,
         attitude: crate::cli::fly::AttitudeArg::NormalForce,
     });
     assert_eq!(out.code, EXIT_OK, "{out:?}");
-    let v = json_of(&out);
+    json_of(&out)
+}
+
+#[test]
+fn fly_perfect_wind_flies_a_library_pair_to_orbit() {
+    // The report's Table 3 setting from the command line: the vehicle flies the smoothed
+    // profile the guidance is told (pair 0 of the committed library).
+    let v = fly_library_pair_0(true);
     assert_eq!(v["converged"], true);
     assert_eq!(v["failed_cycles"], 0);
     assert_eq!(v["wind_pair"], 0);
@@ -163,19 +169,7 @@ fn fly_perfect_wind_flies_a_library_pair_to_orbit() {
 fn fly_wind_pair_told_not_flown_flies_to_orbit() {
     // `ascent fly x33-i51.6.ron --wind-pair 0`: the guidance told the smoothed profile, the
     // vehicle flying the raw one (default attitude law, guidance module doc "Winds").
-    let out = fly_execute(&FlyArgs {
-        mission: mission_path("endo/x33-i51.6.ron"),
-        json: true,
-        out: None,
-        j2: false,
-        hold: None,
-        wind_pair: Some(0),
-        wind_library: Some(mission_path("../winds/ksc-february-114.ron")),
-        perfect_wind: false,
-        attitude: crate::cli::fly::AttitudeArg::NormalForce,
-    });
-    assert_eq!(out.code, EXIT_OK, "{out:?}");
-    let v = json_of(&out);
+    let v = fly_library_pair_0(false);
     assert_eq!(v["converged"], true);
     assert_eq!(v["failed_cycles"], 0);
 }
