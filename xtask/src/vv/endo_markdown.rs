@@ -22,7 +22,7 @@ pub fn render(r: &EndoVvRecord) -> String {
     let w = &mut s;
     let _ = writeln!(
         w,
-        "# Endo-atmospheric V&V: the X-33 missions of §6.2–6.3 (Table 1 open loop, Table 2 closed loop without wind)\n"
+        "# Endo-atmospheric V&V: the X-33 missions of §6.2–6.3 (Table 1 open loop, Tables 2–3 closed loop without and with wind, told ≠ flown)\n"
     );
     let _ = writeln!(
         w,
@@ -273,8 +273,9 @@ fn table3(w: &mut String, r: &EndoVvRecord) {
          |qα| load-relief limiter; `ascent-sim` endo guidance doc, \"Winds\"). Our library is \
          synthetic (`fixtures/winds/PROVENANCE.md`), so the pairs are not the report's. A flight \
          that fails more than {} consecutive cycles is stopped (V&V run-time bound) and counts as \
-         not inserted; why the flights that do not insert fail (warm re-solves that start next \
-         to a switch of the |qα|-limited arc) is in the `ascent-sim` endo guidance doc, \
+         not inserted; why the flights that do not insert fail (warm re-solves that start with an \
+         O(1) defect where the 30-interval mesh under-resolves the costate, next to the \
+         |qα|-limited arc) is in the `ascent-sim` endo guidance doc, \
          \"Winds\". Min / mean / max over the flights that inserted; report values from its \
          Table 3.\n",
         TABLE3_PAIRS.start,

@@ -105,18 +105,30 @@
 //! ascent-sim --lib diag_wind_flight -- --ignored --nocapture`): the t = 20 s cycle converges
 //! (‖E‖ 7.5e-11; the flown state is 0.7 m and 1.3 m/s from its prediction), but re-meshed
 //! onto [21 s, t_f] the warm start begins with ‖E‖ = 1.14, 0.99 of it in one p_r row of
-//! interval 6, the interval after the last |qα|-limited node, where a one-second shift of a
-//! smooth solution gives O(1e-3); meshes of 31 and 32 intervals start at 1.77 and 3.50 at the
-//! same arc. A re-mesh that kept the previous node times (tried, not kept) moved the defect to
-//! the first interval (0.41, the arc entry). So the costate rate changes by O(50) (nd) for a
-//! small move of a midpoint next to the switch of the |qα|-limited arc (the zeroth-order
-//! constraint of §4.7 eqs. 35–41): Newton then crawls (σ = 2⁻⁷) and stops, the cold
-//! continuation stalls at ε ≈ 0.95–0.98, the vehicle flies the stale plan for 8 s and the
-//! next successful (cold) solve is on the long-arc branch (t_f 404.5 s), where the cycles
-//! fail again from 69 s. The α-root hints are not the cause (the same defects without them), nor
-//! the bordered t_f (the same failure with the secant warm start). Next steps: a treatment of
-//! the arc switch that keeps f smooth in y (a smooth saturation of α), or arc junctions kept
-//! on nodes.
+//! interval 6 (75–86 s, just after the |qα|-limited arc), where a one-second shift of a
+//! smooth solution gives O(1e-3). There p_r' peaks: −928 (nd) at the interval's midpoint
+//! against −481 and −522 at the neighbouring ones (α 0.3°, Φ 0.5°), so the 30-interval mesh
+//! under-resolves p_r and a shift of the nodes moves that peak between intervals. Meshes of 31
+//! and 32 intervals start at 1.77 and 3.50. A re-mesh that kept the previous node times (tried,
+//! not kept) leaves only the first interval new (|qα|-limited, p_r' ≈ −730) and starts at
+//! 0.41, a correction that p_r(0) alone could absorb, yet its Newton run stops too (line search
+//! failed at 0.39), so the residual is not smooth enough there for the modified Newton
+//! iteration. Newton crawls (σ = 2⁻⁷), the cold continuation stalls at ε ≈ 0.95–0.98, the
+//! vehicle flies the stale plan for 8 s and the next successful (cold) solve is on the
+//! long-arc branch (t_f 404.5 s), where the cycles fail again from 69 s. The α-root hints are
+//! not the cause (the same defects without them), nor the bordered t_f (the same failure with
+//! the secant warm start, before the bordered method existed), nor the Jacobian (a retry of
+//! the failed cycle with the forward-AD Jacobian, tried and not kept, fails alike: ‖E‖ 0.79).
+//! The resolution is: the same flight with 40 or 60 intervals (`ASCENT_DIAG_NODES=40`) inserts
+//! with 0 failed cycles (m_f 33,888.5 / 33,882.2 kg), and so does its told ≠ flown flight at 40.
+//! The told ≠ flown failure of x33-i51.6 pair 2 is the other mechanism, the drift onto the
+//! long-arc branch described above for the pure-1_b law: at 40 intervals it fails later (from
+//! ≈ 50 s) and pair 3 inserts at 370.3 s, 31,050.0 kg, with one failed cycle. Planning to a
+//! |qα| margin below the limit the limiter holds (tried, not kept) moves the failures between
+//! pairs instead of removing them: planned at 0.95 Q_α pair 3 inserts at 33,992.3 kg but pair 2
+//! fails from ≈ 104 s; at 0.90 Q_α pair 2 inserts (34,185.0 kg) and pair 3 fails. Next steps: a
+//! mesh refined where p_r' varies fast (at the same 30 nodes, for the cycle-time target), and
+//! a plan with a margin below the |qα| limit or a wind estimate for the told ≠ flown drift.
 
 use std::time::Instant;
 
