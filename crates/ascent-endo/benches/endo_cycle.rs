@@ -3,7 +3,10 @@
 //! vehicle's state 1 s later, and the call the closed loop makes — `solve_free_final_time`
 //! warm-started from the previous solution (re-mesh at ε = 1, one Newton run on (Y, t_f) with
 //! the §6.1 condition J = J* bordered onto the system, `ascent_endo::bordered`) — at two points
-//! of the flight (t = 5 s, the start of guidance, and t = 100 s);
+//! of the flight (t = 5 s, the start of guidance, and t = 100 s), on the uniform mesh and on
+//! the graded mesh the closed loop flies (`warm_cycle_M30_graded`: the density of
+//! `ascent_sim::setup::endo::CLOSED_LOOP_MESH_GRADING`, twice the nodes per second before
+//! 150 s);
 //! (b) the **cold solve** (§5.4 vacuum guess, density continuation, secant) at 30 and 100
 //! nodes. Target of issue #4: (a) ≤ 1 ms median on the 2-core dev machine.
 
@@ -12,7 +15,7 @@ use ascent_endo::example::{
     x33_surrogate, x33_terminal,
 };
 use ascent_endo::{
-    EndoModel, FinalTimeOptions, InitialState, Solution, Start, solve_free_final_time,
+    EndoModel, FinalTimeOptions, InitialState, MeshGrading, Solution, Start, solve_free_final_time,
 };
 use ascent_modes::TerminalConditions;
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -26,18 +29,17 @@ fn solve(
     tf_guess: f64,
     start: Start<'_>,
     m: usize,
+    grading: Option<MeshGrading>,
 ) -> Solution {
-    solve_free_final_time(
-        model,
-        init,
-        tc,
-        target_energy_nd(),
-        tf_guess,
-        start,
-        &FinalTimeOptions::auto(m),
-    )
-    .expect("the X-33 example mission converges")
+    let mut opts = FinalTimeOptions::auto(m);
+    opts.mesh_grading = grading;
+    solve_free_final_time(model, init, tc, target_energy_nd(), tf_guess, start, &opts)
+        .expect("the X-33 example mission converges")
 }
+
+/// The closed loop's mesh density (the value of `ascent_sim`'s `CLOSED_LOOP_MESH_GRADING`,
+/// which this crate cannot import).
+const GRADED: MeshGrading = MeshGrading { dense_until_s: 150.0, density_ratio: 2.0 };
 
 fn bench(c: &mut Criterion) {
     let mission = X33Mission::I51_6;
@@ -45,39 +47,45 @@ fn bench(c: &mut Criterion) {
     let tc = x33_terminal(mission).expect("terminal");
     let init = x33_initial_state(&model).expect("rise");
     let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
-    let cold30 = solve(&model, tc.as_ref(), &init, T_F_GUESS_S, Start::Cold(&guess), 30);
-
     let mut g = c.benchmark_group("endo_cycle");
     g.warm_up_time(Duration::from_secs(2)).measurement_time(Duration::from_secs(8));
-    for t_prev in [init.time_s, 100.0] {
-        // The previous cycle's solution starts at t_prev (from the flight's state there).
-        let prev = if t_prev == init.time_s {
-            cold30.clone()
-        } else {
-            let s = cold30.interpolated_state(t_prev);
-            solve(&model, tc.as_ref(), &s, cold30.final_time_s(), Start::Warm(&cold30), 30)
-        };
-        let next = prev.interpolated_state(t_prev + 1.0);
-        let check = solve(&model, tc.as_ref(), &next, prev.final_time_s(), Start::Warm(&prev), 30);
-        eprintln!(
-            "warm cycle at t = {:.0} s: {} Newton iterations, {} secant steps, t_f {:.3} s",
-            next.time_s,
-            check.counters.newton_iterations,
-            check.counters.final_time_iterations,
-            check.final_time_s()
-        );
-        g.bench_function(format!("warm_cycle_M30/t{:.0}", t_prev), |b| {
-            b.iter(|| {
-                solve(
-                    &model,
-                    tc.as_ref(),
-                    black_box(&next),
-                    prev.final_time_s(),
-                    Start::Warm(&prev),
-                    30,
-                )
-            })
-        });
+    for (name, grading) in [("warm_cycle_M30", None), ("warm_cycle_M30_graded", Some(GRADED))] {
+        let cold30 =
+            solve(&model, tc.as_ref(), &init, T_F_GUESS_S, Start::Cold(&guess), 30, grading);
+        for t_prev in [init.time_s, 100.0] {
+            // The previous cycle's solution starts at t_prev (from the flight's state there).
+            let prev = if t_prev == init.time_s {
+                cold30.clone()
+            } else {
+                let s = cold30.interpolated_state(t_prev);
+                let tf = cold30.final_time_s();
+                solve(&model, tc.as_ref(), &s, tf, Start::Warm(&cold30), 30, grading)
+            };
+            let next = prev.interpolated_state(t_prev + 1.0);
+            let tf = prev.final_time_s();
+            let check = solve(&model, tc.as_ref(), &next, tf, Start::Warm(&prev), 30, grading);
+            eprintln!(
+                "{name} at t = {:.0} s: {} Newton iterations ({} Jacobians), {} secant steps, t_f {:.3} s",
+                next.time_s,
+                check.counters.newton_iterations,
+                check.counters.jacobian_evals,
+                check.counters.final_time_iterations,
+                check.final_time_s()
+            );
+            g.bench_function(format!("{name}/t{:.0}", t_prev), |b| {
+                b.iter(|| {
+                    solve(
+                        &model,
+                        tc.as_ref(),
+                        black_box(&next),
+                        tf,
+                        Start::Warm(&prev),
+                        30,
+                        grading,
+                    )
+                })
+            });
+        }
     }
     g.finish();
 
@@ -88,7 +96,8 @@ fn bench(c: &mut Criterion) {
     for m in [30usize, 100] {
         g.bench_function(format!("cold_solve/M{m}"), |b| {
             b.iter(|| {
-                solve(&model, tc.as_ref(), black_box(&init), T_F_GUESS_S, Start::Cold(&guess), m)
+                let start = Start::Cold(&guess);
+                solve(&model, tc.as_ref(), black_box(&init), T_F_GUESS_S, start, m, None)
             })
         });
     }

@@ -41,7 +41,7 @@ use crate::dynamics::EndoModel;
 use crate::error::EndoError;
 use crate::newton::{NewtonReport, NewtonState, Termination};
 use crate::solution::{KeptFactors, Solution, SolveCounters};
-use crate::transcription::{Mesh, NY};
+use crate::transcription::{Mesh, MeshGrading, NY};
 use ascent_modes::TerminalConditions;
 
 /// J* = 1/r* − V*²/2 (nd) of a target radius r* (R₀) and speed V* (√(R₀g₀)).
@@ -79,6 +79,9 @@ pub struct FinalTimeOptions {
     /// secant by default (module doc: the bordered run from the continuation's t_f guess is
     /// less robust).
     pub cold_method: FinalTimeMethod,
+    /// Node density of every mesh of the search (cold start and warm re-meshes; `None`:
+    /// uniform per phase piece, [`Mesh::new`]).
+    pub mesh_grading: Option<MeshGrading>,
 }
 
 impl FinalTimeOptions {
@@ -94,6 +97,7 @@ impl FinalTimeOptions {
             continuation: ContinuationOptions::auto(),
             warm_method: FinalTimeMethod::Bordered,
             cold_method: FinalTimeMethod::Secant,
+            mesh_grading: None,
         }
     }
 }
@@ -159,7 +163,8 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
     // The first point: a warm re-mesh at the guessed t_f, or the cold continuation there.
     let first = match start {
         Start::Cold(g) => {
-            let mesh = Mesh::new(model, t0, t_f_guess_s, opts.n_intervals)?;
+            let grading = opts.mesh_grading.as_ref();
+            let mesh = Mesh::graded(model, t0, t_f_guess_s, opts.n_intervals, grading)?;
             let y = linear_guess(model, &mesh, initial, g);
             let s = solve_with_continuation(model, initial, terminal, mesh, y, &opts.continuation)?;
             add_counters(&mut total, &s.counters);
@@ -178,7 +183,9 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         let (mesh, y, hints) = match (&first, start) {
             (Some(s), _) => (s.mesh.clone(), s.y.clone(), Vec::new()),
             (None, Start::Warm(p)) => {
-                let (mesh, y) = p.remesh(model, t0, t_f_guess_s, opts.n_intervals)?;
+                let grading = opts.mesh_grading.as_ref();
+                let (mesh, y) =
+                    p.remesh_graded(model, t0, t_f_guess_s, opts.n_intervals, grading)?;
                 let hints = p.remesh_hints(model, t0, t_f_guess_s, &mesh);
                 (mesh, y, hints)
             }
@@ -338,7 +345,8 @@ fn secant<TC: TerminalConditions + ?Sized>(
     let t0 = initial.time_s;
     let nopts = &opts.continuation.newton;
     let mut solve_at = |tf: f64, prev: &Solution| -> Result<Solution, EndoError> {
-        let (mesh, y) = prev.remesh(model, t0, tf, opts.n_intervals)?;
+        let grading = opts.mesh_grading.as_ref();
+        let (mesh, y) = prev.remesh_graded(model, t0, tf, opts.n_intervals, grading)?;
         solve_warm_partial(model, initial, terminal, mesh, y, nopts, &mut state)
     };
     let limit = |tf_old: f64, tf_new: f64| {

@@ -24,6 +24,7 @@
 //! | max-q throttle feedback (closed-loop, for the simulator) | §4.7 (49)–(52) | [`control::max_q_throttle`] |
 //! | costate equations p' = −∂H/∂x by forward-mode AD (App. A's content) | §4.6 (21)–(23), App. A | [`costate`] |
 //! | midpoint defects E_k, k = 1..M, boundary rows, non-uniform steps | §5.1 (4)–(8) corrected, §6.1 | [`transcription`] |
+//! | graded meshes (denser in the atmosphere, [`MeshGrading`], [`FinalTimeOptions::mesh_grading`]; ours, not the report's) | — | [`transcription`] |
 //! | modified Newton, σ = 2^−i line search | §5.2 (10)–(12) | [`newton`] |
 //! | sparse LU (faer, symbolic reuse) and banded elimination | §5.3 | [`linear`] |
 //! | density continuation, vacuum guess | §5.4 (19) | [`continuation`] |
@@ -149,7 +150,7 @@ pub use linear::{BandedSolver, BlockSolver, LinearError, LinearSolverKind, Spars
 pub use newton::{NewtonOptions, NewtonReport, NewtonState, Termination};
 pub use rise::vertical_rise;
 pub use solution::{GuidanceCommand, NodeSolution, Solution, SolveCounters};
-pub use transcription::{BlockJacobian, FdSystem, JacobianMethod, Mesh};
+pub use transcription::{BlockJacobian, FdSystem, JacobianMethod, Mesh, MeshGrading};
 
 #[cfg(test)]
 mod testkit;

@@ -8,7 +8,7 @@ use crate::dynamics::EndoModel;
 use crate::error::EndoError;
 use crate::linear::BandedSolver;
 use crate::newton::NewtonReport;
-use crate::transcription::{Mesh, NY};
+use crate::transcription::{Mesh, MeshGrading, NY};
 use nalgebra::Vector3;
 
 /// One node of the solution, SI except the costates (nd, §4.4 scaling).
@@ -247,7 +247,19 @@ impl Solution {
         tf_s: f64,
         n_intervals: usize,
     ) -> Result<(Mesh, Vec<f64>), EndoError> {
-        let mesh = Mesh::new(model, t0_s, tf_s, n_intervals)?;
+        self.remesh_graded(model, t0_s, tf_s, n_intervals, None)
+    }
+
+    /// As [`Self::remesh`] onto a mesh with the node density of `grading` ([`Mesh::graded`]).
+    pub fn remesh_graded(
+        &self,
+        model: &EndoModel,
+        t0_s: f64,
+        tf_s: f64,
+        n_intervals: usize,
+        grading: Option<&MeshGrading>,
+    ) -> Result<(Mesh, Vec<f64>), EndoError> {
+        let mesh = Mesh::graded(model, t0_s, tf_s, n_intervals, grading)?;
         let old_t = self.mesh.times_nd();
         let mut y = Vec::with_capacity(NY * (mesh.n_intervals() + 1));
         for &t in mesh.times_nd() {

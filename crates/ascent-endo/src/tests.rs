@@ -633,3 +633,35 @@ fn x33_wind_case_warm_starts_from_calm_solution() {
         "the wind must change the optimum"
     );
 }
+
+/// A graded mesh (`MeshGrading`): the dense part has `density_ratio` times shorter steps than
+/// the rest (one interval may straddle the switch), the staging time of a two-stage vehicle is
+/// a node, the ends are exact, and `density_ratio = 1` gives the uniform mesh bit for bit.
+#[test]
+fn graded_mesh_has_the_stated_density_and_keeps_staging_on_a_node() {
+    use crate::transcription::MeshGrading;
+    let staging_s = 150.0;
+    let model = x33_two_stage_model(staging_s, 3000.0);
+    let sc = *model.scales();
+    let grading = MeshGrading { dense_until_s: 100.0, density_ratio: 2.0 };
+    let mesh = Mesh::graded(&model, 5.0, 340.0, 30, Some(&grading)).unwrap();
+    let t: Vec<f64> = mesh.times_nd().iter().map(|&x| sc.dim_time(x)).collect();
+    assert_eq!(t.len(), 31);
+    assert!((t[0] - 5.0).abs() < 1e-9 && (t[30] - 340.0).abs() < 1e-9);
+    assert!(t.iter().any(|&x| (x - staging_s).abs() < 1e-9), "staging time is not a node");
+    let steps: Vec<(f64, f64)> = t.windows(2).map(|w| (w[0], w[1] - w[0])).collect();
+    let dense: Vec<f64> =
+        steps.iter().filter(|(a, h)| a + h <= 100.0 + 1e-9).map(|s| s.1).collect();
+    let after: Vec<f64> = steps.iter().filter(|(a, _)| *a >= 150.0 - 1e-9).map(|s| s.1).collect();
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    assert!(dense.len() >= 5 && after.len() >= 5);
+    let ratio = mean(&after) / mean(&dense);
+    assert!((ratio - 2.0).abs() < 0.25, "step ratio {ratio}");
+    let flat = MeshGrading { dense_until_s: 100.0, density_ratio: 1.0 };
+    assert_eq!(
+        Mesh::graded(&model, 5.0, 340.0, 30, Some(&flat)).unwrap(),
+        Mesh::new(&model, 5.0, 340.0, 30).unwrap()
+    );
+    let bad = MeshGrading { dense_until_s: 100.0, density_ratio: 0.5 };
+    assert!(Mesh::graded(&model, 5.0, 340.0, 30, Some(&bad)).is_err());
+}

@@ -52,6 +52,59 @@ pub enum JacobianMethod {
 /// Relative step of the central differences: δ_j = FD_REL_STEP·(1 + |y_j|).
 pub const FD_REL_STEP: f64 = 1e-6;
 
+/// A node density tied to mission time: `density_ratio` times more nodes per second before
+/// `dense_until_s` than after it (the atmospheric part of the ascent, where the costate rates
+/// vary fastest, against the near-vacuum part). Because it is tied to mission time, not to
+/// the mesh's own [t₀, t_f], the nodes of consecutive closed-loop cycles move by about the
+/// one-second shift of t₀, as on a uniform mesh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshGrading {
+    /// End of the dense part, mission s.
+    /// ```text
+    /// finite
+    /// ```
+    pub dense_until_s: f64,
+    /// Nodes per second in the dense part / in the rest.
+    /// ```text
+    /// finite, >= 1
+    /// ```
+    pub density_ratio: f64,
+}
+
+impl MeshGrading {
+    /// ∫ density dt over [a_s, b_s].
+    fn weight(&self, a_s: f64, b_s: f64) -> f64 {
+        let split = self.dense_until_s.clamp(a_s, b_s);
+        (split - a_s) * self.density_ratio + (b_s - split)
+    }
+
+    /// The time in [a_s, b_s] at which ∫_a density = `w` (0 ≤ w ≤ weight(a, b)).
+    fn time_at_weight(&self, a_s: f64, b_s: f64, w: f64) -> f64 {
+        let split = self.dense_until_s.clamp(a_s, b_s);
+        let w_dense = (split - a_s) * self.density_ratio;
+        let t = if w <= w_dense { a_s + w / self.density_ratio } else { split + (w - w_dense) };
+        t.clamp(a_s, b_s)
+    }
+
+    fn validate(&self) -> Result<(), EndoError> {
+        if !self.dense_until_s.is_finite() {
+            return Err(EndoError::InvalidParameter {
+                name: "mesh grading dense_until_s",
+                value: self.dense_until_s,
+                allowed: "finite",
+            });
+        }
+        if !(self.density_ratio.is_finite() && self.density_ratio >= 1.0) {
+            return Err(EndoError::InvalidParameter {
+                name: "mesh grading density_ratio",
+                value: self.density_ratio,
+                allowed: "finite, >= 1",
+            });
+        }
+        Ok(())
+    }
+}
+
 /// The time mesh t₀ < … < t_M (nd time), staging times on nodes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {
@@ -68,6 +121,24 @@ impl Mesh {
         tf_s: f64,
         n_intervals: usize,
     ) -> Result<Self, EndoError> {
+        Self::graded(model, t0_s, tf_s, n_intervals, None)
+    }
+
+    /// As [`Mesh::new`], with the node density of `grading` (`None`: uniform in each phase
+    /// piece): each piece gets a share of the intervals proportional to its ∫ density dt, and
+    /// its nodes equidistribute ∫ density dt.
+    pub fn graded(
+        model: &EndoModel,
+        t0_s: f64,
+        tf_s: f64,
+        n_intervals: usize,
+        grading: Option<&MeshGrading>,
+    ) -> Result<Self, EndoError> {
+        if let Some(g) = grading {
+            g.validate()?;
+        }
+        let uniform = MeshGrading { dense_until_s: f64::NEG_INFINITY, density_ratio: 1.0 };
+        let g = grading.unwrap_or(&uniform);
         if !(t0_s.is_finite() && tf_s.is_finite() && tf_s > t0_s) {
             return Err(EndoError::InvalidParameter {
                 name: "final time (s) (must exceed the initial time)",
@@ -86,19 +157,18 @@ impl Mesh {
                 allowed: ">= max(2, number of phase pieces)",
             });
         }
-        let total = tf_s - t0_s;
+        let weight = |i: usize| g.weight(breaks[i], breaks[i + 1]);
+        let total = g.weight(t0_s, tf_s);
         let mut counts: Vec<usize> = (0..pieces)
-            .map(|i| {
-                (((breaks[i + 1] - breaks[i]) / total * n_intervals as f64).round() as usize).max(1)
-            })
+            .map(|i| ((weight(i) / total * n_intervals as f64).round() as usize).max(1))
             .collect();
         // Adjust to the exact total on the longest pieces.
         while counts.iter().sum::<usize>() != n_intervals {
             let sum: usize = counts.iter().sum();
             let imax = (0..pieces)
                 .max_by(|&a, &b| {
-                    let la = (breaks[a + 1] - breaks[a]) / counts[a] as f64;
-                    let lb = (breaks[b + 1] - breaks[b]) / counts[b] as f64;
+                    let la = weight(a) / counts[a] as f64;
+                    let lb = weight(b) / counts[b] as f64;
                     if sum < n_intervals { la.total_cmp(&lb) } else { lb.total_cmp(&la) }
                 })
                 .unwrap_or(0);
@@ -114,8 +184,17 @@ impl Mesh {
         let mut t = vec![sc.nd_time(t0_s)];
         for i in 0..pieces {
             let (a, b) = (breaks[i], breaks[i + 1]);
+            let w = weight(i);
             for j in 1..=counts[i] {
-                t.push(sc.nd_time(a + (b - a) * j as f64 / counts[i] as f64));
+                // The uniform formula exactly as before grading existed (bit-identical meshes).
+                let tj = if g.density_ratio == 1.0 {
+                    a + (b - a) * j as f64 / counts[i] as f64
+                } else if j == counts[i] {
+                    b
+                } else {
+                    g.time_at_weight(a, b, w * j as f64 / counts[i] as f64)
+                };
+                t.push(sc.nd_time(tj));
             }
         }
         Ok(Self { t_nd: t })

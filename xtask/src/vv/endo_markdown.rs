@@ -155,9 +155,10 @@ pub fn render(r: &EndoVvRecord) -> String {
             w,
             "\n## Table 2: closed loop without wind (§6.3)\n\n`ascent_sim::run::fly` of each mission \
              file (the code path of `ascent fly`): lift-off from the pad, the 5 s vertical rise, then \
-             the endo guidance at 1 Hz with 30 nodes, warm-started from the previous cycle (a cold \
-             start with continuation at the first cycle only), attitude from the solution's 1_b at its \
-             nodes, the engine cut off at the solved t_f, the last 10 s flown on the last solution; \
+             the endo guidance at 1 Hz with 30 nodes (graded: twice the nodes per second before \
+             150 s, `ascent_sim::setup::endo::CLOSED_LOOP_MESH_GRADING`), warm-started from the \
+             previous cycle (a cold start with continuation at the first cycle only), attitude by \
+             the default law (`normal-force`, Table 3), the engine cut off at the solved t_f, the last 10 s flown on the last solution; \
              100 Hz RK4 through US-76 with the surrogate's aerodynamics, inverse-square gravity, the \
              propellant load enforced; q ≤ 18,194.4 Pa (eq. 18) by the throttle feedback of §4.7 \
              eqs. (49)–(52) at every step, T ≤ 4 g by eq. (42), |qα| ≤ 626.74 N·rad/m² in the \
@@ -273,9 +274,9 @@ fn table3(w: &mut String, r: &EndoVvRecord) {
          |qα| load-relief limiter; `ascent-sim` endo guidance doc, \"Winds\"). Our library is \
          synthetic (`fixtures/winds/PROVENANCE.md`), so the pairs are not the report's. A flight \
          that fails more than {} consecutive cycles is stopped (V&V run-time bound) and counts as \
-         not inserted; why the flights that do not insert fail (warm re-solves that start with an \
-         O(1) defect where the 30-interval mesh under-resolves the costate, next to the \
-         |qα|-limited arc) is in the `ascent-sim` endo guidance doc, \
+         not inserted; the closed-loop solves run on the graded 30-node mesh \
+         (`ascent_sim::setup::endo::CLOSED_LOOP_MESH_GRADING`: twice the nodes per second before \
+         150 s); why flights that do not insert fail is in the `ascent-sim` endo guidance doc, \
          \"Winds\". Min / mean / max over the flights that inserted; report values from its \
          Table 3.\n",
         TABLE3_PAIRS.start,

@@ -72,20 +72,25 @@
 //! pair's smoothed profile resampled to 1 km ([`crate::setup::endo::GUIDANCE_WIND_STEP_M`],
 //! FD Jacobian, [`crate::setup::endo::EndoSetup::final_time_options`]).
 //!
-//! Measured by `cargo xtask vv endo` (`docs/vv/endo.md`, pairs 0–9 of
-//! `fixtures/winds/ksc-february-114.ron` on each of the three missions, Q_α = 1671.32 Pa·rad,
-//! eq. 19):
+//! The closed-loop solves run on a graded mesh, twice the nodes per second before 150 s
+//! ([`crate::setup::endo::CLOSED_LOOP_MESH_GRADING`], why below). Measured by
+//! `cargo xtask vv endo` (`docs/vv/endo.md`, pairs 0–9 of `fixtures/winds/ksc-february-114.ron`
+//! on each of the three missions, Q_α = 1671.32 Pa·rad, eq. 19):
 //! - **perfect knowledge** (the report's Table 3 setting, §6.3: the vehicle flies the smoothed
-//!   profile the guidance is told): 29 of 30 flights insert, each with 0 failed cycles,
-//!   |Δr| ≤ 1.5 mm, ΔV 0.010–0.011 m/s, peak |qα| = 1671.3 Pa·rad (the limit; the report:
-//!   up to +1.1 %); x33-i51.6-raan-104 pair 7 does not insert (below);
+//!   profile the guidance is told): **30 of 30** flights insert, each with 0 failed cycles,
+//!   |Δr| ≤ 1.4 mm, ΔV ≤ 0.011 m/s, peak |qα| = 1671.3 Pa·rad (the limit; the report: up to
+//!   +1.1 %);
 //! - **told ≠ flown** (the guidance told the smoothed profile, the vehicle flying the raw one
 //!   about 2 h later, the report's untabulated "correlated but not exactly the same" case):
-//!   28 of 30 insert, each with 0 failed cycles and peak |qα| at the limit; x33-i51.6 pair 2
-//!   (failures from 30 s) and x33-i51.6-raan-104 pair 7 (from 21 s, as with perfect knowledge)
-//!   do not; two that insert fly a long |qα|-limited arc and lose mass (x33-i51.6 pair 3:
-//!   t_f 359.4 s, m_f 32,637.8 kg against 345.8 s, 34,214.4 kg with perfect knowledge;
-//!   x33-i28.5 pair 2: 31,712.0 against 34,777.6 kg).
+//!   28 of 30 insert, each with 0 failed cycles, peak |qα| at the limit, final mass within
+//!   328 kg of the same pair with perfect knowledge (x33-i28.5 pair 2: 34,456.3 against
+//!   34,784.1 kg); x33-i51.6 pairs 2 and 3 do not insert (guidance lost at 64 and 71 s: the
+//!   drift described below).
+//!
+//! On the uniform 30-node mesh (the same V&V before the grading): perfect knowledge 29/30
+//! (x33-i51.6-raan-104 pair 7 lost), told ≠ flown 28/30 (x33-i51.6 pair 2 and
+//! x33-i51.6-raan-104 pair 7 lost; x33-i51.6 pair 3 and x33-i28.5 pair 2 inserted 1.6 t and
+//! 3.1 t light on a long |qα|-limited arc).
 //!
 //! With the report's pure-1_b law ([`AttitudeLaw::Nodes`]) the perfect-knowledge flights all
 //! inserted but their |qα| peaks exceeded the limit by 2.4–17 % (the plan holds the limit at
@@ -99,8 +104,8 @@
 //! [`crate::setup::sensed_wind::BiasedWind`]) is not used in the tables: on x33-i51.6 pair 2
 //! told ≠ flown it fails earlier (from 18 s).
 //!
-//! **Why the flights that do not insert fail** (x33-i51.6-raan-104 pair 7, perfect knowledge,
-//! per-cycle traces of `ASCENT_ENDO_TRACE=1 ASCENT_DIAG_PAIR=7 ASCENT_DIAG_PERFECT=smoothed
+//! **Why the uniform mesh lost x33-i51.6-raan-104 pair 7** (perfect knowledge; measured before
+//! the grading with the per-cycle traces of `ASCENT_ENDO_TRACE=1 ASCENT_DIAG_PAIR=7 ASCENT_DIAG_PERFECT=smoothed
 //! ASCENT_DIAG_MISSION=endo/x33-i51.6-raan-104.ron ASCENT_DIAG_MAX_FAILURES=1 cargo test -p
 //! ascent-sim --lib diag_wind_flight -- --ignored --nocapture`): the t = 20 s cycle converges
 //! (‖E‖ 7.5e-11; the flown state is 0.7 m and 1.3 m/s from its prediction), but re-meshed
@@ -119,16 +124,20 @@
 //! not the cause (the same defects without them), nor the bordered t_f (the same failure with
 //! the secant warm start, before the bordered method existed), nor the Jacobian (a retry of
 //! the failed cycle with the forward-AD Jacobian, tried and not kept, fails alike: ‖E‖ 0.79).
-//! The resolution is: the same flight with 40 or 60 intervals (`ASCENT_DIAG_NODES=40`) inserts
-//! with 0 failed cycles (m_f 33,888.5 / 33,882.2 kg), and so does its told ≠ flown flight at 40.
-//! The told ≠ flown failure of x33-i51.6 pair 2 is the other mechanism, the drift onto the
-//! long-arc branch described above for the pure-1_b law: at 40 intervals it fails later (from
-//! ≈ 50 s) and pair 3 inserts at 370.3 s, 31,050.0 kg, with one failed cycle. Planning to a
-//! |qα| margin below the limit the limiter holds (tried, not kept) moves the failures between
-//! pairs instead of removing them: planned at 0.95 Q_α pair 3 inserts at 33,992.3 kg but pair 2
-//! fails from ≈ 104 s; at 0.90 Q_α pair 2 inserts (34,185.0 kg) and pair 3 fails. Next steps: a
-//! mesh refined where p_r' varies fast (at the same 30 nodes, for the cycle-time target), and
-//! a plan with a margin below the |qα| limit or a wind estimate for the told ≠ flown drift.
+//! The resolution is: the same flight with 40 or 60 uniform intervals (`ASCENT_DIAG_NODES=40`)
+//! inserts with 0 failed cycles (m_f 33,888.5 / 33,882.2 kg), and so does its told ≠ flown
+//! flight at 40; hence the graded 30-node mesh, with about the 40-node step in the atmosphere
+//! (pair 7 now inserts in both settings).
+//!
+//! **Why x33-i51.6 pairs 2 and 3 (told ≠ flown) still fail**: the other mechanism, the drift
+//! onto the long-arc branch described above for the pure-1_b law (the plan holds the |qα|
+//! limit against a wind error it does not see). Finer meshes do not remove it: at 40 uniform
+//! intervals pair 2 fails later (from ≈ 50 s) and pair 3 inserts at 370.3 s, 31,050.0 kg, with
+//! one failed cycle. Planning to a |qα| margin below the limit the limiter holds (tried, not
+//! kept) moves the failures between pairs instead of removing them (uniform mesh): planned at
+//! 0.95 Q_α pair 3 inserts at 33,992.3 kg but pair 2 fails from ≈ 104 s; at 0.90 Q_α pair 2
+//! inserts (34,185.0 kg) and pair 3 fails. Next step: a wind estimate in the plan (the told wind corrected along the flight;
+//! the simple sensed-wind bias above fails earlier).
 
 use std::time::Instant;
 
@@ -362,7 +371,8 @@ impl EndoGuidance {
             && prev.final_time_s() > t_s
         {
             for k in 0..=self.options.mesh_retries {
-                match self.setup.solve_warm(prev, t_s, r, v, m, n + k) {
+                match self.setup.solve_warm(prev, t_s, r, v, m, self.setup.closed_loop_mesh(n + k))
+                {
                     Ok(s) => return Ok((s, CycleKind::Warm)),
                     Err(e) => {
                         if std::env::var_os("ASCENT_ENDO_TRACE").is_some() {
@@ -376,7 +386,15 @@ impl EndoGuidance {
         let hint = self.last.as_ref().map(Solution::final_time_s).filter(|&tf| tf > t_s);
         let s = self
             .setup
-            .solve_cold(t_s, r, v, m, status.core_propellant_kg, n, hint)
+            .solve_cold(
+                t_s,
+                r,
+                v,
+                m,
+                status.core_propellant_kg,
+                self.setup.closed_loop_mesh(n),
+                hint,
+            )
             .map_err(endo_failure)?;
         Ok((s, CycleKind::Cold))
     }

@@ -20,7 +20,7 @@ use crate::config::MissionConfig;
 use crate::flight::{SimTime, simulate};
 use crate::guidance::VerticalRise;
 use crate::output::{ArcKind, ArcSummary, Column, Command, OutputError, RunSummary, Table, names};
-use crate::setup::endo_setup;
+use crate::setup::{MeshSpec, endo_setup};
 
 /// The open-loop endo plan of a mission.
 #[derive(Debug, Clone)]
@@ -103,7 +103,15 @@ pub fn plan_endo(
     let start = Instant::now();
     let n = setup.plan_nodes;
     let solution = setup
-        .solve_cold(fs.t_s, &fs.r_eci_m, &fs.v_eci_m_s, fs.mass_kg, propellant_kg, n, None)
+        .solve_cold(
+            fs.t_s,
+            &fs.r_eci_m,
+            &fs.v_eci_m_s,
+            fs.mass_kg,
+            propellant_kg,
+            MeshSpec::uniform(n),
+            None,
+        )
         .map_err(|source| RunError::EndoSolve { file: file.clone(), source })?;
     let wall_time_s = start.elapsed().as_secs_f64();
     let dcm_eci_p = setup.dcm_p_eci.transpose();

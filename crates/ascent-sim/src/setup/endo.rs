@@ -42,9 +42,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use ascent_endo::{
-    Calm, EndoError, EndoModel, FinalTimeOptions, InitialState as InitialStateP, ModelParams,
-    PhaseParams, ProfileWind, Solution, Start, VacuumGuess, WindField, solve_free_final_time,
-    target_energy_nd,
+    Calm, EndoError, EndoModel, FinalTimeOptions, InitialState as InitialStateP, MeshGrading,
+    ModelParams, PhaseParams, ProfileWind, Solution, Start, VacuumGuess, WindField,
+    solve_free_final_time, target_energy_nd,
 };
 use ascent_frames::launch::{earth_rotation_in, north_pole_in, orbit_normal_eci};
 use ascent_frames::{Dcm, Eci, Plumbline, Scales};
@@ -97,6 +97,37 @@ pub const ENERGY_TOLERANCE_ND: f64 = 1e-7;
 pub const COLD_FINAL_TIME_OFFSETS_S: [f64; 8] =
     [0.0, -10.0, -20.0, -30.0, -45.0, -60.0, 10.0, 20.0];
 
+/// Node density of the closed-loop solves ([`EndoSetup::closed_loop_mesh`]): twice as many
+/// nodes per second before 150 s of mission time as after (with the mission's 30 nodes and a
+/// ≈ 340 s ascent: ≈ 8 s steps in the atmosphere, ≈ 16 s in near vacuum, instead of ≈ 11 s).
+/// Why: on the uniform 30-node mesh the costate rate p_r' peaks inside one interval of the
+/// atmospheric ascent (−928 against −481 / −522 at the neighbouring midpoints, nd) and the
+/// one-second shift of each warm re-mesh moves that peak between intervals; one wind flight
+/// (x33-i51.6-raan-104, pair 7) lost its guidance that way, and flew with 0 failed cycles at 40
+/// or 60 uniform intervals (guidance doc "Winds"). 150 s covers the atmospheric part of the
+/// X-33 ascent (q below ≈ 1 kPa after it) and ratio 2 gives there about the step of 40 uniform
+/// nodes, at the cost of 30. One setting, chosen on those grounds and not swept: the measured
+/// effect on all flights is in `docs/vv/endo.md`. The open-loop plan (`ascent plan`, Table 1)
+/// stays on the report's uniform mesh.
+pub const CLOSED_LOOP_MESH_GRADING: MeshGrading =
+    MeshGrading { dense_until_s: 150.0, density_ratio: 2.0 };
+
+/// The mesh of one solve: the number of intervals and the node density.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshSpec {
+    /// Intervals M.
+    pub n_intervals: usize,
+    /// Node density (`None`: uniform per phase piece, the report's mesh).
+    pub grading: Option<MeshGrading>,
+}
+
+impl MeshSpec {
+    /// `n_intervals` uniform intervals (per phase piece).
+    pub fn uniform(n_intervals: usize) -> Self {
+        Self { n_intervals, grading: None }
+    }
+}
+
 /// The wind pair flown by an endo mission: the profile told to the guidance and the one the
 /// vehicle flies through (report §6.3).
 #[derive(Debug, Clone, PartialEq)]
@@ -145,6 +176,8 @@ pub struct EndoSetup {
     pub nodes: usize,
     /// Nodes of the open-loop plan (`guidance.plan_nodes`).
     pub plan_nodes: usize,
+    /// Node density of the closed-loop solves ([`CLOSED_LOOP_MESH_GRADING`]; `None`: uniform).
+    pub closed_loop_grading: Option<MeshGrading>,
     /// Pad state at lift-off (ECI), m.
     pub r_eci_m: Vector3<f64>,
     /// Pad velocity at lift-off (ECI, ω_E × r), m/s.
@@ -222,6 +255,19 @@ impl EndoSetup {
         o
     }
 
+    /// The mesh of the closed-loop solves with `n_intervals` intervals
+    /// ([`Self::closed_loop_grading`]).
+    pub fn closed_loop_mesh(&self, n_intervals: usize) -> MeshSpec {
+        MeshSpec { n_intervals, grading: self.closed_loop_grading }
+    }
+
+    /// [`Self::final_time_options`] on the mesh `mesh`.
+    fn options_on(&self, mesh: MeshSpec) -> FinalTimeOptions {
+        let mut o = self.final_time_options(mesh.n_intervals);
+        o.mesh_grading = mesh.grading;
+        o
+    }
+
     /// The solver's initial state (plumbline frame) from an ECI state at `t_s`.
     pub fn initial_state(
         &self,
@@ -256,8 +302,7 @@ impl EndoSetup {
         t_s + lo
     }
 
-    /// Cold solve (§5.4 guess, continuation, §6.1 secant) from an ECI state with `n_intervals`
-    /// mesh intervals, t_f started at `tf_hint_s` (e.g. the last good solution's t_f, when a
+    /// Cold solve (§5.4 guess, continuation, §6.1 secant) from an ECI state on `mesh`, t_f started at `tf_hint_s` (e.g. the last good solution's t_f, when a
     /// warm start has failed mid-flight), then at [`Self::burnout_time_s`] and the offsets
     /// [`COLD_FINAL_TIME_OFFSETS_S`] from it.
     ///
@@ -270,14 +315,14 @@ impl EndoSetup {
         v_eci_m_s: &Vector3<f64>,
         mass_kg: f64,
         propellant_kg: f64,
-        n_intervals: usize,
+        mesh: MeshSpec,
         tf_hint_s: Option<f64>,
     ) -> Result<Solution, EndoError> {
         let model = self.model(t_s, mass_kg)?;
         let init = self.initial_state(t_s, r_eci_m, v_eci_m_s);
         let guess = self.vacuum_guess();
         let tf = self.burnout_time_s(t_s, mass_kg, propellant_kg);
-        let opts = self.final_time_options(n_intervals);
+        let opts = self.options_on(mesh);
         let mut last = None;
         let guesses =
             tf_hint_s.into_iter().chain(COLD_FINAL_TIME_OFFSETS_S.iter().map(|dt| tf + dt));
@@ -305,7 +350,8 @@ impl EndoSetup {
         }))
     }
 
-    /// Warm solve from `previous` (re-meshed onto [t_s, t_f], ε = 1, secant from its t_f).
+    /// Warm solve from `previous` (re-meshed onto `mesh` on [t_s, t_f], ε = 1, t_f from its
+    /// t_f).
     ///
     /// # Errors
     /// The endo solver's error.
@@ -316,11 +362,11 @@ impl EndoSetup {
         r_eci_m: &Vector3<f64>,
         v_eci_m_s: &Vector3<f64>,
         mass_kg: f64,
-        n_intervals: usize,
+        mesh: MeshSpec,
     ) -> Result<Solution, EndoError> {
         let model = self.model(t_s, mass_kg)?;
         let init = self.initial_state(t_s, r_eci_m, v_eci_m_s);
-        let opts = self.final_time_options(n_intervals);
+        let opts = self.options_on(mesh);
         solve_free_final_time(
             &model,
             &init,
@@ -485,6 +531,7 @@ pub fn endo_setup(
         throttle_law,
         nodes: mission.guidance.nodes as usize,
         plan_nodes: mission.guidance.plan_nodes as usize,
+        closed_loop_grading: Some(CLOSED_LOOP_MESH_GRADING),
         r_eci_m: state.r_m,
         v_eci_m_s: state.v_m_s,
         mass_kg,

@@ -191,7 +191,7 @@ impl EndoGuidance {
                 &nav.v_eci_m_s,
                 nav.mass_kg,
                 status.core_propellant_kg,
-                self.n_intervals(),
+                self.setup.closed_loop_mesh(self.n_intervals()),
                 None,
             );
             match c {
