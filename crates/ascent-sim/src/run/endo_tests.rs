@@ -92,10 +92,10 @@ fn print(r: &FlyReport) {
 }
 
 /// Slack on |qα| with the report's pure-1_b law ([`crate::guidance::AttitudeLaw::Nodes`]):
-/// the guidance enforces |qα| ≤ Q_α at its 30 nodes (11 s apart) and the vehicle flies the
+/// the guidance enforces |qα| ≤ Q_α at its 30 nodes (8–11 s apart) and the vehicle flies the
 /// linear attitude polyline between them through the wind shear (perfect knowledge, pair 0 of
 /// ksc-february-114 on x33-i51.6: 1,712.0 Pa·rad, +2.4 %; up to +17 % over the 30 flights of
-/// Table 3, `docs/vv/endo.md`). The default law holds |qα| at the limit by its load-relief
+/// Table 3 flown with that law, uniform mesh). The default law holds |qα| at the limit by its load-relief
 /// limiter ([`LIMIT_SLACK`]).
 const Q_ALPHA_NODES_SLACK: f64 = 0.10;
 
