@@ -11,8 +11,7 @@
 //! nodes. Target of issue #4: (a) ≤ 1 ms median on the 2-core dev machine.
 
 use ascent_endo::example::{
-    COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_initial_state,
-    x33_surrogate, x33_terminal,
+    COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_problem,
 };
 use ascent_endo::{
     EndoModel, FinalTimeOptions, InitialState, MeshGrading, Solution, Start, solve_free_final_time,
@@ -42,10 +41,7 @@ fn solve(
 const GRADED: MeshGrading = MeshGrading { dense_until_s: 150.0, density_ratio: 2.0 };
 
 fn bench(c: &mut Criterion) {
-    let mission = X33Mission::I51_6;
-    let model = x33_surrogate(mission).expect("model");
-    let tc = x33_terminal(mission).expect("terminal");
-    let init = x33_initial_state(&model).expect("rise");
+    let (model, tc, init) = x33_problem(X33Mission::I51_6).expect("the X-33 problem");
     let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
     let mut g = c.benchmark_group("endo_cycle");
     g.warm_up_time(Duration::from_secs(2)).measurement_time(Duration::from_secs(8));

@@ -4,9 +4,7 @@
 //! **warm Newton solve** at fixed t_f from the state 1 s later (the inner solve of a guidance
 //! cycle). The block structure should make both linear in M (`docs/benchmarks.md` fits them).
 
-use ascent_endo::example::{
-    X33Mission, x33_cold_solution, x33_initial_state, x33_surrogate, x33_terminal,
-};
+use ascent_endo::example::{X33Mission, x33_cold_solution, x33_problem};
 use ascent_endo::linear::{BandedSolver, BlockSolver};
 use ascent_endo::transcription::{FdSystem, JacobianMethod, Mesh};
 use ascent_endo::{FinalTimeOptions, InitialState, NewtonOptions, solve_warm};
@@ -15,10 +13,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 fn bench(c: &mut Criterion) {
-    let mission = X33Mission::I51_6;
-    let model = x33_surrogate(mission).expect("model");
-    let tc = x33_terminal(mission).expect("terminal");
-    let init = x33_initial_state(&model).expect("rise");
+    let (model, tc, init) = x33_problem(X33Mission::I51_6).expect("the X-33 problem");
     let base = x33_cold_solution(&model, &init, tc.as_ref(), &FinalTimeOptions::auto(100))
         .expect("cold solve");
     let tf = base.final_time_s();

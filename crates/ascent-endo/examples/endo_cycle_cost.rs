@@ -15,8 +15,7 @@
 //! cold solve uses the default secant).
 
 use ascent_endo::example::{
-    COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_initial_state,
-    x33_surrogate, x33_terminal,
+    COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_problem,
 };
 use ascent_endo::{
     EndoError, EndoModel, FinalTimeMethod, FinalTimeOptions, InitialState, Solution, Start,
@@ -47,10 +46,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some("secant") => FinalTimeMethod::Secant,
         Some(_) => return Err("METHOD is bordered or secant".into()),
     };
-    let mission = X33Mission::I51_6;
-    let model = x33_surrogate(mission)?;
-    let tc = x33_terminal(mission)?;
-    let init = x33_initial_state(&model)?;
+    let (model, tc, init) = x33_problem(X33Mission::I51_6)?;
     let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
     let cold = solve(&model, tc.as_ref(), &init, T_F_GUESS_S, Start::Cold(&guess), method)?;
     let cold_counters = cold.counters;

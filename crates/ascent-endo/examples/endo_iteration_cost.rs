@@ -9,9 +9,7 @@
 //! Jacobian, banded solve. The setup is identical for every K, so
 //! (I(K = 10) − I(K = 0)) / 10 is the instruction count of one iteration.
 
-use ascent_endo::example::{
-    X33Mission, x33_cold_solution, x33_initial_state, x33_surrogate, x33_terminal,
-};
+use ascent_endo::example::{X33Mission, x33_cold_solution, x33_problem};
 use ascent_endo::linear::{BandedSolver, BlockSolver};
 use ascent_endo::transcription::{FdSystem, JacobianMethod, Mesh};
 use ascent_endo::{FinalTimeOptions, NewtonOptions, solve_warm};
@@ -21,10 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let m: usize = args.first().ok_or("usage: endo_iteration_cost M K")?.parse()?;
     let k: usize = args.get(1).ok_or("usage: endo_iteration_cost M K")?.parse()?;
-    let mission = X33Mission::I51_6;
-    let model = x33_surrogate(mission)?;
-    let tc = x33_terminal(mission)?;
-    let init = x33_initial_state(&model)?;
+    let (model, tc, init) = x33_problem(X33Mission::I51_6)?;
     let base = x33_cold_solution(&model, &init, tc.as_ref(), &FinalTimeOptions::auto(30))?;
     let tf = base.final_time_s();
     let (mesh, y0) = base.remesh(&model, init.time_s, tf, m)?;

@@ -269,7 +269,7 @@ mod tests {
     use super::*;
     use crate::example::{
         COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_cold_solution,
-        x33_initial_state, x33_surrogate, x33_terminal,
+        x33_problem,
     };
     use crate::final_time::{FinalTimeMethod, FinalTimeOptions, Start, solve_free_final_time};
     use crate::newton::NewtonSystem;
@@ -280,10 +280,7 @@ mod tests {
     fn time_column_matches_difference_of_residual() {
         /// Relative agreement: the difference step 1e-6 nd and the f_t difference inside.
         const REL_TOL: f64 = 1e-5;
-        let mission = X33Mission::I51_6;
-        let model = x33_surrogate(mission).unwrap();
-        let tc = x33_terminal(mission).unwrap();
-        let init = x33_initial_state(&model).unwrap();
+        let (model, tc, init) = x33_problem(X33Mission::I51_6).unwrap();
         let mut opts = FinalTimeOptions::auto(30);
         opts.cold_method = FinalTimeMethod::Secant;
         let sol = x33_cold_solution(&model, &init, tc.as_ref(), &opts).unwrap();
@@ -324,10 +321,7 @@ mod tests {
     fn bordered_and_secant_find_the_same_extremal() {
         /// Solver tolerances of the comparison (nd): 1e-11 ≈ 0.06 mm in length.
         const TIGHT_ND: f64 = 1e-11;
-        let mission = X33Mission::I51_6;
-        let model = x33_surrogate(mission).unwrap();
-        let tc = x33_terminal(mission).unwrap();
-        let init = x33_initial_state(&model).unwrap();
+        let (model, tc, init) = x33_problem(X33Mission::I51_6).unwrap();
         let opts = |method| {
             let mut o = FinalTimeOptions::auto(30);
             o.warm_method = method;
@@ -381,10 +375,7 @@ mod tests {
     /// whether it converges or falls back to the secant, the result is the secant's extremal.
     #[test]
     fn cold_bordered_start_falls_back_to_the_same_extremal() {
-        let mission = X33Mission::I51_6;
-        let model = x33_surrogate(mission).unwrap();
-        let tc = x33_terminal(mission).unwrap();
-        let init = x33_initial_state(&model).unwrap();
+        let (model, tc, init) = x33_problem(X33Mission::I51_6).unwrap();
         let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
         let solve = |method| {
             let mut o = FinalTimeOptions::auto(30);

@@ -273,6 +273,24 @@ pub fn x33_terminal(
     })
 }
 
+/// The ready problem of `mission`: its model ([`x33_surrogate`]), terminal conditions
+/// ([`x33_terminal`]) and the state after the 5 s vertical rise ([`x33_initial_state`]).
+///
+/// # Errors
+/// As those functions.
+#[allow(clippy::type_complexity)]
+pub fn x33_problem(
+    mission: X33Mission,
+) -> Result<
+    (EndoModel, Box<dyn ascent_modes::TerminalConditions + Send + Sync>, InitialState),
+    EndoError,
+> {
+    let model = x33_surrogate(mission)?;
+    let tc = x33_terminal(mission)?;
+    let init = x33_initial_state(&model)?;
+    Ok((model, tc, init))
+}
+
 /// The §5.4 cold-start guess: final state on the target circle `downrange_rad` down the
 /// plumbline Z (azimuth) axis, p_V(t_f) = V_f*, p_r = `p_r_up` along the final up direction
 /// (a linear-tangent primer). (0.15, 2.0) converges for the three §6.2 missions.

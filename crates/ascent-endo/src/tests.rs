@@ -470,14 +470,10 @@ fn x33_warm_start_next_cycle() {
 #[test]
 fn warm_cycles_with_carried_factors_match_fresh_jacobians() {
     use crate::example::{
-        COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_initial_state,
-        x33_surrogate, x33_terminal,
+        COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_problem,
     };
     use crate::final_time::{FinalTimeOptions, Start, solve_free_final_time};
-    let mission = X33Mission::I51_6;
-    let model = x33_surrogate(mission).unwrap();
-    let tc = x33_terminal(mission).unwrap();
-    let init = x33_initial_state(&model).unwrap();
+    let (model, tc, init) = x33_problem(X33Mission::I51_6).unwrap();
     let opts = FinalTimeOptions::auto(30);
     let solve = |s: &crate::continuation::InitialState, tf: f64, start: Start<'_>| {
         solve_free_final_time(&model, s, tc.as_ref(), target_energy_nd(), tf, start, &opts).unwrap()
