@@ -114,6 +114,17 @@ impl<'a, TC: TerminalConditions + ?Sized> FreeTimeSystem<'a, TC> {
         NY * self.base.len()
     }
 
+    /// The fixed-t_f system on `mesh` (one of [`Self::mesh_at`]), with this system's α hints.
+    fn fd_system<'s>(&'s self, mesh: &'s Mesh) -> FdSystem<'s, TC> {
+        FdSystem {
+            model: self.model,
+            mesh,
+            x0: self.x0,
+            terminal: self.terminal,
+            alpha_hints: Some(&self.hints),
+        }
+    }
+
     fn t_s(&self) -> f64 {
         self.base[self.first_free]
     }
@@ -204,13 +215,7 @@ impl<TC: TerminalConditions + ?Sized> NewtonSystem for FreeTimeSystem<'_, TC> {
             out.fill(f64::NAN);
             return;
         };
-        let sys = FdSystem {
-            model: self.model,
-            mesh: &mesh,
-            x0: self.x0,
-            terminal: self.terminal,
-            alpha_hints: Some(&self.hints),
-        };
+        let sys = self.fd_system(&mesh);
         sys.residual(&y[..n], &mut out[..n]);
         let m = self.base.len() - 1;
         let yf = &y[NY * m..NY * m + 6];
@@ -222,13 +227,7 @@ impl<TC: TerminalConditions + ?Sized> NewtonSystem for FreeTimeSystem<'_, TC> {
     fn factorize(&self, y: &[f64], method: JacobianMethod, state: &mut NewtonState) -> bool {
         let n = self.n_y();
         let Some(mesh) = self.mesh_at(y[n]) else { return false };
-        let sys = FdSystem {
-            model: self.model,
-            mesh: &mesh,
-            x0: self.x0,
-            terminal: self.terminal,
-            alpha_hints: Some(&self.hints),
-        };
+        let sys = self.fd_system(&mesh);
         if state.solver.factorize(&sys.jacobian(&y[..n], method)).is_err() {
             return false;
         }
