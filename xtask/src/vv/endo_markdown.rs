@@ -271,7 +271,10 @@ fn table3(w: &mut String, r: &EndoVvRecord) {
          (\"perfect wind information\"; one flight: `ascent fly MISSION --wind-pair N --perfect-wind`), \
          |qα| ≤ 1671.32 N·rad/m² (eq. 19), the default attitude law (`normal-force`: the planned \
          α flown about the sensed air-relative velocity by the normal-force weight, with a \
-         |qα| load-relief limiter; `ascent-sim` endo guidance doc, \"Winds\"). Our library is \
+         |qα| load-relief limiter; `ascent-sim` endo guidance doc, \"Winds\"), and the told \
+         wind corrected every cycle by the Kalman estimate of the sensed − told difference \
+         (`ascent_sim::setup::sensed_wind`; here it corrects only the 1 km resampling of the \
+         told profile). Our library is \
          synthetic (`fixtures/winds/PROVENANCE.md`), so the pairs are not the report's. A flight \
          that fails more than {} consecutive cycles is stopped (V&V run-time bound) and counts as \
          not inserted; the closed-loop solves run on the graded 30-node mesh \
@@ -295,7 +298,10 @@ fn table3(w: &mut String, r: &EndoVvRecord) {
          report describes in words only (§6.3: the wind \"correlated but not exactly the same\"): \
          the same pairs, the guidance told the pair's smoothed `guidance` profile while the \
          vehicle flies its raw `actual` profile of about two hours later (one flight: `ascent fly \
-         MISSION --wind-pair N`), default attitude law. A flight that fails more than {} \
+         MISSION --wind-pair N`), default attitude law, the told wind corrected in flight by the \
+         guidance's Kalman estimate of the sensed − told difference (`ascent_sim::setup::sensed_wind`: \
+         a short and a persistent Matérn part fitted to the library below and above 6 km; \
+         `--no-wind-estimate` plans with the told profile only). A flight that fails more than {} \
          consecutive cycles is stopped (V&V run-time bound) and counts as not inserted. No \
          report values exist for this table.\n",
         super::endo_closed::MAX_CONSECUTIVE_FAILURES

@@ -1,5 +1,6 @@
 //! `ascent fly MISSION.ron [--json] [--out DIR] [--j2] [--hold S] [--wind-pair N
-//! [--wind-library FILE] [--perfect-wind]] [--attitude LAW]`: the closed-loop flight of a mission ([`crate::run::fly`]: 100 Hz
+//! [--wind-library FILE] [--perfect-wind] [--no-wind-estimate]] [--attitude LAW]
+//! [--max-failures N]`: the closed-loop flight of a mission ([`crate::run::fly`]: 100 Hz
 //! simulation, 1 Hz guidance): exo-atmospheric (report §11) or, for `EndoOnly` missions,
 //! endo-atmospheric from the pad through the atmosphere and winds (§6.3; `--out` writes the
 //! Figs. 7–13 set). Output and exit codes as `ascent plan` ([`super::plan`]); exit
@@ -49,6 +50,15 @@ pub struct FlyArgs {
     /// law, see the `ascent-sim` endo guidance doc, "Winds").
     #[arg(long, value_enum, value_name = "LAW", default_value = "normal-force")]
     pub attitude: AttitudeArg,
+    /// Endo missions with a wind pair: plan with the told profile only, without correcting it
+    /// by the wind sensed in flight (the guidance's Kalman estimate of the sensed − told
+    /// difference is on by default; `ascent-sim` endo guidance doc, "Winds").
+    #[arg(long)]
+    pub no_wind_estimate: bool,
+    /// Stop the flight (guidance lost, not inserted) after more than N consecutive failed
+    /// guidance cycles (default: fly on the last good solution to the end).
+    #[arg(long, value_name = "N")]
+    pub max_failures: Option<u32>,
 }
 
 /// The endo attitude laws of `--attitude` ([`crate::guidance::AttitudeLaw`]).
@@ -166,6 +176,8 @@ pub fn execute(args: &FlyArgs) -> CliOutput {
         wind_library: args.wind_library.clone(),
         perfect_wind_knowledge: args.perfect_wind,
         endo_attitude: args.attitude.into(),
+        endo_wind_estimate: !args.no_wind_estimate,
+        max_consecutive_failures: args.max_failures,
         ..FlyOptions::standard()
     };
     let report = match fly(&mission, &options) {

@@ -70,7 +70,14 @@
 //! first order, and a load-relief limiter holds |qα| ≤ Q_α with the sensed q at every
 //! derivative evaluation ([`crate::flight::AirRelativeAttitude`]). The told wind is the
 //! pair's smoothed profile resampled to 1 km ([`crate::setup::endo::GUIDANCE_WIND_STEP_M`],
-//! FD Jacobian, [`crate::setup::endo::EndoSetup::final_time_options`]).
+//! FD Jacobian, [`crate::setup::endo::EndoSetup::final_time_options`]), **corrected every
+//! cycle by the wind the vehicle senses** ([`EndoGuidanceOptions::wind_estimate`], default on):
+//! from lift-off the guidance observes the sensed − told difference at the vehicle, a Kalman
+//! filter over altitude estimates its short and persistent parts (two Matérn-3/2 processes
+//! fitted to the library's pairs, below and above 6 km), and the plan flies the told profile
+//! plus the filter's prediction above the vehicle ([`crate::setup::sensed_wind`]; the filter
+//! equals the batch Gaussian-process posterior, test). Perfect air data are assumed, as the
+//! navigation is perfect.
 //!
 //! The closed-loop solves run on a graded mesh, twice the nodes per second before 150 s
 //! ([`crate::setup::endo::CLOSED_LOOP_MESH_GRADING`], why below). Measured by
@@ -82,10 +89,13 @@
 //!   +1.1 %);
 //! - **told ≠ flown** (the guidance told the smoothed profile, the vehicle flying the raw one
 //!   about 2 h later, the report's untabulated "correlated but not exactly the same" case):
-//!   28 of 30 insert, each with 0 failed cycles, peak |qα| at the limit, final mass within
-//!   328 kg of the same pair with perfect knowledge (x33-i28.5 pair 2: 34,456.3 against
-//!   34,784.1 kg); x33-i51.6 pairs 2 and 3 do not insert (guidance lost at 64 and 71 s: the
-//!   drift described below).
+//!   **29 of 30** insert, each with 0 failed cycles, |Δr| ≤ 1.7 mm, ΔV ≤ 0.011 m/s, peak |qα|
+//!   at the limit, final mass within 70 kg of the same pair with perfect knowledge (mean
+//!   −14 kg; x33-i51.6-raan-104 pair 3: 33,877.6 against 33,947.6 kg); x33-i51.6 pair 2 does not
+//!   insert (guidance lost at 70 s, "Why x33-i51.6 pair 2 still fails" below). Without the wind
+//!   estimate (`ascent fly --no-wind-estimate`, the previous default): 28 of 30 (x33-i51.6
+//!   pairs 2 and 3 lost at 64 and 71 s), final masses up to 328 kg below perfect knowledge
+//!   (mean −43 kg).
 //!
 //! On the uniform 30-node mesh (the same V&V before the grading): perfect knowledge 29/30
 //! (x33-i51.6-raan-104 pair 7 lost), told ≠ flown 28/30 (x33-i51.6 pair 2 and
@@ -99,10 +109,16 @@
 //! limit the vehicle turned less than planned every cycle (the flown α differs from the
 //! planned one by ≈ ΔV_w/V_r, 2–3°), each re-solve accepted the lower path, the plan's
 //! qα-limited arc grew from 4 to 19 nodes, t_f climbed 342.0 → 370.4 s and the solves failed.
-//! The normal-force law removes that drift for 28 of 30 pairs. The optional sensed-wind update
-//! of the told wind ([`EndoGuidanceOptions::sensed_wind_update`],
-//! [`crate::setup::sensed_wind::BiasedWind`]) is not used in the tables: on x33-i51.6 pair 2
-//! told ≠ flown it fails earlier (from 18 s).
+//! The normal-force law removes that drift for 28 of 30 pairs, the wind estimate for one more.
+//!
+//! **The wind estimate** ([`crate::setup::sensed_wind`] has the model and its fit). Simpler
+//! corrections were tried first and are not kept (told ≠ flown, x33-i51.6 pairs 2 and 3): the
+//! point difference at the vehicle faded with one Matérn length (L = 320 m, fitted at the
+//! 0.5 km lag of the library) lost pair 2 from 19 s; faded with the two-part correlation
+//! fitted over 0.5–12 km (0.68 ρ₁ + 0.32 ρ₂, L₁ = 180 m, L₂ = 1.7 km) it lost pair 2 at 56 s;
+//! the Kalman filter with that one-band fit flew 29/30, pair 2 lost at 127 s. Below 6 km the
+//! persistent part carries 60 % of the difference's variance, above it 22 % (the raw profiles'
+//! small scales grow above 8 km), hence the two bands. Pair 3 inserts with every variant.
 //!
 //! **Why the uniform mesh lost x33-i51.6-raan-104 pair 7** (perfect knowledge; measured before
 //! the grading with the per-cycle traces of `ASCENT_ENDO_TRACE=1 ASCENT_DIAG_PAIR=7 ASCENT_DIAG_PERFECT=smoothed
@@ -129,16 +145,35 @@
 //! flight at 40; hence the graded 30-node mesh, with about the 40-node step in the atmosphere
 //! (pair 7 now inserts in both settings).
 //!
-//! **Why x33-i51.6 pairs 2 and 3 (told ≠ flown) still fail**: the other mechanism, the drift
-//! onto the long-arc branch described above for the pure-1_b law (the plan holds the |qα|
-//! limit against a wind error it does not see). Finer meshes do not remove it: at 40 uniform
-//! intervals pair 2 fails later (from ≈ 50 s) and pair 3 inserts at 370.3 s, 31,050.0 kg, with
-//! one failed cycle. Planning to a |qα| margin below the limit the limiter holds (tried, not
-//! kept) moves the failures between pairs instead of removing them (uniform mesh): planned at
-//! 0.95 Q_α pair 3 inserts at 33,992.3 kg but pair 2 fails from ≈ 104 s; at 0.90 Q_α pair 2
-//! inserts (34,185.0 kg) and pair 3 fails. Next step: a wind estimate in the plan (the told wind corrected along the flight;
-//! the simple sensed-wind bias above fails earlier).
-
+//! **Why x33-i51.6 pair 2 (told ≠ flown) still fails** (`ASCENT_ENDO_TRACE=1
+//! ASCENT_DIAG_PAIR=2 ASCENT_DIAG_MAX_FAILURES=10 cargo test -p ascent-sim --lib
+//! diag_wind_flight -- --ignored --nocapture`): its raw profile has a northerly difference of
+//! 3–8 m/s that persists from the ground to 3.6 km (a ≈ 2σ event of the persistent part, whose
+//! prediction decays over L₂ = 1.3 km). Two mechanisms, both seen in this flight:
+//! - **one failed cycle at 19 s**, when the plan's |qα|-limited arc reaches the first node
+//!   (q α at the first node 1326 of 1671 Pa·rad at 18 s): the warm runs stall (‖E‖ 0.36 /
+//!   0.77 / 1.5 on 30 / 31 / 32 intervals after 50 iterations) and the cold continuation
+//!   stalls at ε = 0.992; the 20 s cold solve lands on a plan with a long arc (18 limited nodes
+//!   to 152 s at 24 s; t_f 344.5–362.9 s over 20–25 s). The same event stops the flights of
+//!   the report's pure-1_b law (pair 3, from 19 s) and of the point-bias variant above: at
+//!   that state the extremal is very sensitive (+1 m/s of upward velocity moves the first
+//!   node's α by 3.5° and flips the sign of ∂t_f/∂V, `ASCENT_ENDO_JSCAN=18`), close to a fold;
+//! - **the max-q trap** afterwards: the flatter path (γ 54.5° at 24 s, 46.7° at 54 s, against
+//!   ≈ 62° with perfect knowledge) reaches q_max earlier and stays there, because the
+//!   q ≤ q_max feedback acts outside the TPBVP (as in the report, §4.7) and the plan believes
+//!   the flat path can be flown at full thrust; the solves fail from 60 s, guidance lost at
+//!   70 s. With the one-band filter the flight has no early failure but the same trap (60 s at
+//!   q_max, lost at 127 s). The same flight with q_max raised to 30 kPa (no throttling)
+//!   inserts, with the estimate (33,525.7 kg) and without it (32,266.5 kg).
+//!
+//! Not removing it (without the estimate): finer meshes (40 uniform intervals: pair 2 fails
+//! from ≈ 50 s), a plan margin below the |qα| limit (0.95 Q_α and 0.90 Q_α move the failures
+//! between pairs 2 and 3, uniform mesh), a logarithmic barrier for the |qα| limit in the plan
+//! (tried, not kept: μ = 1e-4 and 1e-3 lose pair 2 at 31 and 119 s; its α is smooth in (x, p)
+//! but the Newton runs still stall at the arc's entry). Next steps: the predicted max-q
+//! throttle in the plan's dynamics (a throttle schedule from the previous cycle's q, or the
+//! feedback law with the mass as a state), and the first-interval junction (the arc's entry
+//! inside the first 7.5 s interval decides the midpoint's status for all of it).
 use std::time::Instant;
 
 use ascent_endo::{EndoError, Solution, WindField};
@@ -150,6 +185,7 @@ use crate::flight::{
     NavState, ThrottleLaw, VehicleStatus,
 };
 use crate::setup::EndoSetup;
+use crate::setup::sensed_wind::{BandedDifferenceModel, WindEstimator};
 
 mod diag;
 
@@ -205,14 +241,16 @@ pub struct EndoGuidanceOptions {
     pub nodes: Option<usize>,
     /// Warm retries with one more mesh interval each before a cold start (module doc).
     pub mesh_retries: usize,
-    /// Update the told wind near the vehicle with the sensed one every cycle
-    /// ([`crate::setup::sensed_wind::BiasedWind`], module doc "Winds").
-    pub sensed_wind_update: bool,
+    /// Correct the told wind with the sensed one every cycle: the Kalman estimate of the
+    /// sensed − told difference ([`crate::setup::sensed_wind::WindEstimator`], module doc
+    /// "Winds"). Without a wind (calm missions) there is nothing to sense and it has no effect.
+    pub wind_estimate: bool,
 }
 
 impl EndoGuidanceOptions {
     /// [`DEFAULT_ENDO_TERMINAL_HOLD_S`], [`DEFAULT_ENDO_TERMINAL_WINDOW_S`],
-    /// [`DEFAULT_ENDO_ATTITUDE`], the mission's nodes, no sensed-wind update.
+    /// [`DEFAULT_ENDO_ATTITUDE`], the mission's nodes, [`DEFAULT_MESH_RETRIES`], the wind
+    /// estimate on.
     pub fn standard() -> Self {
         Self {
             terminal_hold_s: DEFAULT_ENDO_TERMINAL_HOLD_S,
@@ -220,7 +258,7 @@ impl EndoGuidanceOptions {
             attitude: DEFAULT_ENDO_ATTITUDE,
             nodes: None,
             mesh_retries: DEFAULT_MESH_RETRIES,
-            sensed_wind_update: false,
+            wind_estimate: true,
         }
     }
 }
@@ -255,8 +293,10 @@ pub struct EndoGuidance {
     setup: EndoSetup,
     /// The wind the guidance is told before any sensed update.
     told_wind: std::sync::Arc<dyn ascent_endo::WindField>,
-    /// The wind the vehicle flies, as its air data sense it (`None`: calm or no update).
+    /// The wind the vehicle flies, as its air data sense it (`None`: calm or no estimate).
     sensed_wind: Option<ascent_endo::ProfileWind>,
+    /// The estimate of the sensed − told difference (with `sensed_wind`).
+    wind_estimator: Option<WindEstimator>,
     options: EndoGuidanceOptions,
     last: Option<Solution>,
     in_terminal_phase: bool,
@@ -289,7 +329,7 @@ impl EndoGuidance {
     /// A guidance for the mission set up in `setup` ([`crate::setup::endo_setup`]).
     pub fn new(setup: EndoSetup, options: EndoGuidanceOptions) -> Self {
         let told_wind = setup.guidance_wind.clone();
-        let sensed_wind = setup.wind.as_ref().filter(|_| options.sensed_wind_update).map(|w| {
+        let sensed_wind = setup.wind.as_ref().filter(|_| options.wind_estimate).map(|w| {
             ascent_endo::ProfileWind {
                 profile: w.pair.actual.clone(),
                 pole_unit: setup.north_p,
@@ -298,6 +338,9 @@ impl EndoGuidance {
         });
         Self {
             told_wind,
+            wind_estimator: sensed_wind
+                .as_ref()
+                .map(|_| WindEstimator::new(BandedDifferenceModel::ksc_february())),
             sensed_wind,
             setup,
             options,
@@ -343,20 +386,18 @@ impl EndoGuidance {
         vertical_command(nav, self.setup.throttle_law)
     }
 
-    /// The told wind biased by the sensed − told difference at the vehicle (module doc
-    /// "Winds"; perfect air data: the sensed wind is the flown profile at the vehicle).
+    /// Observes the sensed − told wind difference at the vehicle and plans with the told wind
+    /// corrected by the estimate (module doc "Winds"; perfect air data: the sensed wind is the
+    /// flown profile at the vehicle).
     fn update_told_wind(&mut self, nav: &NavState) {
-        use crate::setup::sensed_wind::{BIAS_CORRELATION_LENGTH_M, BiasedWind};
-        let Some(sensed) = &self.sensed_wind else { return };
+        let (Some(sensed), Some(est)) = (&self.sensed_wind, self.wind_estimator.as_mut()) else {
+            return;
+        };
         let r_p = self.setup.dcm_p_eci.apply(&nav.r_eci_m);
-        let bias = sensed.wind(&r_p).velocity_m_s - self.told_wind.wind(&r_p).velocity_m_s;
-        self.setup.guidance_wind = std::sync::Arc::new(BiasedWind {
-            told: self.told_wind.clone(),
-            bias_p_m_s: bias,
-            alt0_m: r_p.norm() - self.setup.surface_radius_m,
-            surface_radius_m: self.setup.surface_radius_m,
-            length_m: BIAS_CORRELATION_LENGTH_M,
-        });
+        let d = sensed.wind(&r_p).velocity_m_s - self.told_wind.wind(&r_p).velocity_m_s;
+        est.observe(r_p.norm() - self.setup.surface_radius_m, &d);
+        self.setup.guidance_wind =
+            est.corrected(self.told_wind.clone(), self.setup.surface_radius_m);
     }
 
     fn solve(
@@ -492,6 +533,8 @@ impl Guidance for EndoGuidance {
         nav: &NavState,
         status: &VehicleStatus,
     ) -> Result<Command, GuidanceFailure> {
+        // The air data are sensed from lift-off, the vertical rise included.
+        self.update_told_wind(nav);
         if t_s < self.setup.vertical_rise_s - 1e-9 {
             return Ok(self.vertical(nav));
         }
@@ -502,7 +545,6 @@ impl Guidance for EndoGuidance {
             });
         }
         let start = Instant::now();
-        self.update_told_wind(nav);
         let t_go = self.last.as_ref().map(|p| p.final_time_s() - t_s);
         if let Some(t_go) = t_go
             && (self.in_terminal_phase || t_go < self.options.terminal_hold_s)

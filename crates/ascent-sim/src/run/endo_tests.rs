@@ -242,7 +242,7 @@ fn diag_wind_flight() {
         &mission(&m),
         &FlyOptions {
             endo_attitude: attitude,
-            endo_sensed_wind: std::env::var_os("ASCENT_DIAG_SENSED").is_some(),
+            endo_wind_estimate: std::env::var_os("ASCENT_DIAG_NO_ESTIMATE").is_none(),
             endo_nodes: std::env::var("ASCENT_DIAG_NODES").ok().and_then(|s| s.parse().ok()),
             max_consecutive_failures: std::env::var("ASCENT_DIAG_MAX_FAILURES")
                 .ok()

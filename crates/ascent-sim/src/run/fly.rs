@@ -44,9 +44,9 @@ pub struct FlyOptions {
     pub perfect_wind_knowledge: bool,
     /// Endo missions: the attitude command law ([`crate::guidance::AttitudeLaw`]).
     pub endo_attitude: crate::guidance::AttitudeLaw,
-    /// Endo missions with winds: update the told wind near the vehicle with the sensed one
-    /// every cycle ([`crate::guidance::EndoGuidanceOptions::sensed_wind_update`]).
-    pub endo_sensed_wind: bool,
+    /// Endo missions with winds: correct the told wind with the sensed one every cycle
+    /// ([`crate::guidance::EndoGuidanceOptions::wind_estimate`]; default on).
+    pub endo_wind_estimate: bool,
     /// Endo missions: mesh intervals of the closed-loop solves (`None`: the mission's
     /// `guidance.nodes`).
     /// ```text
@@ -80,7 +80,7 @@ impl FlyOptions {
             wind_library: None,
             perfect_wind_knowledge: false,
             endo_attitude: crate::guidance::DEFAULT_ENDO_ATTITUDE,
-            endo_sensed_wind: false,
+            endo_wind_estimate: true,
             max_consecutive_failures: None,
             endo_nodes: None,
             sample_period_s: 1.0,

@@ -131,7 +131,7 @@ pub fn fly_endo_with_wind(
         terminal_window_s: standard.terminal_window_s.max(terminal_hold_s),
         attitude: options.endo_attitude,
         nodes: options.endo_nodes,
-        sensed_wind_update: options.endo_sensed_wind,
+        wind_estimate: options.endo_wind_estimate,
         ..standard
     };
     let mut guidance = EndoGuidance::new(setup, guidance_options);

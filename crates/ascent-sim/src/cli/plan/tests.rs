@@ -82,6 +82,8 @@ fn fly_json_has_the_required_keys_and_out_writes_files() {
         wind_library: None,
         perfect_wind: false,
         attitude: crate::cli::fly::AttitudeArg::NormalForce,
+        no_wind_estimate: false,
+        max_failures: None,
     };
     let out = fly_execute(&args);
     assert_eq!(out.code, EXIT_OK, "{out:?}");
@@ -116,6 +118,8 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         wind_library: None,
         perfect_wind: false,
         attitude: crate::cli::fly::AttitudeArg::NormalForce,
+        no_wind_estimate: false,
+        max_failures: None,
     });
     assert_eq!(endo.code, EXIT_INVALID, "{endo:?}");
     assert!(
@@ -133,6 +137,8 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         wind_library: None,
         perfect_wind: false,
         attitude: crate::cli::fly::AttitudeArg::NormalForce,
+        no_wind_estimate: false,
+        max_failures: None,
     });
     assert_eq!(bad_hold.code, EXIT_INVALID, "{bad_hold:?}");
 }
@@ -150,6 +156,8 @@ fn fly_library_pair_0(perfect_wind: bool) -> serde_json::Value {
         wind_library: Some(mission_path("../winds/ksc-february-114.ron")),
         perfect_wind,
         attitude: crate::cli::fly::AttitudeArg::NormalForce,
+        no_wind_estimate: false,
+        max_failures: None,
     });
     assert_eq!(out.code, EXIT_OK, "{out:?}");
     json_of(&out)
