@@ -1,6 +1,7 @@
 //! The endo guidance cycle on the X-33 §6.2 mission (i = 51.6°, `ascent_endo::example`):
 //! (a) one **warm closed-loop cycle** at 30 nodes (§6.3): the previous cycle's solution, the
-//! vehicle's state 1 s later, and the call the closed loop makes — `solve_free_final_time`
+//! vehicle's state 1 s later (flown from the previous solution's first node with its body axis,
+//! [`ascent_endo::Solution::flown_state`]), and the call the closed loop makes — `solve_free_final_time`
 //! warm-started from the previous solution (re-mesh at ε = 1, one Newton run on (Y, t_f) with
 //! the §6.1 condition J = J* bordered onto the system, `ascent_endo::bordered`) — at two points
 //! of the flight (t = 5 s, the start of guidance, and t = 100 s), on the uniform mesh and on
@@ -53,11 +54,12 @@ fn bench(c: &mut Criterion) {
             let prev = if t_prev == init.time_s {
                 cold30.clone()
             } else {
-                let s = cold30.interpolated_state(t_prev);
+                let s = cold30.flown_state(&model, t_prev);
                 let tf = cold30.final_time_s();
                 solve(&model, tc.as_ref(), &s, tf, Start::Warm(&cold30), 30, grading)
             };
-            let next = prev.interpolated_state(t_prev + 1.0);
+            // The state the vehicle reaches flying `prev` for one cycle (RK4 on the model).
+            let next = prev.flown_state(&model, t_prev + 1.0);
             let tf = prev.final_time_s();
             let check = solve(&model, tc.as_ref(), &next, tf, Start::Warm(&prev), 30, grading);
             eprintln!(

@@ -3,7 +3,7 @@
 //! counts (`docs/benchmarks.md`, "Endo").
 //!
 //! ```text
-//! endo_cycle_cost T K [bordered|secant]
+//! endo_cycle_cost T K [bordered|secant] [uniform|graded]
 //! ```
 //! Builds the bench's previous-cycle solution starting at mission time T (T = 5: the cold
 //! 30-node solution; otherwise a warm re-solve from the flight state at T) and the state 1 s
@@ -12,14 +12,16 @@
 //! is identical for every K, so (I(K = 10) − I(K = 0)) / 10 is the instruction count of one
 //! cycle. The optional third argument picks the final-time method of the warm solves (the
 //! setup's warm solve and the cycle; default `bordered`, `ascent_endo::FinalTimeMethod`; the
-//! cold solve uses the default secant).
+//! cold solve uses the default secant); the fourth the mesh (default `uniform`; `graded`: the
+//! closed loop's density, twice the nodes per second before 150 s, as the bench's
+//! `warm_cycle_M30_graded`).
 
 use ascent_endo::example::{
     COLD_GUESS, T_F_GUESS_S, X33Mission, target_energy_nd, vacuum_guess, x33_problem,
 };
 use ascent_endo::{
-    EndoError, EndoModel, FinalTimeMethod, FinalTimeOptions, InitialState, Solution, Start,
-    solve_free_final_time,
+    EndoError, EndoModel, FinalTimeMethod, FinalTimeOptions, InitialState, MeshGrading, Solution,
+    Start, solve_free_final_time,
 };
 use ascent_modes::TerminalConditions;
 use std::hint::black_box;
@@ -31,9 +33,11 @@ fn solve(
     tf_guess: f64,
     start: Start<'_>,
     method: FinalTimeMethod,
+    grading: Option<MeshGrading>,
 ) -> Result<Solution, EndoError> {
     let mut opts = FinalTimeOptions::auto(30);
     opts.warm_method = method;
+    opts.mesh_grading = grading;
     solve_free_final_time(model, init, tc, target_energy_nd(), tf_guess, start, &opts)
 }
 
@@ -46,15 +50,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some("secant") => FinalTimeMethod::Secant,
         Some(_) => return Err("METHOD is bordered or secant".into()),
     };
+    let grading = match args.get(3).map(String::as_str) {
+        None | Some("uniform") => None,
+        Some("graded") => Some(MeshGrading { dense_until_s: 150.0, density_ratio: 2.0 }),
+        Some(_) => return Err("MESH is uniform or graded".into()),
+    };
     let (model, tc, init) = x33_problem(X33Mission::I51_6)?;
     let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
-    let cold = solve(&model, tc.as_ref(), &init, T_F_GUESS_S, Start::Cold(&guess), method)?;
+    let cold =
+        solve(&model, tc.as_ref(), &init, T_F_GUESS_S, Start::Cold(&guess), method, grading)?;
     let cold_counters = cold.counters;
     let prev = if t_prev <= init.time_s {
         cold
     } else {
-        let s = cold.interpolated_state(t_prev);
-        solve(&model, tc.as_ref(), &s, cold.final_time_s(), Start::Warm(&cold), method)?
+        let s = cold.flown_state(&model, t_prev);
+        solve(&model, tc.as_ref(), &s, cold.final_time_s(), Start::Warm(&cold), method, grading)?
     };
     println!(
         "setup: cold solve {:?}; previous cycle t_f = {:.6} s, {:?}",
@@ -62,8 +72,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         prev.final_time_s(),
         prev.counters
     );
-    let next = prev.interpolated_state(prev.nodes[0].time_s + 1.0);
-    let sol = solve(&model, tc.as_ref(), &next, prev.final_time_s(), Start::Warm(&prev), method)?;
+    let next = prev.flown_state(&model, prev.nodes[0].time_s + 1.0);
+    let sol = solve(
+        &model,
+        tc.as_ref(),
+        &next,
+        prev.final_time_s(),
+        Start::Warm(&prev),
+        method,
+        grading,
+    )?;
     let c = &sol.counters;
     println!(
         "warm cycle at t = {:.1} s: {} secant steps, {} Newton iterations, {} Jacobians, \
@@ -96,6 +114,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             prev.final_time_s(),
             Start::Warm(&prev),
             method,
+            grading,
         )?;
         black_box(&s);
     }

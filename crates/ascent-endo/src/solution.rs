@@ -220,6 +220,42 @@ impl Solution {
         }
     }
 
+    /// The state at mission time `t_s` (≥ the first node's time) reached by flying this
+    /// solution from its first node with `model`'s dynamics (eq. 10, [`crate::costate::state_acceleration_m_s2`])
+    /// and the nodes' 1_b linearly interpolated (normalised), classical RK4 with 10 ms steps:
+    /// the state a simulator flying the plan without disturbances reaches, for benches and
+    /// examples of the next guidance cycle ([`Self::interpolated_state`] interpolates the nodes
+    /// instead and is off by metres and m/s inside long intervals).
+    pub fn flown_state(&self, model: &EndoModel, t_s: f64) -> crate::continuation::InitialState {
+        let n = &self.nodes;
+        let t0 = n[0].time_s;
+        let one_b = |t: f64| {
+            let j = n.partition_point(|x| x.time_s <= t).clamp(1, n.len().max(2) - 1);
+            let (a, b) = (&n[j - 1], &n[j]);
+            let w = ((t - a.time_s) / (b.time_s - a.time_s)).clamp(0.0, 1.0);
+            (a.one_b * (1.0 - w) + b.one_b * w).normalize()
+        };
+        let acc = |t: f64, r: &Vector3<f64>, v: &Vector3<f64>| {
+            crate::costate::state_acceleration_m_s2(model, t, r, v, &one_b(t))
+        };
+        let steps = ((t_s - t0) / 0.01).ceil().max(0.0) as usize;
+        let h = if steps > 0 { (t_s - t0) / steps as f64 } else { 0.0 };
+        let (mut r, mut v) = (n[0].position_m, n[0].velocity_m_s);
+        for k in 0..steps {
+            let t = t0 + h * k as f64;
+            let a1 = acc(t, &r, &v);
+            let (r2, v2) = (r + v * (0.5 * h), v + a1 * (0.5 * h));
+            let a2 = acc(t + 0.5 * h, &r2, &v2);
+            let (r3, v3) = (r + v2 * (0.5 * h), v + a2 * (0.5 * h));
+            let a3 = acc(t + 0.5 * h, &r3, &v3);
+            let (r4, v4) = (r + v3 * h, v + a3 * h);
+            let a4 = acc(t + h, &r4, &v4);
+            r += (v + v2 * 2.0 + v3 * 2.0 + v4) * (h / 6.0);
+            v += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (h / 6.0);
+        }
+        crate::continuation::InitialState { time_s: t_s, position_m: r, velocity_m_s: v }
+    }
+
     /// Final time t_f, s.
     pub fn final_time_s(&self) -> f64 {
         self.nodes.last().map_or(f64::NAN, |n| n.time_s)

@@ -661,3 +661,29 @@ fn graded_mesh_has_the_stated_density_and_keeps_staging_on_a_node() {
     let bad = MeshGrading { dense_until_s: 100.0, density_ratio: 0.5 };
     assert!(Mesh::graded(&model, 5.0, 340.0, 30, Some(&bad)).is_err());
 }
+
+/// Flying a solution ([`crate::solution::Solution::flown_state`], RK4 on the model with the
+/// nodes' 1_b interpolated) reaches the solution's own node states to the transcription's
+/// accuracy, which falls as h² (midpoint rule): at the first node ≥ 40 s after the start
+/// (≈ 50 s) the gap is 43.8 m / 1.12 m/s at 30 intervals and 10.4 m / 0.27 m/s at 60, a ratio
+/// of 0.24 ≈ (30/60)².
+#[test]
+fn flown_state_meets_the_nodes_to_second_order() {
+    use crate::example::{X33Mission, x33_cold_solution, x33_problem};
+    let (model, tc, init) = x33_problem(X33Mission::I51_6).unwrap();
+    let gap = |m: usize| {
+        let sol =
+            x33_cold_solution(&model, &init, tc.as_ref(), &FinalTimeOptions::auto(m)).unwrap();
+        let k = sol.nodes.iter().position(|n| n.time_s >= init.time_s + 40.0).unwrap();
+        let n = &sol.nodes[k];
+        let f = sol.flown_state(&model, n.time_s);
+        ((f.position_m - n.position_m).norm(), (f.velocity_m_s - n.velocity_m_s).norm(), n.time_s)
+    };
+    let (g30, g60) = (gap(30), gap(60));
+    let (r_ratio, v_ratio) = (g60.0 / g30.0, g60.1 / g30.1);
+    assert!(g30.0 < 100.0 && g30.1 < 3.0, "{g30:?}");
+    assert!(
+        (0.18..0.32).contains(&r_ratio) && (0.18..0.32).contains(&v_ratio),
+        "{r_ratio} {v_ratio}"
+    );
+}

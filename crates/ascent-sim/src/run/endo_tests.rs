@@ -192,6 +192,28 @@ fn fly_x33_i51_6_wind_pair_inserts_on_target() {
     check(&r);
 }
 
+/// The in-flight wind estimate (guidance module doc, "Winds"): told ≠ flown x33-i51.6 pair 3
+/// inserts with it, with 0 failed cycles, and is lost without it (the plan, told only the
+/// smoothed profile, drifts onto the long |qα|-arc branch; stopped here after 2 failed cycles).
+#[test]
+fn wind_estimate_flies_the_pair_the_told_profile_alone_loses() {
+    let m = mission("endo/x33-i51.6.ron");
+    let opts = |estimate| FlyOptions {
+        wind_pair: Some(3),
+        wind_library: Some(fixtures().join("winds/ksc-february-114.ron")),
+        endo_wind_estimate: estimate,
+        max_consecutive_failures: Some(2),
+        ..FlyOptions::standard()
+    };
+    check(&fly(&m, &opts(true)).unwrap());
+    let without = fly(&m, &opts(false)).unwrap();
+    assert!(
+        matches!(without.outcome, crate::flight::FlightOutcome::GuidanceLost { .. }),
+        "{:?}",
+        without.outcome
+    );
+}
+
 #[test]
 fn endo_bad_inputs_are_typed_errors() {
     let m = mission("endo/x33-i51.6.ron");
