@@ -140,7 +140,17 @@ pub fn fly_text(r: &FlyReport, files: &[String]) -> String {
             r.wind_pair.map_or_else(
                 || String::from("calm"),
                 |i| format!(
-                    "pair {i} (guidance told the smoothed profile, vehicle flies the raw one)"
+                    "pair {i} ({}; {})",
+                    if r.perfect_wind_knowledge {
+                        "perfect knowledge: guidance and vehicle both the smoothed profile"
+                    } else {
+                        "guidance told the smoothed profile, vehicle flies the raw one"
+                    },
+                    if r.wind_estimate {
+                        "told profile corrected in flight by the sensed wind"
+                    } else {
+                        "no in-flight wind estimate"
+                    }
                 )
             )
         );

@@ -168,6 +168,14 @@ pub struct RunSummary {
     /// Wind pair flown (library index; endo flights).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wind_pair: Option<usize>,
+    /// How the wind pair was flown: `"told != flown"` (guidance told the smoothed profile,
+    /// vehicle flying the raw one) or `"perfect knowledge"` (both the smoothed one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind_setting: Option<String>,
+    /// Whether the guidance corrected the told wind with the sensed one (endo flights with a
+    /// wind pair).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind_estimate: Option<bool>,
     /// Achieved minus targeted insertion conditions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub insertion_error: Option<InsertionError>,
@@ -202,6 +210,8 @@ impl RunSummary {
             peak_q_alpha_pa_rad: None,
             peak_axial_accel_g: None,
             wind_pair: None,
+            wind_setting: None,
+            wind_estimate: None,
             insertion_error: None,
             files: Vec::new(),
         }

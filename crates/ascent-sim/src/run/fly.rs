@@ -174,6 +174,12 @@ pub struct FlyReport {
     pub limits: PathLimits,
     /// The wind pair flown (endo missions; `None`: calm).
     pub wind_pair: Option<usize>,
+    /// With a wind pair: the vehicle flew the profile the guidance was told (perfect wind
+    /// knowledge, §6.3), not the pair's raw one.
+    pub perfect_wind_knowledge: bool,
+    /// With a wind pair: the guidance corrected the told wind with the sensed one
+    /// ([`FlyOptions::endo_wind_estimate`]).
+    pub wind_estimate: bool,
     /// An atmospheric (endo) flight: the table has the α, q, qα, axial-acceleration columns and
     /// `--out` writes the Figs. 7–13 set.
     pub atmospheric: bool,
@@ -264,6 +270,8 @@ pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, R
         peaks: result.peaks,
         limits: PathLimits::default(),
         wind_pair: None,
+        perfect_wind_knowledge: false,
+        wind_estimate: false,
         atmospheric: false,
         trajectory: result.trajectory,
         wall_time_s: wall.elapsed().as_secs_f64(),

@@ -106,6 +106,7 @@ pub fn fly_endo_with_wind(
     options.validate()?;
     let wall = Instant::now();
     let wind_pair = wind.as_ref().map(|w| w.index);
+    let perfect_wind_knowledge = wind.as_ref().is_some_and(|w| w.pair.guidance == w.pair.actual);
     let setup = endo_setup(mission, wind)?;
     let file = mission.file.clone();
     if options.j2 {
@@ -161,6 +162,8 @@ pub fn fly_endo_with_wind(
         peaks: result.peaks,
         limits,
         wind_pair,
+        perfect_wind_knowledge,
+        wind_estimate: options.endo_wind_estimate && wind_pair.is_some(),
         atmospheric: true,
         trajectory: result.trajectory,
         wall_time_s: wall.elapsed().as_secs_f64(),

@@ -176,6 +176,11 @@ impl PlanReport {
 }
 
 impl FlyReport {
+    /// How the wind pair was flown, in words (`"told != flown"` or `"perfect knowledge"`).
+    pub fn wind_setting_text(&self) -> &'static str {
+        if self.perfect_wind_knowledge { "perfect knowledge" } else { "told != flown" }
+    }
+
     /// The `--json` summary (`command: "fly"`).
     pub fn summary(&self) -> RunSummary {
         let arcs = self
@@ -205,6 +210,10 @@ impl FlyReport {
             s.peak_q_alpha_pa_rad = Some(self.peaks.max_q_alpha_pa_rad);
             s.peak_axial_accel_g = Some(self.peaks.max_axial_accel_m_s2 / G0_M_S2);
             s.wind_pair = self.wind_pair;
+            if self.wind_pair.is_some() {
+                s.wind_setting = Some(self.wind_setting_text().into());
+                s.wind_estimate = Some(self.wind_estimate);
+            }
         }
         s
     }
