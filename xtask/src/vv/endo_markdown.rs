@@ -158,7 +158,7 @@ pub fn render(r: &EndoVvRecord) -> String {
              the endo guidance at 1 Hz with 30 nodes (graded: twice the nodes per second before \
              150 s, `ascent_sim::setup::endo::CLOSED_LOOP_MESH_GRADING`), warm-started from the \
              previous cycle (a cold start with continuation at the first cycle only), attitude by \
-             the default law (`normal-force`, Table 3), the engine cut off at the solved t_f, the last 10 s flown on the last solution; \
+             the default law (`nodes-limited`, Table 3), the engine cut off at the solved t_f, the last 10 s flown on the last solution; \
              100 Hz RK4 through US-76 with the surrogate's aerodynamics, inverse-square gravity, the \
              propellant load enforced; q ≤ 18,194.4 Pa (eq. 18) by the throttle feedback of §4.7 \
              eqs. (49)–(52) at every step, T ≤ 4 g by eq. (42), |qα| ≤ 626.74 N·rad/m² in the \
@@ -269,9 +269,10 @@ fn table3(w: &mut String, r: &EndoVvRecord) {
          `{WIND_LIBRARY}` per mission, in the report's setting: the same smoothed profile (the \
          pair's `guidance` profile) in the guidance solution and in the simulated dynamics \
          (\"perfect wind information\"; one flight: `ascent fly MISSION --wind-pair N --perfect-wind`), \
-         |qα| ≤ 1671.32 N·rad/m² (eq. 19), the default attitude law (`normal-force`: the planned \
-         α flown about the sensed air-relative velocity by the normal-force weight, with a \
-         |qα| load-relief limiter; `ascent-sim` endo guidance doc, \"Winds\"), and the told \
+         |qα| ≤ 1671.32 N·rad/m² (eq. 19), the default attitude law (`nodes-limited`: the planned \
+         body axis, turned towards the sensed air-relative velocity by a |qα| load-relief \
+         limiter only where the sensed |qα| would exceed the limit; `ascent-sim` endo guidance \
+         doc, \"Winds\"), and the told \
          wind corrected every cycle by the Kalman estimate of the sensed − told difference \
          (`ascent_sim::setup::sensed_wind`; here it corrects only the 1 km resampling of the \
          told profile). Our library is \
@@ -376,8 +377,9 @@ fn peak_note(w: &mut String, rows: &[super::endo_closed::ClosedLoopRow]) {
             "\nPeak |qα| over the flown trajectory (every 10 ms integration step) / limit: at most \
              {worst:.5} ({:+.3} %) over the {} flights that inserted (the report's Table 3: up to \
              +1.1 %). The load-relief limiter of the attitude law holds |qα| ≤ Q_α with the sensed q \
-             at every derivative evaluation; with the report's pure-1_b law (`--attitude nodes`) the \
-             peaks of the perfect-knowledge flights exceed the limit by 2–17 % (guidance doc).",
+             at every derivative evaluation; with the report's pure-1_b law (`--attitude nodes`, no \
+             limiter) every flight inserts but the peaks exceed the limit by 1.9–12.2 % (perfect \
+             knowledge) and 6.5–20.6 % (told ≠ flown) (guidance doc).",
             (worst - 1.0) * 100.0,
             over.len(),
         );

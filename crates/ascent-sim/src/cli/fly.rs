@@ -46,9 +46,10 @@ pub struct FlyArgs {
     /// wind information, the report's Table 3 setting, §6.3).
     #[arg(long)]
     pub perfect_wind: bool,
-    /// Endo missions: the attitude law (default normal-force; `nodes` is the report's pure-1_b
-    /// law, see the `ascent-sim` endo guidance doc, "Winds").
-    #[arg(long, value_enum, value_name = "LAW", default_value = "normal-force")]
+    /// Endo missions: the attitude law (default nodes-limited: the planned 1_b with the |qα|
+    /// load-relief limiter; `nodes` is the report's pure-1_b law, see the `ascent-sim` endo
+    /// guidance doc, "Winds").
+    #[arg(long, value_enum, value_name = "LAW", default_value = "nodes-limited")]
     pub attitude: AttitudeArg,
     /// Endo missions with a wind pair: plan with the told profile only, without correcting it
     /// by the wind sensed in flight (the guidance's Kalman estimate of the sensed − told
@@ -66,6 +67,8 @@ pub struct FlyArgs {
 pub enum AttitudeArg {
     /// The solution's 1_b at its nodes, as a polyline (the report's law).
     Nodes,
+    /// The solution's 1_b at its nodes with the |qα| load-relief limiter (the default).
+    NodesLimited,
     /// The first node's 1_b held over the cycle.
     FirstNode,
     /// The planned α about the sensed air-relative velocity, |qα| limiter.
@@ -78,6 +81,7 @@ impl From<AttitudeArg> for crate::guidance::AttitudeLaw {
     fn from(a: AttitudeArg) -> Self {
         match a {
             AttitudeArg::Nodes => Self::Nodes,
+            AttitudeArg::NodesLimited => Self::NodesLimited,
             AttitudeArg::FirstNode => Self::FirstNode,
             AttitudeArg::AirRelative => Self::AirRelative,
             AttitudeArg::NormalForce => Self::NormalForce,

@@ -21,6 +21,12 @@
 //! ≈ 0 so that ê_p has no direction — then 1_b = V̂_r —, or ê_p ∥ V̂_r) the rules are stated on
 //! [`AirRelativeAttitude::body_axis`].
 //!
+//! **Blend.** [`AlphaBlend`] says how far the commanded axis follows this law before the
+//! limiter: all the way ([`AlphaBlend::Alpha`], w = 1), by the normal-force weight
+//! ([`AlphaBlend::NormalForce`]), or not at all ([`AlphaBlend::Planned`], w = 0: the planned
+//! 1_b,p, only the limiter turning it towards the sensed V̂_r where q|α| would exceed Q_α);
+//! 1_b = nlerp(1_b,p, law, w), then the limiter.
+//!
 //! **Sensing assumption.** The simulator hands the law the true air-relative velocity
 //! V_r = V − ω_E × r − V_w of the *actual* wind and the true q (perfect air data, consistent
 //! with the perfect navigation of the closed loop). On a real vehicle α (or q·α) comes from an
@@ -52,6 +58,8 @@ pub struct AirRelativeAttitude {
 /// the sensed V̂_r (module doc, "Blend").
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AlphaBlend {
+    /// Not at all: the planned 1_b,p (weight w = 0), only the load-relief limiter acts.
+    Planned,
     /// All the way: the planned α about the sensed V̂_r (weight w = 1).
     Alpha,
     /// The weight w = N_α / (T − A + N_α) that keeps the planned normal specific force to first
@@ -119,6 +127,7 @@ impl AirRelativeAttitude {
         let w = air.v_rel_m_s / speed;
         let about = self.alpha_about(t_s, planned_b, &w);
         let weight = match self.blend {
+            AlphaBlend::Planned => 0.0,
             AlphaBlend::Alpha => 1.0,
             AlphaBlend::NormalForce => air.normal_force_weight(),
         };
@@ -245,6 +254,26 @@ mod tests {
         assert!((q * angle(&Vector3::x(), &b) - 1000.0).abs() < 1e-9);
         let free = law(Vector3::x(), None).body_axis(0.0, &b_p, Some(&air(Vector3::x(), q)));
         assert!((free - b_p).norm() < 1e-15);
+    }
+
+    /// The planned blend flies 1_b,p whatever the sensed flow, and the limiter alone turns it
+    /// towards the sensed V̂_r, to |qα| = Q_α exactly.
+    #[test]
+    fn planned_blend_keeps_the_planned_axis_within_the_limit() {
+        let a = 0.1_f64;
+        let b_p = Vector3::new(a.cos(), a.sin(), 0.0);
+        let l =
+            AirRelativeAttitude { blend: AlphaBlend::Planned, ..law(Vector3::x(), Some(1000.0)) };
+        let d = -0.03_f64;
+        let w = Vector3::new(d.cos(), d.sin(), 0.0);
+        // q (α_p − δ) = 5000 · 0.13 = 650 < 1000: unchanged although the flow turned.
+        let b = l.body_axis(0.0, &b_p, Some(&air(w * 300.0, 5000.0)));
+        assert!((b - b_p).norm() < 1e-15);
+        // q = 20 000: 2600 > 1000, so α is cut to 0.05 rad about the sensed V̂_r.
+        let q = 20_000.0;
+        let c = l.body_axis(0.0, &b_p, Some(&air(w * 300.0, q)));
+        assert!((q * angle(&w, &c) - 1000.0).abs() < 1e-9);
+        assert!((c - Vector3::new((d + 0.05).cos(), (d + 0.05).sin(), 0.0)).norm() < 1e-12);
     }
 
     /// Degenerate cases: no air data, zero planned α, bad limits.

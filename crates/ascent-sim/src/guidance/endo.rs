@@ -19,9 +19,10 @@
 //! - **attitude**: the solution's body axis 1_b at its nodes (plumbline → ECI with T_EPᵀ), as a
 //!   [`DirectionLaw::Polyline`] ([`AttitudeLaw::Nodes`]), or the first node's 1_b held over the
 //!   cycle ([`AttitudeLaw::FirstNode`], the report's literal "first data … as the guidance
-//!   commands", §6.3), or either of the air-relative laws that fly the planned α about the
-//!   sensed air-relative velocity with a |qα| limiter ([`AttitudeLaw::AirRelative`],
-//!   [`AttitudeLaw::NormalForce`], the default; "Winds" below);
+//!   commands", §6.3), or the node polyline with a |qα| load-relief limiter
+//!   ([`AttitudeLaw::NodesLimited`], the default), or either of the air-relative laws that fly
+//!   the planned α about the sensed air-relative velocity with the same limiter
+//!   ([`AttitudeLaw::AirRelative`], [`AttitudeLaw::NormalForce`]; "Winds" below);
 //! - **throttle**: not a per-cycle value but the setup's [`crate::flight::ThrottleLaw`] (η_prb,
 //!   the T ≤ 4 g limit of eq. (42) and the q ≤ q_max feedback of eqs. (49)–(52)), evaluated by
 //!   the simulator at every integration step;
@@ -51,8 +52,8 @@
 //!
 //! (Load average 2.7–4.3 during the measurement; the wall times are indicative only, the
 //! criterion benches are the reference for speed. Measured before the bordered t_f and the
-//! normal-force attitude law; the current calm flights are in `docs/vv/endo.md`, Table 2:
-//! t_f 345.622 / 342.744 / 347.469 s, m_f 34,114.7 / 34,672.5 / 33,793.7 kg, 0 failed.) The whole flight takes 3.4–4.4 s of wall
+//! limited attitude laws; the current calm flights are in `docs/vv/endo.md`, Table 2:
+//! t_f 345.806 / 342.998 / 347.632 s, m_f 34,110.8 / 34,666.5 / 33,791.0 kg, 0 failed.) The whole flight takes 3.4–4.4 s of wall
 //! time in the dev profile.
 //!
 //! The cold first cycle takes 58–65 Newton iterations (0.1–1.1 s); the q feedback holds q at
@@ -64,11 +65,10 @@
 //! solution): it is below the 0.5 m/s target, so the hold was not tuned further.
 //!
 //! ## Winds
-//! The default attitude law is [`AttitudeLaw::NormalForce`] ([`DEFAULT_ENDO_ATTITUDE`]): the
-//! body axis turns from the planned 1_b towards the planned α about the *sensed* air-relative
-//! velocity by the weight N_α/(T − A + N_α) that keeps the planned normal specific force to
-//! first order, and a load-relief limiter holds |qα| ≤ Q_α with the sensed q at every
-//! derivative evaluation ([`crate::flight::AirRelativeAttitude`]). The told wind is the
+//! The default attitude law is [`AttitudeLaw::NodesLimited`] ([`DEFAULT_ENDO_ATTITUDE`]): the
+//! planned body axis 1_b (the node polyline), turned towards the *sensed* air-relative
+//! velocity by a load-relief limiter only where the sensed |qα| would exceed Q_α, at every
+//! derivative evaluation ([`crate::flight::AirRelativeAttitude`], [`crate::flight::AlphaBlend::Planned`]). The told wind is the
 //! pair's smoothed profile resampled to 1 km ([`crate::setup::endo::GUIDANCE_WIND_STEP_M`],
 //! FD Jacobian, [`crate::setup::endo::EndoSetup::final_time_options`]), **corrected every
 //! cycle by the wind the vehicle senses** ([`EndoGuidanceOptions::wind_estimate`], default on):
@@ -85,17 +85,34 @@
 //! on each of the three missions, Q_α = 1671.32 Pa·rad, eq. 19):
 //! - **perfect knowledge** (the report's Table 3 setting, §6.3: the vehicle flies the smoothed
 //!   profile the guidance is told): **30 of 30** flights insert, each with 0 failed cycles,
-//!   |Δr| ≤ 1.4 mm, ΔV ≤ 0.011 m/s, peak |qα| = 1671.3 Pa·rad (the limit; the report: up to
-//!   +1.1 %);
+//!   |Δr| ≤ 1.7 mm, ΔV ≤ 0.011 m/s, peak |qα| = 1671.3 Pa·rad (the limit; the report: up to
+//!   +1.1 %), m_f 33,835.7–34,871.1 kg;
 //! - **told ≠ flown** (the guidance told the smoothed profile, the vehicle flying the raw one
 //!   about 2 h later, the report's untabulated "correlated but not exactly the same" case):
-//!   **29 of 30** insert, each with 0 failed cycles, |Δr| ≤ 1.7 mm, ΔV ≤ 0.011 m/s, peak |qα|
-//!   at the limit, final mass within 70 kg of the same pair with perfect knowledge (mean
-//!   −14 kg; x33-i51.6-raan-104 pair 3: 33,877.6 against 33,947.6 kg); x33-i51.6 pair 2 does not
-//!   insert (guidance lost at 70 s, "Why x33-i51.6 pair 2 still fails" below). Without the wind
-//!   estimate (`ascent fly --no-wind-estimate`, the previous default): 28 of 30 (x33-i51.6
-//!   pairs 2 and 3 lost at 64 and 71 s), final masses up to 328 kg below perfect knowledge
-//!   (mean −43 kg).
+//!   **30 of 30** insert, each with 0 failed cycles, |Δr| ≤ 1.7 mm, ΔV ≤ 0.011 m/s, peak |qα|
+//!   at the limit, final mass within 90 kg of the same pair with perfect knowledge (mean
+//!   −20 kg; x33-i51.6 pair 2: 34,109.8 against 34,199.6 kg).
+//!
+//! **Attitude law and wind estimate** (told ≠ flown, the 30 flights; `ASCENT_DIAG_ATTITUDE`
+//! and `ASCENT_DIAG_NO_ESTIMATE` of the `diag_wind_flight` test, flights stopped after 10
+//! failed cycles):
+//!
+//! | law | without the estimate | with it |
+//! |---|---|---|
+//! | `nodes-limited` (default) | 21/30 (pairs 0 and 3 of each mission, x33-i51.6 pairs 6 and 8, x33-i51.6-raan-104 pair 5 lost) | 30/30, peak \|qα\| at the limit |
+//! | `normal-force` (the previous default) | 28/30 (x33-i51.6 pairs 2, 3 lost) | 29/30 (x33-i51.6 pair 2 lost at 70 s) |
+//! | `nodes` (the report's, no limiter) | 22/30, peak \|qα\| up to 35 % over the limit | 30/30, peak \|qα\| 6.5–20.6 % over the limit |
+//!
+//! With perfect knowledge all three laws insert 30/30 with the estimate (`nodes`: peaks
+//! 1.9–12.2 % over the limit). Why the planned axis with the limiter needs the estimate, and
+//! then flies every pair: without it the flown α differs from the planned one by ≈ ΔV_w/V_r
+//! (2–6° at the low speeds of the |qα| arc), the limiter cuts the excess every cycle, the
+//! vehicle turns less than planned and each re-solve accepts the lower path (the drift
+//! below); the normal-force law follows the sensed flow by N_α/(T − A + N_α) and so trades
+//! thrust direction for normal force, which removes most of that drift. With the estimate the
+//! plan's air-relative velocity at the vehicle is the sensed one, so the planned axis already
+//! gives the planned α; what remains is the error of the wind predicted ahead, and following
+//! the sensed flow then only moves the thrust (≥ 4× the normal force here) off the plan.
 //!
 //! On the uniform 30-node mesh (the same V&V before the grading): perfect knowledge 29/30
 //! (x33-i51.6-raan-104 pair 7 lost), told ≠ flown 28/30 (x33-i51.6 pair 2 and
@@ -109,10 +126,11 @@
 //! limit the vehicle turned less than planned every cycle (the flown α differs from the
 //! planned one by ≈ ΔV_w/V_r, 2–3°), each re-solve accepted the lower path, the plan's
 //! qα-limited arc grew from 4 to 19 nodes, t_f climbed 342.0 → 370.4 s and the solves failed.
-//! The normal-force law removes that drift for 28 of 30 pairs, the wind estimate for one more.
+//! (Those results are without the wind estimate.)
 //!
 //! **The wind estimate** ([`crate::setup::sensed_wind`] has the model and its fit). Simpler
-//! corrections were tried first and are not kept (told ≠ flown, x33-i51.6 pairs 2 and 3): the
+//! corrections were tried first and are not kept (normal-force law, told ≠ flown, x33-i51.6
+//! pairs 2 and 3): the
 //! point difference at the vehicle faded with one Matérn length (L = 320 m, fitted at the
 //! 0.5 km lag of the library) lost pair 2 from 19 s; faded with the two-part correlation
 //! fitted over 0.5–12 km (0.68 ρ₁ + 0.32 ρ₂, L₁ = 180 m, L₂ = 1.7 km) it lost pair 2 at 56 s;
@@ -145,8 +163,8 @@
 //! flight at 40; hence the graded 30-node mesh, with about the 40-node step in the atmosphere
 //! (pair 7 now inserts in both settings).
 //!
-//! **Why x33-i51.6 pair 2 (told ≠ flown) still fails** (`ASCENT_ENDO_TRACE=1
-//! ASCENT_DIAG_PAIR=2 ASCENT_DIAG_MAX_FAILURES=10 cargo test -p ascent-sim --lib
+//! **Why the normal-force law loses x33-i51.6 pair 2 with the estimate** (`ASCENT_ENDO_TRACE=1
+//! ASCENT_DIAG_ATTITUDE=force ASCENT_DIAG_PAIR=2 ASCENT_DIAG_MAX_FAILURES=10 cargo test -p ascent-sim --lib
 //! diag_wind_flight -- --ignored --nocapture`): its raw profile has a northerly difference of
 //! 3–8 m/s that persists from the ground to 3.6 km (a ≈ 2σ event of the persistent part, whose
 //! prediction decays over L₂ = 1.3 km). Two mechanisms, both seen in this flight:
@@ -166,14 +184,14 @@
 //!   q_max, lost at 127 s). The same flight with q_max raised to 30 kPa (no throttling)
 //!   inserts, with the estimate (33,525.7 kg) and without it (32,266.5 kg).
 //!
-//! Not removing it (without the estimate): finer meshes (40 uniform intervals: pair 2 fails
+//! The default law does not fall into it: x33-i51.6 pair 2 inserts with 0 failed cycles. Not
+//! removing it (normal-force law, without the estimate): finer meshes (40 uniform intervals: pair 2 fails
 //! from ≈ 50 s), a plan margin below the |qα| limit (0.95 Q_α and 0.90 Q_α move the failures
 //! between pairs 2 and 3, uniform mesh), a logarithmic barrier for the |qα| limit in the plan
 //! (tried, not kept: μ = 1e-4 and 1e-3 lose pair 2 at 31 and 119 s; its α is smooth in (x, p)
-//! but the Newton runs still stall at the arc's entry). Next steps: the predicted max-q
-//! throttle in the plan's dynamics (a throttle schedule from the previous cycle's q, or the
-//! feedback law with the mass as a state), and the first-interval junction (the arc's entry
-//! inside the first 7.5 s interval decides the midpoint's status for all of it).
+//! but the Newton runs still stall at the arc's entry). The trap itself stays possible with any
+//! law: the plan does not model the max-q throttle (a predicted throttle schedule, or the
+//! feedback law in the dynamics with the mass as a state, would remove it).
 use std::time::Instant;
 
 use ascent_endo::{EndoError, Solution, WindField};
@@ -198,9 +216,9 @@ pub const DEFAULT_ENDO_TERMINAL_WINDOW_S: f64 = 30.0;
 /// Default warm retries on a shifted mesh ([`EndoGuidanceOptions::mesh_retries`]).
 pub const DEFAULT_MESH_RETRIES: usize = 2;
 
-/// The default attitude law of the endo guidance (module doc "Winds": the one that flies the
-/// told ≠ flown wind pairs).
-pub const DEFAULT_ENDO_ATTITUDE: AttitudeLaw = AttitudeLaw::NormalForce;
+/// The default attitude law of the endo guidance (module doc "Winds": with the wind estimate,
+/// the one that flies all the told ≠ flown wind pairs).
+pub const DEFAULT_ENDO_ATTITUDE: AttitudeLaw = AttitudeLaw::NodesLimited;
 
 /// How the attitude command is built from a solution.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -220,6 +238,11 @@ pub enum AttitudeLaw {
     /// weight N_α/(T − A + N_α) that keeps the planned normal specific force to first order,
     /// with the same limiter ([`crate::flight::AlphaBlend::NormalForce`]).
     NormalForce,
+    /// The planned 1_b at the nodes ([`AttitudeLaw::Nodes`]) with the |qα| ≤ Q_α load-relief
+    /// limiter of the air-relative laws ([`crate::flight::AlphaBlend::Planned`]): the body axis
+    /// is turned towards the sensed air-relative velocity only where the sensed |qα| would
+    /// exceed Q_α. The default ([`DEFAULT_ENDO_ATTITUDE`]).
+    NodesLimited,
 }
 
 /// Options of [`EndoGuidance`].
@@ -458,9 +481,10 @@ impl EndoGuidance {
             DirectionLaw::Polyline { times_s, directions_eci }
         };
         let direction = match attitude {
-            AttitudeLaw::Nodes | AttitudeLaw::AirRelative | AttitudeLaw::NormalForce => {
-                polyline(&|n| n.one_b)
-            }
+            AttitudeLaw::Nodes
+            | AttitudeLaw::AirRelative
+            | AttitudeLaw::NormalForce
+            | AttitudeLaw::NodesLimited => polyline(&|n| n.one_b),
             AttitudeLaw::FirstNode => {
                 let first = sol.nodes.iter().rev().find(|n| n.time_s <= t_s + 1e-9);
                 let n = first.unwrap_or(&sol.nodes[0]);
@@ -475,6 +499,7 @@ impl EndoGuidance {
         let blend = match attitude {
             AttitudeLaw::AirRelative => AlphaBlend::Alpha,
             AttitudeLaw::NormalForce => AlphaBlend::NormalForce,
+            AttitudeLaw::NodesLimited => AlphaBlend::Planned,
             AttitudeLaw::Nodes | AttitudeLaw::FirstNode => return Ok(cmd),
         };
         let air = AirRelativeAttitude {

@@ -162,7 +162,7 @@ fn fly_x33_i51_6_wind_pair_perfect_knowledge_inserts_on_target() {
 }
 
 /// The same flight with the report's pure-1_b law still inserts; its |qα| peak exceeds the
-/// limit (by 2.4 %, [`Q_ALPHA_NODES_SLACK`]).
+/// limit (by 5.6 % with the wind estimate, [`Q_ALPHA_NODES_SLACK`]).
 #[test]
 fn fly_x33_i51_6_wind_pair_perfect_knowledge_report_law_inserts() {
     let pair = ascent_models::wind::WindPair::same(library_pair(0).guidance);
@@ -175,10 +175,9 @@ fn fly_x33_i51_6_wind_pair_perfect_knowledge_report_law_inserts() {
 }
 
 /// The guidance told the smoothed profile, the vehicle flying the raw one 2 h later (the
-/// report's untabulated "correlated but not exactly the same" case), default attitude law: the
-/// planned α flown about the sensed air-relative velocity by the normal-force weight, with the
-/// |qα| limiter (guidance module doc, "Winds"; with the report's pure-1_b law this flight fails
-/// every cycle from ≈ 48 s).
+/// report's untabulated "correlated but not exactly the same" case), default attitude law (the
+/// planned body axis with the |qα| limiter) and the in-flight wind estimate (guidance module
+/// doc, "Winds").
 #[test]
 fn fly_x33_i51_6_wind_pair_inserts_on_target() {
     let opts = FlyOptions {
@@ -258,6 +257,7 @@ fn diag_wind_flight() {
         Ok("air") => crate::guidance::AttitudeLaw::AirRelative,
         Ok("force") => crate::guidance::AttitudeLaw::NormalForce,
         Ok("nodes") => crate::guidance::AttitudeLaw::Nodes,
+        Ok("limited") => crate::guidance::AttitudeLaw::NodesLimited,
         _ => crate::guidance::DEFAULT_ENDO_ATTITUDE,
     };
     let r = fly_endo_with_wind(

@@ -81,7 +81,7 @@ fn fly_json_has_the_required_keys_and_out_writes_files() {
         wind_pair: None,
         wind_library: None,
         perfect_wind: false,
-        attitude: crate::cli::fly::AttitudeArg::NormalForce,
+        attitude: crate::cli::fly::AttitudeArg::NodesLimited,
         no_wind_estimate: false,
         max_failures: None,
     };
@@ -117,7 +117,7 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         wind_pair: None,
         wind_library: None,
         perfect_wind: false,
-        attitude: crate::cli::fly::AttitudeArg::NormalForce,
+        attitude: crate::cli::fly::AttitudeArg::NodesLimited,
         no_wind_estimate: false,
         max_failures: None,
     });
@@ -136,7 +136,7 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         wind_pair: None,
         wind_library: None,
         perfect_wind: false,
-        attitude: crate::cli::fly::AttitudeArg::NormalForce,
+        attitude: crate::cli::fly::AttitudeArg::NodesLimited,
         no_wind_estimate: false,
         max_failures: None,
     });
@@ -155,7 +155,7 @@ fn fly_library_pair_0(perfect_wind: bool) -> serde_json::Value {
         wind_pair: Some(0),
         wind_library: Some(mission_path("../winds/ksc-february-114.ron")),
         perfect_wind,
-        attitude: crate::cli::fly::AttitudeArg::NormalForce,
+        attitude: crate::cli::fly::AttitudeArg::NodesLimited,
         no_wind_estimate: false,
         max_failures: None,
     });
