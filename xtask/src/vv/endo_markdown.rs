@@ -295,7 +295,7 @@ fn table3(w: &mut String, r: &EndoVvRecord) {
     }
     let _ = writeln!(
         w,
-        "\n## Told ≠ flown: closed loop with winds the guidance does not know\n\nThe case the \
+        "\n## Told ≠ flown: closed loop with winds the guidance is not told\n\nThe case the \
          report describes in words only (§6.3: the wind \"correlated but not exactly the same\"): \
          the same pairs, the guidance told the pair's smoothed `guidance` profile while the \
          vehicle flies its raw `actual` profile of about two hours later (one flight: `ascent fly \
