@@ -112,12 +112,16 @@
 //! thrust direction for normal force, which removes most of that drift. With the estimate the
 //! plan's air-relative velocity at the vehicle is the sensed one, so the planned axis already
 //! gives the planned α; what remains is the error of the wind predicted ahead, and following
-//! the sensed flow then only moves the thrust (≥ 4× the normal force here) off the plan.
+//! the sensed flow then only moves the thrust (3–5 times the normal force on the |qα| arc:
+//! T ≈ 1.8–2.3 MN against q S C_N ≈ 0.45–0.5 MN) off the plan.
 //!
 //! On the uniform 30-node mesh (the same V&V before the grading): perfect knowledge 29/30
 //! (x33-i51.6-raan-104 pair 7 lost), told ≠ flown 28/30 (x33-i51.6 pair 2 and
 //! x33-i51.6-raan-104 pair 7 lost; x33-i51.6 pair 3 and x33-i28.5 pair 2 inserted 1.6 t and
-//! 3.1 t light on a long |qα|-limited arc).
+//! 3.1 t light on a long |qα|-limited arc). With the default law and the wind estimate the
+//! uniform mesh flies told ≠ flown 29/30 (x33-i51.6 pair 2 lost at 29 s, one failed cycle in
+//! two other flights) and perfect knowledge 30/30 with one failed cycle in one flight, so the
+//! closed loop keeps the graded mesh.
 //!
 //! With the report's pure-1_b law ([`AttitudeLaw::Nodes`]) the perfect-knowledge flights all
 //! inserted but their |qα| peaks exceeded the limit by 2.4–17 % (the plan holds the limit at
@@ -130,8 +134,7 @@
 //!
 //! **The wind estimate** ([`crate::setup::sensed_wind`] has the model and its fit). Simpler
 //! corrections were tried first and are not kept (normal-force law, told ≠ flown, x33-i51.6
-//! pairs 2 and 3): the
-//! point difference at the vehicle faded with one Matérn length (L = 320 m, fitted at the
+//! pairs 2 and 3): the point difference at the vehicle faded with one Matérn length (L = 320 m, fitted at the
 //! 0.5 km lag of the library) lost pair 2 from 19 s; faded with the two-part correlation
 //! fitted over 0.5–12 km (0.68 ρ₁ + 0.32 ρ₂, L₁ = 180 m, L₂ = 1.7 km) it lost pair 2 at 56 s;
 //! the Kalman filter with that one-band fit flew 29/30, pair 2 lost at 127 s. Below 6 km the
