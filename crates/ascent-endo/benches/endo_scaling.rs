@@ -4,10 +4,10 @@
 //! **warm Newton solve** at fixed t_f from the state 1 s later (the inner solve of a guidance
 //! cycle). The block structure should make both linear in M (`docs/benchmarks.md` fits them).
 
-use ascent_endo::example::{X33Mission, x33_cold_solution, x33_problem};
+use ascent_endo::example::{ConvergedMesh, X33Mission, x33_cold_solution, x33_problem};
 use ascent_endo::linear::{BandedSolver, BlockSolver};
-use ascent_endo::transcription::{FdSystem, JacobianMethod, Mesh};
-use ascent_endo::{FinalTimeOptions, InitialState, NewtonOptions, solve_warm};
+use ascent_endo::transcription::JacobianMethod;
+use ascent_endo::{FinalTimeOptions, NewtonOptions, solve_warm};
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
@@ -21,39 +21,23 @@ fn bench(c: &mut Criterion) {
     g.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(6));
     for m in [30usize, 60, 100, 200] {
         // The converged solution on this mesh (warm from the M = 100 solution, fixed t_f).
-        let (mesh, y0) = base.remesh(&model, init.time_s, tf, m).expect("remesh");
-        let sol =
-            solve_warm(&model, &init, tc.as_ref(), mesh, y0, &NewtonOptions::auto()).expect("M");
-        let mesh = Mesh::new(&model, init.time_s, tf, m).expect("mesh");
-        let y = sol.unknowns_nd().to_vec();
-        let hints = ascent_endo::transcription::AlphaHints::new(mesh.n_intervals());
-        let sys = FdSystem {
-            model: &model,
-            mesh: &mesh,
-            x0: init.nd(&model),
-            terminal: tc.as_ref(),
-            alpha_hints: Some(&hints),
-        };
+        let converged =
+            ConvergedMesh::new(&model, &init, tc.as_ref(), &base, m).expect("converged mesh");
+        let sys = converged.system(&model, tc.as_ref());
+        let (y, sol) = (&converged.y, &converged.solution);
         let mut e = vec![0.0; y.len()];
         g.bench_function(format!("newton_iteration/M{m}"), |b| {
             let mut solver = BandedSolver::new();
             b.iter(|| {
-                sys.residual(black_box(&y), &mut e);
-                let jac = sys.jacobian(&y, JacobianMethod::ForwardAd);
+                sys.residual(black_box(y), &mut e);
+                let jac = sys.jacobian(y, JacobianMethod::ForwardAd);
                 let mut d: Vec<f64> = e.iter().map(|v| -v).collect();
                 solver.solve(&jac, &mut d).expect("solve");
                 d
             })
         });
         // The inner solve of a cycle: from the state 1 s later, fixed t_f.
-        let n1 = &sol.nodes;
-        let j = n1.partition_point(|x| x.time_s <= init.time_s + 1.0).clamp(1, n1.len() - 1);
-        let w = (init.time_s + 1.0 - n1[j - 1].time_s) / (n1[j].time_s - n1[j - 1].time_s);
-        let next = InitialState {
-            time_s: init.time_s + 1.0,
-            position_m: n1[j - 1].position_m * (1.0 - w) + n1[j].position_m * w,
-            velocity_m_s: n1[j - 1].velocity_m_s * (1.0 - w) + n1[j].velocity_m_s * w,
-        };
+        let next = sol.interpolated_state(init.time_s + 1.0);
         let (mesh_n, y_n) = sol.remesh(&model, next.time_s, tf, m).expect("remesh");
         g.bench_function(format!("warm_newton_solve/M{m}"), |b| {
             b.iter(|| {

@@ -9,10 +9,10 @@
 //! Jacobian, banded solve. The setup is identical for every K, so
 //! (I(K = 10) − I(K = 0)) / 10 is the instruction count of one iteration.
 
-use ascent_endo::example::{X33Mission, x33_cold_solution, x33_problem};
+use ascent_endo::FinalTimeOptions;
+use ascent_endo::example::{ConvergedMesh, X33Mission, x33_cold_solution, x33_problem};
 use ascent_endo::linear::{BandedSolver, BlockSolver};
-use ascent_endo::transcription::{FdSystem, JacobianMethod, Mesh};
-use ascent_endo::{FinalTimeOptions, NewtonOptions, solve_warm};
+use ascent_endo::transcription::JacobianMethod;
 use std::hint::black_box;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -21,24 +21,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let k: usize = args.get(1).ok_or("usage: endo_iteration_cost M K")?.parse()?;
     let (model, tc, init) = x33_problem(X33Mission::I51_6)?;
     let base = x33_cold_solution(&model, &init, tc.as_ref(), &FinalTimeOptions::auto(30))?;
-    let tf = base.final_time_s();
-    let (mesh, y0) = base.remesh(&model, init.time_s, tf, m)?;
-    let sol = solve_warm(&model, &init, tc.as_ref(), mesh, y0, &NewtonOptions::auto())?;
-    let mesh = Mesh::new(&model, init.time_s, tf, m)?;
-    let y = sol.unknowns_nd().to_vec();
-    let hints = ascent_endo::transcription::AlphaHints::new(mesh.n_intervals());
-    let sys = FdSystem {
-        model: &model,
-        mesh: &mesh,
-        x0: init.nd(&model),
-        terminal: tc.as_ref(),
-        alpha_hints: Some(&hints),
-    };
+    let converged = ConvergedMesh::new(&model, &init, tc.as_ref(), &base, m)?;
+    let sys = converged.system(&model, tc.as_ref());
+    let y = &converged.y;
     let mut e = vec![0.0; y.len()];
     let mut solver = BandedSolver::new();
     for _ in 0..k {
-        sys.residual(black_box(&y), &mut e);
-        let jac = sys.jacobian(&y, JacobianMethod::ForwardAd);
+        sys.residual(black_box(y), &mut e);
+        let jac = sys.jacobian(y, JacobianMethod::ForwardAd);
         let mut d: Vec<f64> = e.iter().map(|v| -v).collect();
         solver.solve(&jac, &mut d)?;
         black_box(&d);

@@ -359,3 +359,58 @@ mod tests {
         }
     }
 }
+
+/// The converged fixed-t_f solution on a uniform mesh of `n_intervals` intervals over `base`'s
+/// [t₀, t_f] (a warm fixed-t_f solve from `base` re-meshed), with what an [`FdSystem`] of it
+/// borrows: for the benches and examples that time one Newton iteration at a given M.
+///
+/// [`FdSystem`]: crate::transcription::FdSystem
+#[derive(Debug)]
+pub struct ConvergedMesh {
+    /// The mesh ([`crate::transcription::Mesh::new`]).
+    pub mesh: crate::transcription::Mesh,
+    /// The converged unknowns Y on it.
+    pub y: Vec<f64>,
+    /// The solution.
+    pub solution: crate::solution::Solution,
+    x0: [f64; 6],
+    hints: crate::transcription::AlphaHints,
+}
+
+impl ConvergedMesh {
+    /// Solves (module doc of the type) from `base` with `initial` and `terminal`.
+    ///
+    /// # Errors
+    /// The re-mesh's or the warm solve's [`EndoError`].
+    pub fn new<TC: ascent_modes::TerminalConditions + ?Sized>(
+        model: &EndoModel,
+        initial: &InitialState,
+        terminal: &TC,
+        base: &crate::solution::Solution,
+        n_intervals: usize,
+    ) -> Result<Self, EndoError> {
+        let tf = base.final_time_s();
+        let (mesh, y0) = base.remesh(model, initial.time_s, tf, n_intervals)?;
+        let opts = crate::newton::NewtonOptions::auto();
+        let solution = crate::continuation::solve_warm(model, initial, terminal, mesh, y0, &opts)?;
+        let mesh = crate::transcription::Mesh::new(model, initial.time_s, tf, n_intervals)?;
+        let hints = crate::transcription::AlphaHints::new(mesh.n_intervals());
+        let y = solution.unknowns_nd().to_vec();
+        Ok(Self { mesh, y, solution, x0: initial.nd(model), hints })
+    }
+
+    /// The fixed-t_f system at this mesh, with α hints.
+    pub fn system<'a, TC: ascent_modes::TerminalConditions + ?Sized>(
+        &'a self,
+        model: &'a EndoModel,
+        terminal: &'a TC,
+    ) -> crate::transcription::FdSystem<'a, TC> {
+        crate::transcription::FdSystem {
+            model,
+            mesh: &self.mesh,
+            x0: self.x0,
+            terminal,
+            alpha_hints: Some(&self.hints),
+        }
+    }
+}

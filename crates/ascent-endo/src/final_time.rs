@@ -127,6 +127,37 @@ fn add_report(total: &mut SolveCounters, r: &NewtonReport) {
     total.halvings += r.halvings;
 }
 
+/// What every solve of one search shares: the ε = 1 model, the initial state, the terminal
+/// conditions and J*.
+struct Problem<'a, TC: ?Sized> {
+    model: &'a EndoModel,
+    initial: &'a InitialState,
+    terminal: &'a TC,
+    target_energy_nd: f64,
+}
+
+impl<'a, TC: TerminalConditions + ?Sized> Problem<'a, TC> {
+    /// The free-t_f system ([`crate::bordered`]) on `mesh`, its energy row scaled so that the
+    /// energy tolerance weighs as the Newton tolerance.
+    fn free_time_system(
+        &self,
+        mesh: &Mesh,
+        opts: &FinalTimeOptions,
+        hints: Vec<Option<crate::control::AlphaHint>>,
+    ) -> FreeTimeSystem<'a, TC> {
+        FreeTimeSystem::new(
+            self.model,
+            self.initial.nd(self.model),
+            self.terminal,
+            mesh,
+            self.target_energy_nd,
+            opts.continuation.newton.tolerance / opts.energy_tolerance_nd,
+            opts.max_step_fraction,
+            hints,
+        )
+    }
+}
+
 /// Solves the free-final-time problem: finds t_f with J(t_f) = J* (module doc).
 pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
     model: &EndoModel,
@@ -148,6 +179,7 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         owned = c;
         &owned
     };
+    let problem = Problem { model, initial, terminal, target_energy_nd };
     let nopts = &opts.continuation.newton;
     // LU factors kept across the solves (chord steps, `crate::newton`), starting from those of
     // the previous guidance cycle on a warm start.
@@ -191,15 +223,7 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
             }
             (None, Start::Cold(_)) => return Err(missing_continuation(t_f_guess_s)),
         };
-        let (result, rep) = solve_bordered(
-            model,
-            initial,
-            terminal,
-            target_energy_nd,
-            (mesh, y, hints),
-            opts,
-            &mut state,
-        );
+        let (result, rep) = solve_bordered(&problem, (mesh, y, hints), opts, &mut state);
         add_report(&mut total, &rep);
         if let Some(s) = result {
             return Ok(finish(model, s, state, total));
@@ -208,18 +232,7 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         // The secant starts without the failed run's factors.
         state = NewtonState::new(nopts.linear);
     }
-    secant(
-        model,
-        initial,
-        terminal,
-        target_energy_nd,
-        t_f_guess_s,
-        start,
-        first,
-        opts,
-        state,
-        total,
-    )
+    secant(&problem, t_f_guess_s, start, first, opts, state, total)
 }
 
 /// A cold start always has its continuation solution; this error keeps the matches on
@@ -254,10 +267,7 @@ fn finish(
 /// without computing them (the work moves from the next cycle into this solve: one residual
 /// and three f evaluations per stretched interval, [`crate::bordered`]).
 fn prepare_next_cycle<TC: TerminalConditions + ?Sized>(
-    model: &EndoModel,
-    initial: &InitialState,
-    terminal: &TC,
-    target_energy_nd: f64,
+    problem: &Problem<'_, TC>,
     mut s: Solution,
     opts: &FinalTimeOptions,
     state: &mut NewtonState,
@@ -265,17 +275,7 @@ fn prepare_next_cycle<TC: TerminalConditions + ?Sized>(
     if opts.warm_method != FinalTimeMethod::Bordered || !state.factored {
         return s;
     }
-    let nopts = &opts.continuation.newton;
-    let sys = FreeTimeSystem::new(
-        model,
-        initial.nd(model),
-        terminal,
-        &s.mesh,
-        target_energy_nd,
-        nopts.tolerance / opts.energy_tolerance_nd,
-        opts.max_step_fraction,
-        Vec::new(),
-    );
+    let sys = problem.free_time_system(&s.mesh, opts, Vec::new());
     let mut yt = s.y.clone();
     yt.push(*s.mesh.times_nd().last().unwrap_or(&f64::NAN));
     let mut e = vec![0.0; yt.len()];
@@ -287,28 +287,14 @@ fn prepare_next_cycle<TC: TerminalConditions + ?Sized>(
 
 /// One bordered Newton run from (Y on `mesh`, its final time); `None` unless it meets both the
 /// Newton and the energy tolerance.
-#[allow(clippy::too_many_arguments)]
 fn solve_bordered<TC: TerminalConditions + ?Sized>(
-    model: &EndoModel,
-    initial: &InitialState,
-    terminal: &TC,
-    target_energy_nd: f64,
+    problem: &Problem<'_, TC>,
     (mesh, y, hints): (Mesh, Vec<f64>, Vec<Option<crate::control::AlphaHint>>),
     opts: &FinalTimeOptions,
     state: &mut NewtonState,
 ) -> (Option<Solution>, NewtonReport) {
     let nopts = &opts.continuation.newton;
-    let scale = nopts.tolerance / opts.energy_tolerance_nd;
-    let sys = FreeTimeSystem::new(
-        model,
-        initial.nd(model),
-        terminal,
-        &mesh,
-        target_energy_nd,
-        scale,
-        opts.max_step_fraction,
-        hints,
-    );
+    let sys = problem.free_time_system(&mesh, opts, hints);
     let tau0 = *mesh.times_nd().last().unwrap_or(&f64::NAN);
     let mut yt = y;
     yt.push(tau0);
@@ -318,9 +304,9 @@ fn solve_bordered<TC: TerminalConditions + ?Sized>(
         return (None, rep);
     }
     let Some(mesh) = sys.mesh_at(tau) else { return (None, rep) };
-    let mut s = Solution::from_y_partial(model, mesh, yt, rep, SolveCounters::default());
+    let mut s = Solution::from_y_partial(problem.model, mesh, yt, rep, SolveCounters::default());
     s.alpha_hints = sys.hints();
-    if (s.final_energy_nd - target_energy_nd).abs() > opts.energy_tolerance_nd {
+    if (s.final_energy_nd - problem.target_energy_nd).abs() > opts.energy_tolerance_nd {
         return (None, rep);
     }
     (Some(s), rep)
@@ -328,12 +314,8 @@ fn solve_bordered<TC: TerminalConditions + ?Sized>(
 
 /// The §6.1 secant (eqs. 8–9) from the first solution (`first`, a cold start's continuation
 /// result) or from a warm solve at `t_f_guess_s`.
-#[allow(clippy::too_many_arguments)]
 fn secant<TC: TerminalConditions + ?Sized>(
-    model: &EndoModel,
-    initial: &InitialState,
-    terminal: &TC,
-    target_energy_nd: f64,
+    problem: &Problem<'_, TC>,
     t_f_guess_s: f64,
     start: Start<'_>,
     first: Option<Solution>,
@@ -341,6 +323,7 @@ fn secant<TC: TerminalConditions + ?Sized>(
     mut state: NewtonState,
     mut total: SolveCounters,
 ) -> Result<Solution, EndoError> {
+    let Problem { model, initial, terminal, target_energy_nd } = *problem;
     let sc = *model.scales();
     let t0 = initial.time_s;
     let nopts = &opts.continuation.newton;
@@ -365,8 +348,7 @@ fn secant<TC: TerminalConditions + ?Sized>(
     };
     let mut j_a = sol_a.final_energy_nd - target_energy_nd;
     if j_a.abs() <= opts.energy_tolerance_nd {
-        let sol_a =
-            prepare_next_cycle(model, initial, terminal, target_energy_nd, sol_a, opts, &mut state);
+        let sol_a = prepare_next_cycle(problem, sol_a, opts, &mut state);
         return Ok(finish(model, sol_a, state, total));
     }
     // Eq. (9): δt_f = (J − J*)/H (nd time).
@@ -387,15 +369,7 @@ fn secant<TC: TerminalConditions + ?Sized>(
         let j_b = sol_b.final_energy_nd - target_energy_nd;
         if j_b.abs() <= opts.energy_tolerance_nd {
             total.final_time_iterations = it;
-            let sol_b = prepare_next_cycle(
-                model,
-                initial,
-                terminal,
-                target_energy_nd,
-                sol_b,
-                opts,
-                &mut state,
-            );
+            let sol_b = prepare_next_cycle(problem, sol_b, opts, &mut state);
             return Ok(finish(model, sol_b, state, total));
         }
         // Secant, eq. (8).

@@ -319,10 +319,9 @@ pub struct EndoGuidance {
     setup: EndoSetup,
     /// The wind the guidance is told before any sensed update.
     told_wind: std::sync::Arc<dyn ascent_endo::WindField>,
-    /// The wind the vehicle flies, as its air data sense it (`None`: calm or no estimate).
-    sensed_wind: Option<ascent_endo::ProfileWind>,
-    /// The estimate of the sensed − told difference (with `sensed_wind`).
-    wind_estimator: Option<WindEstimator>,
+    /// The wind the vehicle flies, as its air data sense it, and the estimate of the sensed −
+    /// told difference (`None`: calm or no estimate).
+    sensing: Option<(ascent_endo::ProfileWind, WindEstimator)>,
     options: EndoGuidanceOptions,
     last: Option<Solution>,
     in_terminal_phase: bool,
@@ -355,19 +354,17 @@ impl EndoGuidance {
     /// A guidance for the mission set up in `setup` ([`crate::setup::endo_setup`]).
     pub fn new(setup: EndoSetup, options: EndoGuidanceOptions) -> Self {
         let told_wind = setup.guidance_wind.clone();
-        let sensed_wind = setup.wind.as_ref().filter(|_| options.wind_estimate).map(|w| {
-            ascent_endo::ProfileWind {
+        let sensing = setup.wind.as_ref().filter(|_| options.wind_estimate).map(|w| {
+            let sensed = ascent_endo::ProfileWind {
                 profile: w.pair.actual.clone(),
                 pole_unit: setup.north_p,
                 surface_radius_m: setup.surface_radius_m,
-            }
+            };
+            (sensed, WindEstimator::new(BandedDifferenceModel::ksc_february()))
         });
         Self {
             told_wind,
-            wind_estimator: sensed_wind
-                .as_ref()
-                .map(|_| WindEstimator::new(BandedDifferenceModel::ksc_february())),
-            sensed_wind,
+            sensing,
             setup,
             options,
             last: None,
@@ -416,9 +413,7 @@ impl EndoGuidance {
     /// corrected by the estimate (module doc "Winds"; perfect air data: the sensed wind is the
     /// flown profile at the vehicle).
     fn update_told_wind(&mut self, nav: &NavState) {
-        let (Some(sensed), Some(est)) = (&self.sensed_wind, self.wind_estimator.as_mut()) else {
-            return;
-        };
+        let Some((sensed, est)) = self.sensing.as_mut() else { return };
         let r_p = self.setup.dcm_p_eci.apply(&nav.r_eci_m);
         let d = sensed.wind(&r_p).velocity_m_s - self.told_wind.wind(&r_p).velocity_m_s;
         est.observe(r_p.norm() - self.setup.surface_radius_m, &d);

@@ -302,8 +302,9 @@ impl EndoSetup {
         t_s + lo
     }
 
-    /// Cold solve (§5.4 guess, continuation, §6.1 secant) from an ECI state on `mesh`, t_f started at `tf_hint_s` (e.g. the last good solution's t_f, when a
-    /// warm start has failed mid-flight), then at [`Self::burnout_time_s`] and the offsets
+    /// Cold solve (§5.4 guess, continuation, §6.1 secant) from an ECI state on `mesh`, t_f
+    /// started at `tf_hint_s` (e.g. the last good solution's t_f, when a warm start has failed
+    /// mid-flight), then at [`Self::burnout_time_s`] and the offsets
     /// [`COLD_FINAL_TIME_OFFSETS_S`] from it.
     ///
     /// # Errors

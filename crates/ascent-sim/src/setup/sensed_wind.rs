@@ -173,21 +173,22 @@ impl WindEstimator {
             return;
         }
         match self.alt_m {
-            None => self.covariance = self.model.at(alt_m).prior(),
+            None => {
+                self.covariance = self.model.at(alt_m).prior();
+                self.alt_m = Some(alt_m);
+            }
             Some(h) if alt_m > h => {
                 // The band where the step starts (module doc).
                 let (phi, q) = self.model.at(h).transition(alt_m - h);
                 self.mean = phi * self.mean;
                 self.covariance = phi * self.covariance * phi.transpose() + q;
+                self.alt_m = Some(alt_m);
             }
             Some(_) => {}
         }
-        if self.alt_m.is_none_or(|h| alt_m > h) {
-            self.alt_m = Some(alt_m);
-        }
         let h = Vector4::new(1.0, 0.0, 1.0, 0.0);
         let ph = self.covariance * h;
-        let s = h.dot(&ph) + self.model.at(self.alt_m.unwrap_or(alt_m)).noise_variance;
+        let s = h.dot(&ph) + self.model.at(alt_m).noise_variance;
         let gain = ph / s;
         let predicted = h.transpose() * self.mean;
         let innovation = difference_p_m_s.transpose() - predicted;
