@@ -161,10 +161,19 @@ impl<'a, TC: TerminalConditions + ?Sized> FreeTimeSystem<'a, TC> {
     }
 
     /// The column b = ∂E/∂τ at (Y, τ) (module doc), `None` for an invalid τ.
+    #[cfg(test)]
     pub(crate) fn time_column(&self, y: &[f64]) -> Option<Vec<f64>> {
+        self.time_column_with(y, None)
+    }
+
+    /// [`Self::time_column`] with f at the interval midpoints already known (`rates`, one per
+    /// interval, from [`FdSystem::jacobian_and_midpoint_rates`] at the same Y and τ): two
+    /// evaluations of f per interval instead of three.
+    fn time_column_with(&self, y: &[f64], rates: Option<&[[f64; NY]]>) -> Option<Vec<f64>> {
         let n = self.n_y();
         let mesh = self.mesh_at(*y.get(n)?)?;
         let t = mesh.times_nd();
+        let rates = rates.filter(|r| r.len() + 1 == t.len());
         let mut b = vec![0.0; n];
         for k in self.first_free + 1..t.len() {
             let tm = 0.5 * (t[k - 1] + t[k]);
@@ -174,7 +183,10 @@ impl<'a, TC: TerminalConditions + ?Sized> FreeTimeSystem<'a, TC> {
             let ym: [f64; NY] =
                 std::array::from_fn(|i| 0.5 * (y[NY * (k - 1) + i] + y[NY * k + i]));
             let hint = self.hints.get(k - 1);
-            let f = rhs_hinted(self.model, tm, &ym, hint.as_ref()).dy;
+            let f = match rates {
+                Some(r) => r[k - 1],
+                None => rhs_hinted(self.model, tm, &ym, hint.as_ref()).dy,
+            };
             let fp = rhs_hinted(self.model, tm + TIME_STEP_ND, &ym, hint.as_ref()).dy;
             let fm = rhs_hinted(self.model, tm - TIME_STEP_ND, &ym, hint.as_ref()).dy;
             for i in 0..NY {
@@ -187,7 +199,17 @@ impl<'a, TC: TerminalConditions + ?Sized> FreeTimeSystem<'a, TC> {
 
     /// The border (z = A⁻¹b, c, c·z) at (Y, τ) with the factors of A in `state`.
     pub(crate) fn border(&self, y: &[f64], state: &NewtonState) -> Option<Border> {
-        let mut z = self.time_column(y)?;
+        self.border_with(y, state, None)
+    }
+
+    /// [`Self::border`] with f at the midpoints known ([`Self::time_column_with`]).
+    fn border_with(
+        &self,
+        y: &[f64],
+        state: &NewtonState,
+        rates: Option<&[[f64; NY]]>,
+    ) -> Option<Border> {
+        let mut z = self.time_column_with(y, rates)?;
         state.solver.solve_factored(&mut z).ok()?;
         let m = self.base.len() - 1;
         let c = self.energy_row(y);
@@ -228,10 +250,11 @@ impl<TC: TerminalConditions + ?Sized> NewtonSystem for FreeTimeSystem<'_, TC> {
         let n = self.n_y();
         let Some(mesh) = self.mesh_at(y[n]) else { return false };
         let sys = self.fd_system(&mesh);
-        if state.solver.factorize(&sys.jacobian(&y[..n], method)).is_err() {
+        let (jac, rates) = sys.jacobian_and_midpoint_rates(&y[..n], method);
+        if state.solver.factorize(&jac).is_err() {
             return false;
         }
-        state.border = self.border(y, state);
+        state.border = self.border_with(y, state, Some(&rates));
         state.border.is_some()
     }
 

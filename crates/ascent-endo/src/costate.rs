@@ -199,6 +199,91 @@ pub fn rhs_hinted<D: DualNum<Primitive = f64> + Copy>(
     RhsEval { dy, hamiltonian: h, control: ctrl }
 }
 
+/// Number of components of y that f depends on non-trivially (r, V, p_V; module doc of
+/// [`crate::transcription`]).
+pub(crate) const N_SEEDED: usize = 9;
+/// Their indices in y.
+pub(crate) const SEEDED: [usize; N_SEEDED] = [0, 1, 2, 3, 4, 5, 9, 10, 11];
+
+/// ∂f/∂y at one point by forward-mode AD in **one hyper-dual pass**: the quantities of H are
+/// `HyperDualSVec64<9, 6>` numbers whose ε₁ part carries the derivatives with respect to the
+/// seeded y components (r, V, p_V, [`SEEDED`]) — through the control 1_b(y), λ_qα(y) as well —
+/// and whose ε₂ part the derivatives with respect to x = (r, V) at fixed control, so that
+///
+/// ```text
+/// p'   = −ε₂(H)                 (eqs. 22–23 / 35, the costate rate)
+/// ∂p'/∂y_s = −ε₁ε₂(H)ᵀ          (its total derivative, control variation included)
+/// ∂V'/∂y_s = ε₁(V')             (eq. 10 through 1_b(y))
+/// ```
+///
+/// This is the same derivative as differentiating [`rhs_hinted`] in `DualSVec64<9>` (whose
+/// costate pass nests a `DualVec<DualSVec64<9>, 6>` inside), with the 9 × 6 mixed part held in
+/// one matrix instead of six 9-vectors: test `hyperdual_jacobian_equals_nested_dual_jacobian`.
+/// The control is found once, in `DualSVec64<9>` (the α root with its implicit derivative,
+/// [`crate::control`]), from the ε₁ projection of the same environment. Returns the 12 × 12
+/// block with the ∂f/∂p_r columns filled analytically, and f itself (the real parts).
+pub(crate) fn rhs_jacobian_hyperdual(
+    model: &EndoModel,
+    t_nd: f64,
+    y: &[f64; 12],
+    hint: Option<&AlphaHint>,
+) -> (nalgebra::SMatrix<f64, 12, 12>, [f64; 12]) {
+    use nalgebra::{Const as C, U1};
+    use num_dual::{DualSVec64, HyperDualSVec64};
+    type O = DualSVec64<N_SEEDED>;
+    type Hd = HyperDualSVec64<N_SEEDED, 6>;
+    let outer = |i: usize| -> Derivative<f64, C<N_SEEDED>, U1> {
+        match SEEDED.iter().position(|&c| c == i) {
+            Some(k) => Derivative::derivative_generic(C::<N_SEEDED>, U1, k),
+            None => Derivative::none(),
+        }
+    };
+    let yo: [O; 12] = std::array::from_fn(|i| O::new(y[i], outer(i)));
+    let xh: [Hd; 6] = std::array::from_fn(|i| {
+        Hd::new(y[i], outer(i), Derivative::derivative_generic(U1, C::<6>, i), Derivative::none())
+    });
+    let lift = |o: O| Hd::new(o.re, o.eps, Derivative::none(), Derivative::none());
+    let env_h = model.environment(t_nd, &V3::from_slice(&xh[0..3]), &V3::from_slice(&xh[3..6]));
+    let env_o = env_h.outer();
+    let ctrl = optimal_control_with_env(
+        model,
+        t_nd,
+        &env_o,
+        &V3::from_slice(&yo[0..3]),
+        &V3::from_slice(&yo[9..12]),
+        hint,
+    );
+    let constrained = ctrl.status == AlphaStatus::QAlphaLimited;
+    let ph: [Hd; 6] = std::array::from_fn(|i| lift(yo[6 + i]));
+    let bh = ctrl.one_b.map(lift);
+    let lh = lift(ctrl.lambda_q_alpha);
+    let (h, acc) = hamiltonian_with_env(model, t_nd, &env_h, &xh, &ph, &bh, lh, constrained);
+    let grad = h.eps2.unwrap_generic(U1, C::<6>);
+    let mixed = h.eps1eps2.unwrap_generic(C::<N_SEEDED>, C::<6>);
+    let mut j = nalgebra::SMatrix::<f64, 12, 12>::zeros();
+    let mut f = [0.0; 12];
+    for i in 0..3 {
+        // r' = V.
+        f[i] = y[3 + i];
+        j[(i, 3 + i)] = 1.0;
+        // V' (eq. 10).
+        f[3 + i] = acc.0[i].re;
+        let da = acc.0[i].eps1.unwrap_generic(C::<N_SEEDED>, U1);
+        for (k, &c) in SEEDED.iter().enumerate() {
+            j[(3 + i, c)] = da[k];
+        }
+        // ∂p_V'/∂p_r = −I (eq. 23: p_V' = −p_r − ∂(p_Vᵀ V')/∂V).
+        j[(9 + i, 6 + i)] = -1.0;
+    }
+    for i in 0..6 {
+        f[6 + i] = -grad[i];
+        for (k, &c) in SEEDED.iter().enumerate() {
+            j[(6 + i, c)] = -mixed[(k, i)];
+        }
+    }
+    (j, f)
+}
+
 /// The state acceleration V' of eq. (10) in SI at mission time `t_s`, position `r_m`,
 /// velocity `v_m_s` (plumbline frame) and body axis `one_b` (unit), with the model's ε: for
 /// cross-checks of the dynamics by independent codes. m/s².

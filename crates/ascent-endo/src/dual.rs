@@ -15,8 +15,8 @@
 //! ```
 //!
 //! The truncation is *exact* for every dual type used here: first-order duals carry no dx²
-//! term, and the nested `DualVec<DualVec<f64, 12>, 6>` of the AD Jacobian carries only mixed
-//! second derivatives. The models give f and f' analytically; **f'' is the central difference of
+//! term, and the hyper-dual `HyperDualSVec64<9, 6>` of the AD Jacobian (like the nested
+//! `DualVec<DualSVec64<9>, 6>` it replaced) carries only mixed second derivatives ε₁ε₂. The models give f and f' analytically; **f'' is the central difference of
 //! the analytic f'** (steps [`ALT_STEP_M`], [`MACH_STEP`], [`ALPHA_STEP_RAD`]) and is only
 //! computed when the dual type carries second derivatives (`NDERIV ≥ 2`, or `≥ 1` for outputs
 //! that are themselves first derivatives such as C_α). The interpolants are C¹, so f'' is

@@ -313,6 +313,22 @@ impl<E: DualNum<Primitive = f64> + Copy> Env<num_dual::DualVec<E, nalgebra::Cons
     }
 }
 
+impl<const M: usize, const N: usize> Env<num_dual::HyperDualSVec64<M, N>> {
+    /// The ε₁ projection: the environment in `DualSVec64<M>` at the same point (the real
+    /// parts and the first-direction derivatives, which do not depend on the ε₂ seeds).
+    pub fn outer(&self) -> Env<num_dual::DualSVec64<M>> {
+        let p = |x: num_dual::HyperDualSVec64<M, N>| num_dual::DualSVec64::<M>::new(x.re, x.eps1);
+        Env {
+            vr: self.vr.map(p),
+            vr_norm: p(self.vr_norm),
+            kv2: p(self.kv2),
+            thrust: p(self.thrust),
+            mach: p(self.mach),
+            q_pa: p(self.q_pa),
+        }
+    }
+}
+
 /// Aerodynamic coefficients (and α-derivatives) in dual type `D`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct AeroD<D> {

@@ -243,6 +243,47 @@ fn ad_jacobian_reduced_seed_matches_full_seed() {
     }
 }
 
+/// The one-pass hyper-dual Jacobian equals the nested-dual one (to rounding), on and off the
+/// qα arc, with and without an α-root hint; its f equals [`rhs_hinted`]'s with the same hint.
+#[test]
+fn hyperdual_jacobian_equals_nested_dual_jacobian() {
+    let mut r = rand_pcg::Pcg64Mcg::seed_from_u64(13);
+    let mut constrained_seen = 0;
+    for case in 0..16 {
+        let constrained = case % 2 == 1;
+        let model = x33_model(if constrained { Some(Q_ALPHA_LIMIT) } else { None }, None);
+        let alt = r.random_range(2_000.0..60_000.0);
+        let speed = r.random_range(200.0..2500.0);
+        let gamma = r.random_range(0.3..1.2);
+        let dphi = r.random_range(-0.2..0.2);
+        let pr = [r.random_range(-1.0..1.0), r.random_range(-1.0..1.0), r.random_range(-1.0..1.0)];
+        let (t, y) = sample_point(&model, alt, speed, gamma, dphi, pr);
+        let mesh = Mesh::new(&model, 0.0, 100.0, 4).unwrap();
+        let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, Vector3::z()).unwrap();
+        let sys =
+            FdSystem { model: &model, mesh: &mesh, x0: [0.0; 6], terminal: &tc, alpha_hints: None };
+        let eval = rhs(&model, t, &y);
+        if eval.control.status == crate::control::AlphaStatus::QAlphaLimited {
+            constrained_seen += 1;
+        }
+        let hint = if case % 4 < 2 { None } else { eval.control.root };
+        let nested = sys.rhs_jacobian_nested9(t, &y, hint);
+        let (hyper, f) = crate::costate::rhs_jacobian_hyperdual(&model, t, &y, hint.as_ref());
+        let scale = nested.abs().max().max(1e-3);
+        let err = (hyper - nested).abs().max();
+        assert!(
+            err <= 1e-12 * scale,
+            "case {case}: |J_hyper − J_nested| = {err:e}, scale {scale:e}"
+        );
+        let dy = crate::costate::rhs_hinted(&model, t, &y, hint.as_ref()).dy;
+        for i in 0..NY {
+            let d = (f[i] - dy[i]).abs();
+            assert!(d <= 1e-13 * (1.0 + dy[i].abs()), "case {case}: f[{i}] differs by {d:e}");
+        }
+    }
+    assert!(constrained_seen > 0, "no draw on the qα arc");
+}
+
 /// A random well-conditioned system with the block-bidiagonal structure.
 fn random_block_system(m: usize, seed: u64) -> (BlockJacobian, Vec<f64>) {
     let mut r = rand_pcg::Pcg64Mcg::seed_from_u64(seed);

@@ -14,17 +14,21 @@
 //! # Jacobian blocks
 //! With J = ∂f/∂y at the interval midpoint, ∂E_k/∂y_{k−1} = −I − (h_k/2) J and
 //! ∂E_k/∂y_k = I − (h_k/2) J, so one 12×12 J per interval is needed, obtained either by
-//! central finite differences of f (the report's choice, §5.2) or by forward-mode AD
-//! (`DualSVec64<12>` through f, including the α root via one dual Newton correction, see
-//! [`crate::control`], and the AD costate, i.e. nested duals). The terminal block is the
-//! mode's analytic 6×12 Jacobian.
+//! central finite differences of f (the report's choice, §5.2) or by forward-mode AD. The AD
+//! block is one pass of f in `HyperDualSVec64<9, 6>` ([`crate::costate::rhs_jacobian_hyperdual`]):
+//! ε₁ carries the derivatives with respect to y (through the α root via one dual Newton
+//! correction, [`crate::control`]), ε₂ those of the AD costate with respect to x, and the 9 × 6
+//! mixed part is ∂p'/∂y. It replaced nested duals (`DualVec<DualSVec64<9>, 6>` inside a
+//! `DualSVec64<9>` pass of f; kept as the test reference), which compute the same numbers
+//! (test `hyperdual_jacobian_equals_nested_dual_jacobian`, 1e-12 relative) with 41 % more
+//! instructions per block (`docs/benchmarks.md`). The terminal block is the mode's analytic
+//! 6×12 Jacobian.
 //!
-//! The AD Jacobian seeds only the 9 variables f depends on non-trivially, (r, V, p_V)
-//! (`DualSVec64<9>`): p_r enters H only through p_rᵀV (eq. 21), and neither the control (1_b
-//! and α from p_V, eqs. 33–34) nor λ_qα (eq. 40, from ∂H/∂α) involve it, so ∂f/∂p_r is exactly
-//! [0; 0; 0; −I] (the p_V' rows of eq. 23) and is filled in analytically. Seeding 9 instead of
-//! 12 directions cuts the nested-dual arithmetic by ≈ 23 % (test
-//! `ad_jacobian_reduced_seed_matches_full_seed`).
+//! The AD Jacobian seeds only the 9 variables f depends on non-trivially, (r, V, p_V): p_r
+//! enters H only through p_rᵀV (eq. 21), and neither the control (1_b and α from p_V,
+//! eqs. 33–34) nor λ_qα (eq. 40, from ∂H/∂α) involve it, so ∂f/∂p_r is exactly [0; 0; 0; −I]
+//! (the p_V' rows of eq. 23) and is filled in analytically (test
+//! `ad_jacobian_reduced_seed_matches_full_seed`, against the 12-direction seed).
 
 use crate::control::AlphaHint;
 use crate::costate::rhs_hinted;
@@ -32,6 +36,7 @@ use crate::dynamics::EndoModel;
 use crate::error::EndoError;
 use ascent_modes::{Terminal, TerminalConditions};
 use nalgebra::{SMatrix, SVector};
+#[cfg(test)]
 use num_dual::{DualSVec64, jacobian};
 use std::cell::Cell;
 
@@ -360,16 +365,20 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
         method: JacobianMethod,
         hint: Option<AlphaHint>,
     ) -> Block {
-        match method {
-            JacobianMethod::ForwardAd => self.rhs_jacobian_ad9(t_nd, y, hint),
-            JacobianMethod::FiniteDifference => self.rhs_jacobian_fd(t_nd, y, hint),
-        }
+        block_rate_jacobian(self.model, t_nd, y, method, hint.as_ref()).0
     }
 
-    /// Forward-AD ∂f/∂y seeding (r, V, p_V) only; ∂f/∂p_r analytic (module doc).
-    fn rhs_jacobian_ad9(&self, t_nd: f64, y: &[f64; NY], hint: Option<AlphaHint>) -> Block {
-        /// Seeded components of y: r, V, p_V.
-        const SEEDED: [usize; 9] = [0, 1, 2, 3, 4, 5, 9, 10, 11];
+    /// The same ∂f/∂y as [`JacobianMethod::ForwardAd`] (one hyper-dual pass) by nested duals: `DualSVec64<9>` through f,
+    /// whose AD costate then runs in `DualVec<DualSVec64<9>, 6>` (the previous production path;
+    /// reference of test `hyperdual_jacobian_equals_nested_dual_jacobian`).
+    #[cfg(test)]
+    pub(crate) fn rhs_jacobian_nested9(
+        &self,
+        t_nd: f64,
+        y: &[f64; NY],
+        hint: Option<AlphaHint>,
+    ) -> Block {
+        use crate::costate::SEEDED;
         let yv = SVector::<f64, 9>::from_fn(|i, _| y[SEEDED[i]]);
         let (_, j9) = jacobian(
             |yd: SVector<DualSVec64<9>, 9>| {
@@ -411,50 +420,77 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
         }
     }
 
-    /// Central-difference ∂f/∂y (report §5.2).
-    fn rhs_jacobian_fd(&self, t_nd: f64, y: &[f64; NY], hint: Option<AlphaHint>) -> Block {
-        {
-            {
-                let mut j = Block::zeros();
-                for c in 0..NY {
-                    let d = FD_REL_STEP * (1.0 + y[c].abs());
-                    let mut yp = *y;
-                    let mut ym = *y;
-                    yp[c] += d;
-                    ym[c] -= d;
-                    let fp = rhs_hinted(self.model, t_nd, &yp, hint.as_ref()).dy;
-                    let fm = rhs_hinted(self.model, t_nd, &ym, hint.as_ref()).dy;
-                    for r in 0..NY {
-                        j[(r, c)] = (fp[r] - fm[r]) / (2.0 * d);
-                    }
-                }
-                j
-            }
-        }
-    }
-
     /// The block Jacobian ∂E/∂Y at Y (NaN blocks if `y` has the wrong length).
     pub fn jacobian(&self, y: &[f64], method: JacobianMethod) -> BlockJacobian {
+        self.jacobian_and_midpoint_rates(y, method).0
+    }
+
+    /// [`Self::jacobian`] and f at the interval midpoints (the values the AD pass computes
+    /// anyway; empty for a wrong length of `y`). The blocks are computed one after the other:
+    /// spreading the 30 blocks over two rayon threads was measured slower on the bench machine
+    /// (0.89–0.99 ms against 0.82–0.88 ms per graded t = 5 s cycle, alternating runs), the
+    /// thread wake-ups costing more than the ≈ 0.2 ms of block arithmetic they share.
+    pub fn jacobian_and_midpoint_rates(
+        &self,
+        y: &[f64],
+        method: JacobianMethod,
+    ) -> (BlockJacobian, Vec<[f64; NY]>) {
         let m = self.mesh.n_intervals();
         if y.len() != self.n_unknowns() {
             let nan = Block::from_element(f64::NAN);
-            return BlockJacobian {
+            let jac = BlockJacobian {
                 lower: vec![nan; m],
                 upper: vec![nan; m],
                 terminal: SMatrix::<f64, 6, NY>::from_element(f64::NAN),
             };
+            return (jac, Vec::new());
         }
         let mut lower = Vec::with_capacity(m);
         let mut upper = Vec::with_capacity(m);
+        let mut rates = Vec::with_capacity(m);
         for k in 1..=m {
             let (tm, h) = self.t_mid(k);
-            let j = self.rhs_jacobian_hinted(tm, &Self::midpoint(y, k), method, self.hint(k))
-                * (0.5 * h);
+            let hint = self.hint(k);
+            let (j, f) =
+                block_rate_jacobian(self.model, tm, &Self::midpoint(y, k), method, hint.as_ref());
+            let j = j * (0.5 * h);
             lower.push(-Block::identity() - j);
             upper.push(Block::identity() - j);
+            rates.push(f);
         }
         let terminal = self.terminal.jacobian(&terminal_of(&Self::node(y, m)));
-        BlockJacobian { lower, upper, terminal }
+        (BlockJacobian { lower, upper, terminal }, rates)
+    }
+}
+
+/// ∂f/∂y and f at one point: forward-mode AD in one hyper-dual pass (seeding (r, V, p_V),
+/// ∂f/∂p_r analytic, module doc and [`crate::costate::rhs_jacobian_hyperdual`]), or central
+/// differences of f (report §5.2) with relative step [`FD_REL_STEP`].
+fn block_rate_jacobian(
+    model: &EndoModel,
+    t_nd: f64,
+    y: &[f64; NY],
+    method: JacobianMethod,
+    hint: Option<&AlphaHint>,
+) -> (Block, [f64; NY]) {
+    match method {
+        JacobianMethod::ForwardAd => crate::costate::rhs_jacobian_hyperdual(model, t_nd, y, hint),
+        JacobianMethod::FiniteDifference => {
+            let mut j = Block::zeros();
+            for c in 0..NY {
+                let d = FD_REL_STEP * (1.0 + y[c].abs());
+                let mut yp = *y;
+                let mut ym = *y;
+                yp[c] += d;
+                ym[c] -= d;
+                let fp = rhs_hinted(model, t_nd, &yp, hint).dy;
+                let fm = rhs_hinted(model, t_nd, &ym, hint).dy;
+                for r in 0..NY {
+                    j[(r, c)] = (fp[r] - fm[r]) / (2.0 * d);
+                }
+            }
+            (j, rhs_hinted(model, t_nd, y, hint).dy)
+        }
     }
 }
 
