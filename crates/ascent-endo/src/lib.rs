@@ -63,11 +63,15 @@
 //!   its line search on the X-33 case, test `cold_bordered_start_falls_back_to_the_same_extremal`);
 //!   a failed bordered run falls back to the secant.
 //! - Warm closed-loop cycle (30 nodes, X-33 surrogate, `benches/endo_cycle.rs`): one bordered
-//!   Newton run of 4–9 chord steps and **no** Jacobian, 2.9–5.4 M instructions, 0.30 ms
-//!   (t = 100 s) and 0.57 ms (t = 5 s) median on the 2-core dev machine at load 2.3, up to
-//!   0.90 ms at load ≈ 4: the 1 ms target is met (before: the secant's 3 solves,
-//!   10.9–21.7 M instructions, 1.14–2.27 ms in the same runs; first version 72–100 M,
-//!   17.5–25 ms; `docs/benchmarks.md`).
+//!   Newton run of 4–9 chord steps, **no** Jacobian on the uniform mesh and at t = 100 s on
+//!   the closed loop's graded mesh, one fresh Jacobian in the graded mesh's first cycle after
+//!   the cold solve: 2.4–4.1 M instructions (0.17–0.31 ms median) and 9.5 M (0.71–0.74 ms) on
+//!   the 2-core dev machine, against the 1 ms target (before the one-pass hyper-dual
+//!   Jacobian and LTO, same host: 1.13 ms for the graded first cycle; the secant's 3 solves:
+//!   10.9–21.7 M; first version 72–100 M instructions, 17.5–25 ms; `docs/benchmarks.md`).
+//! - AD Jacobian blocks ([`transcription`]): one pass of f in `HyperDualSVec64<9, 6>`, 161 k
+//!   instructions per 12×12 block (nested duals: 273 k), one Newton iteration 203 k
+//!   instructions per interval, linear in M.
 //! - X-33-class surrogate ([`example`], the numbers of the committed fixtures: launch mass
 //!   139,926 kg, LC-39B, US-76, no wind, |qα| ≤ 626.74 N·rad/m², T ≤ 4 g), §6.2 four-constraint
 //!   mission i = 51.6°: cold start, 11 ε steps, 4 secant steps, 141 Newton iterations with 12
