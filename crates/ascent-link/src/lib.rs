@@ -1,14 +1,44 @@
-//! # ascent-link — one liftoff-to-orbit extremal
+//! # ascent-link — one liftoff-to-orbit extremal (§10)
 //!
-//! **Status: not yet implemented** (tracked by a later issue). This crate holds only its charter
-//! until then; nothing here is callable.
+//! ## What it owns
+//! The report's integration of the two guidance algorithms (§10 eqs. 1–3): a fixed-point
+//! iteration on the state x(τ₁) at the junction τ₁ where the atmospheric part ends. From x(τ₁)
+//! the exo solver ([`ascent_exo`]) finds the optimal vacuum trajectory to orbit and returns the
+//! costate p̂ at τ₁; the endo solver ([`ascent_endo`]) solves the fixed-final-time TPBVP from the
+//! current state with p(τ₁) = p̂ ([`JunctionCostate`], App. C eq. 16) and returns a new x(τ₁);
+//! eq. (1) relaxes the update with ε. At the fixed point state and costate are continuous at τ₁
+//! ([`link`], module [`fixed_point`]).
 //!
-//! ## What it will own
-//! The fixed-point iteration of report §10 (eqs. 1–3) on the state at the endo/exo junction τ₁:
-//! the exo solver (`ascent-exo`) returns the costate at τ₁ for a guessed state, the endo solver
-//! (`ascent-endo`) solves the TPBVP from lift-off with that final costate, and the relaxation
-//! parameter ε damps the update until state and costate are continuous at τ₁. App. C's
-//! fixed-point alternative for the endo sub-problem is an option here.
+//! ## Measured (crate tests, X-33 surrogate, mission i = 51.6°, |qα| limit, no 4 g limit)
+//! Against the endo-only extremal of the same problem (the endo solver alone flies pad to
+//! orbit: t_f 321.318 s, m_f 33,854.7 kg at M = 100), linked at τ₁ = 200 / 230 / 260 / 290 s
+//! (altitude ≈ 86 km at 200 s, above 110 km from 230 s on) with the exo part a single free burn to the Mode 43
+//! circular target: converged in 8 / 10 / 10 / 14 iterations to δ = 1 mm, 1 mm/s; m_f higher
+//! by 19.5 / 10.4 / 6.3 / 2.9 kg (0.058 % … 0.009 %), t_f within 0.06 s. The excess shrinks
+//! with the vacuum part: it is what the exo model leaves out after τ₁ (drag, which at 200 s is
+//! still q ≈ 10 Pa; inverse-square gravity, which its burns replace by linear gravity, §7.3).
+//! The report's plain eq. (1) converges too (ε = 0.4: 30 iterations; ε = 1 diverges, ε = 0.5
+//! stalls: [`fixed_point::Anderson`]), to the same extremal within 1 ms and 0.01 kg.
+//!
+//! ## Not yet
+//! A closed loop flying the linked solution (endo guidance to τ₁, then exo), the `ascent` CLI,
+//! a V&V table of the report's §12 vehicles (winged RLV, Ares I), and choosing τ₁ by altitude
+//! instead of time.
 //!
 //! ## What it never touches
-//! The physics models, the two solvers' internals, files and the simulator.
+//! The physics models, the two solvers' internals, files and the simulator. App. C's
+//! fixed-point alternative for the endo sub-problem is not implemented (the endo part is the
+//! finite-difference Newton solve of `ascent-endo`).
+
+#![forbid(unsafe_code)]
+
+pub mod error;
+pub mod fixed_point;
+pub mod junction;
+
+pub use error::LinkError;
+pub use fixed_point::{LinkIterate, LinkOptions, LinkTermination, LinkedSolution, link};
+pub use junction::JunctionCostate;
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,129 @@
+//! The §10 link on the X-33 surrogate (mission i = 51.6°, no 4 g limit so that the exo part's
+//! constant-thrust burn is the same vehicle): the linked extremal against the endo-only
+//! extremal of the same problem, which is the free oracle here — the endo solver alone already
+//! flies from the pad to orbit, so linking must reproduce it up to what the exo model leaves out
+//! after τ₁ (drag, the inverse-square gravity of its linear-gravity burns).
+
+use crate::*;
+use ascent_endo::example::{
+    COLD_GUESS, ISP_VAC_S, LAUNCH_MASS_KG, Q_ALPHA_LIMIT_PA_RAD, T_F_GUESS_S, X33Mission,
+    launch_geometry, r_star, target_energy_nd, vacuum_guess, x33_initial_state, x33_model,
+    x33_terminal,
+};
+use ascent_endo::{Calm, EndoModel, FinalTimeOptions, InitialState, Solution, Start};
+use ascent_exo::{ArcSpec, BurnDuration};
+use ascent_modes::Mode43;
+use std::sync::Arc;
+
+/// Standard gravity of the engine's I_sp, m/s².
+const G0_M_S2: f64 = 9.80665;
+
+struct Setup {
+    model: EndoModel,
+    init: InitialState,
+    reference: Solution,
+    arcs: [ArcSpec; 1],
+    exo_tc: Mode43,
+}
+
+fn setup() -> Setup {
+    let mission = X33Mission::I51_6;
+    let model =
+        x33_model(mission, LAUNCH_MASS_KG, Some(Q_ALPHA_LIMIT_PA_RAD), None, Arc::new(Calm))
+            .unwrap();
+    let tc = x33_terminal(mission).unwrap();
+    let init = x33_initial_state(&model).unwrap();
+    let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
+    let reference = ascent_endo::solve_free_final_time(
+        &model,
+        &init,
+        tc.as_ref(),
+        target_energy_nd(),
+        T_F_GUESS_S,
+        Start::Cold(&guess),
+        &FinalTimeOptions::auto(100),
+    )
+    .unwrap();
+    let thrust = model.phases()[0].vacuum_thrust_newton();
+    let arcs = [ArcSpec::Burn {
+        thrust_newton: thrust,
+        mass_flow_kg_s: thrust / (G0_M_S2 * ISP_VAC_S),
+        duration: BurnDuration::Free,
+        jettison_before_kg: 0.0,
+    }];
+    // The same circular target as the endo §6.1 four constraints with J = J*: Mode 43.
+    let (_, north) = launch_geometry(mission.inclination_rad()).unwrap();
+    let exo_tc = Mode43::new(r_star(), 0.0, mission.inclination_rad(), north).unwrap();
+    Setup { model, init, reference, arcs, exo_tc }
+}
+
+fn run(s: &Setup, opts: &LinkOptions) -> LinkedSolution {
+    link(&s.model, &s.init, &s.reference, &s.arcs, &s.exo_tc, opts).unwrap()
+}
+
+/// At the fixed point the state and the costate are continuous at τ₁, and the report's plain
+/// relaxation (eq. 1, ε = 0.4) and its Anderson-accelerated form reach the same extremal; the
+/// accelerated one in fewer iterations (measured: 8 against 30).
+#[test]
+fn anderson_and_plain_relaxation_reach_the_same_fixed_point() {
+    let s = setup();
+    let fast = run(&s, &LinkOptions::auto(200.0));
+    let mut plain_opts = LinkOptions::auto(200.0);
+    plain_opts.anderson_depth = 0;
+    plain_opts.max_iterations = 60;
+    let plain = run(&s, &plain_opts);
+    for l in [&fast, &plain] {
+        assert_eq!(l.termination, LinkTermination::Converged);
+        let last = l.history.last().unwrap();
+        assert!(last.position_change_m <= 1e-3 && last.velocity_change_m_s <= 1e-3);
+        // Costate continuity: the endo part ends on the exo part's initial costate.
+        let end = l.endo.nodes.last().unwrap();
+        let (p_r, p_v) = l.exo.initial_costate_nd();
+        let gap = (end.p_r - p_r).norm().max((end.p_v - p_v).norm());
+        assert!(gap <= 1e-8 * p_v.norm(), "costate gap {gap:e}");
+        assert!((end.time_s - 200.0).abs() < 1e-9);
+    }
+    assert!(fast.history.len() < plain.history.len(), "Anderson did not help");
+    assert!((fast.final_time_s() - plain.final_time_s()).abs() < 1e-3);
+    assert!((fast.final_mass_kg() - plain.final_mass_kg()).abs() < 0.01);
+}
+
+/// The linked extremal tends to the endo-only one as the vacuum part shrinks: the final-mass
+/// excess (the exo model's missing drag and linear gravity over a shorter burn) decreases
+/// monotonically with τ₁ and is below 0.1 % from τ₁ = 200 s (≈ 86 km, q ≈ 10 Pa) on. Measured
+/// (kg, endo-only m_f 33,854.7): +19.5 (τ₁ = 200 s), +10.4 (230), +6.3 (260), +2.9 (290).
+#[test]
+fn linked_extremal_tends_to_the_endo_only_extremal() {
+    let s = setup();
+    let m_ref = s.reference.final_mass_kg();
+    let mut last_excess = f64::INFINITY;
+    for tau1 in [200.0, 230.0, 260.0, 290.0] {
+        let l = run(&s, &LinkOptions::auto(tau1));
+        assert_eq!(l.termination, LinkTermination::Converged, "τ₁ = {tau1} s");
+        let excess = l.final_mass_kg() - m_ref;
+        println!(
+            "τ₁ {tau1} s: {} iterations, t_f {:.4} s (endo-only {:.4}), m_f {:.3} kg ({excess:+.2})",
+            l.history.len(),
+            l.final_time_s(),
+            s.reference.final_time_s(),
+            l.final_mass_kg()
+        );
+        assert!(excess.abs() < 1e-3 * m_ref, "τ₁ = {tau1} s: Δm_f {excess} kg");
+        assert!(excess.abs() < last_excess, "τ₁ = {tau1} s: Δm_f {excess} kg did not shrink");
+        assert!((l.final_time_s() - s.reference.final_time_s()).abs() < 0.2);
+        last_excess = excess.abs();
+    }
+}
+
+/// Options out of range are errors naming the option, never a panic.
+#[test]
+fn bad_options_are_reported() {
+    let s = setup();
+    let mut o = LinkOptions::auto(200.0);
+    o.relaxation = 1.5;
+    let e = link(&s.model, &s.init, &s.reference, &s.arcs, &s.exo_tc, &o).unwrap_err();
+    assert!(matches!(e, LinkError::InvalidOption { name: "relaxation", .. }), "{e}");
+    let o = LinkOptions::auto(400.0);
+    let e = link(&s.model, &s.init, &s.reference, &s.arcs, &s.exo_tc, &o).unwrap_err();
+    assert!(matches!(e, LinkError::JunctionOutside { .. }), "{e}");
+}
