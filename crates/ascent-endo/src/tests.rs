@@ -181,15 +181,8 @@ fn jacobian_blocks_ad_match_finite_differences() {
     let (mut case, mut rejected) = (0, 0);
     while case < 12 {
         let constrained = case % 2 == 1;
-        let model = x33_model(if constrained { Some(Q_ALPHA_LIMIT) } else { None }, None);
-        let alt = r.random_range(2_000.0..60_000.0);
-        let speed = r.random_range(200.0..2500.0);
-        let gamma = r.random_range(0.3..1.2);
-        let dphi = r.random_range(-0.2..0.2);
-        let pr = [r.random_range(-1.0..1.0), r.random_range(-1.0..1.0), r.random_range(-1.0..1.0)];
-        let (t, y) = sample_point(&model, alt, speed, gamma, dphi, pr);
-        let mesh = Mesh::new(&model, 0.0, 100.0, 4).unwrap();
-        let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, Vector3::z()).unwrap();
+        let (model, t, y) = random_point(&mut r, constrained);
+        let (mesh, tc) = jacobian_test_system(&model);
         let sys =
             FdSystem { model: &model, mesh: &mesh, x0: [0.0; 6], terminal: &tc, alpha_hints: None };
         let ja = sys.rhs_jacobian(t, &y, JacobianMethod::ForwardAd);
@@ -213,6 +206,28 @@ fn jacobian_blocks_ad_match_finite_differences() {
     println!("{rejected} draws redrawn (FD oracle inconsistent at a knot or kink)");
 }
 
+/// A random point (t, y) of the Jacobian tests on the X-33 model (with the qα limit if
+/// `constrained`): altitude 2–60 km, speed 200–2500 m/s, flight-path angle 0.3–1.2 rad, p_V up
+/// to 0.2 rad off V_r, p_r components in [−1, 1].
+fn random_point(r: &mut rand_pcg::Pcg64Mcg, constrained: bool) -> (EndoModel, f64, [f64; NY]) {
+    let model = x33_model(if constrained { Some(Q_ALPHA_LIMIT) } else { None }, None);
+    let alt = r.random_range(2_000.0..60_000.0);
+    let speed = r.random_range(200.0..2500.0);
+    let gamma = r.random_range(0.3..1.2);
+    let dphi = r.random_range(-0.2..0.2);
+    let pr = [r.random_range(-1.0..1.0), r.random_range(-1.0..1.0), r.random_range(-1.0..1.0)];
+    let (t, y) = sample_point(&model, alt, speed, gamma, dphi, pr);
+    (model, t, y)
+}
+
+/// The mesh and terminal conditions the Jacobian tests' [`FdSystem`] is built on (only its
+/// per-point Jacobian is used).
+fn jacobian_test_system(model: &EndoModel) -> (Mesh, FourConstraint) {
+    let mesh = Mesh::new(model, 0.0, 100.0, 4).unwrap();
+    let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, Vector3::z()).unwrap();
+    (mesh, tc)
+}
+
 /// The AD Jacobian seeding (r, V, p_V) with ∂f/∂p_r filled in analytically equals the
 /// 12-direction AD Jacobian (to rounding), on and off the qα arc.
 #[test]
@@ -220,15 +235,8 @@ fn ad_jacobian_reduced_seed_matches_full_seed() {
     let mut r = rand_pcg::Pcg64Mcg::seed_from_u64(11);
     for case in 0..12 {
         let constrained = case % 2 == 1;
-        let model = x33_model(if constrained { Some(Q_ALPHA_LIMIT) } else { None }, None);
-        let alt = r.random_range(2_000.0..60_000.0);
-        let speed = r.random_range(200.0..2500.0);
-        let gamma = r.random_range(0.3..1.2);
-        let dphi = r.random_range(-0.2..0.2);
-        let pr = [r.random_range(-1.0..1.0), r.random_range(-1.0..1.0), r.random_range(-1.0..1.0)];
-        let (t, y) = sample_point(&model, alt, speed, gamma, dphi, pr);
-        let mesh = Mesh::new(&model, 0.0, 100.0, 4).unwrap();
-        let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, Vector3::z()).unwrap();
+        let (model, t, y) = random_point(&mut r, constrained);
+        let (mesh, tc) = jacobian_test_system(&model);
         let sys =
             FdSystem { model: &model, mesh: &mesh, x0: [0.0; 6], terminal: &tc, alpha_hints: None };
         let j9 = sys.rhs_jacobian(t, &y, JacobianMethod::ForwardAd);
@@ -251,15 +259,8 @@ fn hyperdual_jacobian_equals_nested_dual_jacobian() {
     let mut constrained_seen = 0;
     for case in 0..16 {
         let constrained = case % 2 == 1;
-        let model = x33_model(if constrained { Some(Q_ALPHA_LIMIT) } else { None }, None);
-        let alt = r.random_range(2_000.0..60_000.0);
-        let speed = r.random_range(200.0..2500.0);
-        let gamma = r.random_range(0.3..1.2);
-        let dphi = r.random_range(-0.2..0.2);
-        let pr = [r.random_range(-1.0..1.0), r.random_range(-1.0..1.0), r.random_range(-1.0..1.0)];
-        let (t, y) = sample_point(&model, alt, speed, gamma, dphi, pr);
-        let mesh = Mesh::new(&model, 0.0, 100.0, 4).unwrap();
-        let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, Vector3::z()).unwrap();
+        let (model, t, y) = random_point(&mut r, constrained);
+        let (mesh, tc) = jacobian_test_system(&model);
         let sys =
             FdSystem { model: &model, mesh: &mesh, x0: [0.0; 6], terminal: &tc, alpha_hints: None };
         let eval = rhs(&model, t, &y);

@@ -6,11 +6,10 @@
 
 use crate::*;
 use ascent_endo::example::{
-    COLD_GUESS, ISP_VAC_S, LAUNCH_MASS_KG, Q_ALPHA_LIMIT_PA_RAD, T_F_GUESS_S, X33Mission,
-    launch_geometry, r_star, target_energy_nd, vacuum_guess, x33_initial_state, x33_model,
-    x33_terminal,
+    ISP_VAC_S, LAUNCH_MASS_KG, Q_ALPHA_LIMIT_PA_RAD, X33Mission, launch_geometry, r_star,
+    x33_cold_solution, x33_initial_state, x33_model, x33_terminal,
 };
-use ascent_endo::{Calm, EndoModel, FinalTimeOptions, InitialState, Solution, Start};
+use ascent_endo::{Calm, EndoModel, FinalTimeOptions, InitialState, Solution};
 use ascent_exo::{ArcSpec, BurnDuration};
 use ascent_modes::Mode43;
 use std::sync::Arc;
@@ -33,17 +32,8 @@ fn setup() -> Setup {
             .unwrap();
     let tc = x33_terminal(mission).unwrap();
     let init = x33_initial_state(&model).unwrap();
-    let guess = vacuum_guess(COLD_GUESS.0, COLD_GUESS.1);
-    let reference = ascent_endo::solve_free_final_time(
-        &model,
-        &init,
-        tc.as_ref(),
-        target_energy_nd(),
-        T_F_GUESS_S,
-        Start::Cold(&guess),
-        &FinalTimeOptions::auto(100),
-    )
-    .unwrap();
+    let reference =
+        x33_cold_solution(&model, &init, tc.as_ref(), &FinalTimeOptions::auto(100)).unwrap();
     let thrust = model.phases()[0].vacuum_thrust_newton();
     let arcs = [ArcSpec::Burn {
         thrust_newton: thrust,
