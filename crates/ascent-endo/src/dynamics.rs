@@ -423,6 +423,11 @@ impl EndoModel {
         &self.phases
     }
 
+    /// Mission time at which the first phase starts (its burn clock's zero), s.
+    pub fn start_time_s(&self) -> f64 {
+        self.phase_start_s[0]
+    }
+
     /// Staging times (mission s): the ends of all phases but the last.
     pub fn staging_times_s(&self) -> Vec<f64> {
         self.phase_start_s[1..].to_vec()

@@ -26,6 +26,14 @@ pub enum LinkError {
         /// End of the endo guess, s.
         end_s: f64,
     },
+    /// A phase after τ₁ that the exo model cannot fly.
+    #[error("phase {phase} after the junction has {what}")]
+    Unsupported {
+        /// Phase index in the endo model.
+        phase: usize,
+        /// What it has.
+        what: &'static str,
+    },
     /// The guess trajectory has fewer than two nodes.
     #[error("the guess trajectory has {nodes} node(s); at least 2 are needed")]
     ShortGuess {

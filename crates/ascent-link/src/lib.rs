@@ -7,7 +7,8 @@
 //! costate p̂ at τ₁; the endo solver ([`ascent_endo`]) solves the fixed-final-time TPBVP from the
 //! current state with p(τ₁) = p̂ ([`JunctionCostate`], App. C eq. 16) and returns a new x(τ₁);
 //! eq. (1) relaxes the update with ε. At the fixed point state and costate are continuous at τ₁
-//! ([`link`], module [`fixed_point`]).
+//! ([`link`], module [`fixed_point`]). The exo arcs after τ₁ follow from the endo model's
+//! phases ([`exo_arcs_after`]: the rest of the current burn, later stages with their drops).
 //!
 //! ## Measured (crate tests, X-33 surrogate, mission i = 51.6°, |qα| limit, no 4 g limit)
 //! Against the endo-only extremal of the same problem (the endo solver alone flies pad to
@@ -19,6 +20,9 @@
 //! still q ≈ 10 Pa; inverse-square gravity, which its burns replace by linear gravity, §7.3).
 //! The report's plain eq. (1) converges too (ε = 0.4: 30 iterations; ε = 1 diverges, ε = 0.5
 //! stalls: [`fixed_point::Anderson`]), to the same extremal within 1 ms and 0.01 kg.
+//! Staged: a two-stage variant (3 t dropped at 240 s) linked at the staging instant (the exo
+//! part starts with the drop as its jettison, [`exo_arcs_after`]) and at 260 s converges in
+//! 10 / 9 iterations, m_f +7.6 / +5.6 kg against its endo-only extremal (t_f within 0.03 s).
 //!
 //! ## Not yet
 //! A closed loop flying the linked solution (endo guidance to τ₁, then exo), the `ascent` CLI,
@@ -32,10 +36,12 @@
 
 #![forbid(unsafe_code)]
 
+pub mod arcs;
 pub mod error;
 pub mod fixed_point;
 pub mod junction;
 
+pub use arcs::exo_arcs_after;
 pub use error::LinkError;
 pub use fixed_point::{LinkIterate, LinkOptions, LinkTermination, LinkedSolution, link};
 pub use junction::JunctionCostate;

@@ -6,10 +6,13 @@
 
 use crate::*;
 use ascent_endo::example::{
-    ISP_VAC_S, LAUNCH_MASS_KG, Q_ALPHA_LIMIT_PA_RAD, X33Mission, launch_geometry, r_star,
-    x33_cold_solution, x33_initial_state, x33_model, x33_terminal,
+    ENGINE_COUNT, ISP_VAC_S, LAUNCH_MASS_KG, Q_ALPHA_LIMIT_PA_RAD, X33Mission, launch_geometry,
+    lc39b, r_star, x33_aero, x33_cold_solution, x33_engine, x33_initial_state, x33_model,
+    x33_terminal,
 };
-use ascent_endo::{Calm, EndoModel, FinalTimeOptions, InitialState, Solution};
+use ascent_endo::{
+    Calm, EndoModel, FinalTimeOptions, InitialState, ModelParams, PhaseParams, Solution,
+};
 use ascent_exo::{ArcSpec, BurnDuration};
 use ascent_modes::Mode43;
 use std::sync::Arc;
@@ -21,7 +24,7 @@ struct Setup {
     model: EndoModel,
     init: InitialState,
     reference: Solution,
-    arcs: [ArcSpec; 1],
+    arcs: Vec<ArcSpec>,
     exo_tc: Mode43,
 }
 
@@ -34,17 +37,110 @@ fn setup() -> Setup {
     let init = x33_initial_state(&model).unwrap();
     let reference =
         x33_cold_solution(&model, &init, tc.as_ref(), &FinalTimeOptions::auto(100)).unwrap();
-    let thrust = model.phases()[0].vacuum_thrust_newton();
-    let arcs = [ArcSpec::Burn {
+    let arcs = exo_arcs_after(&model, 200.0).unwrap();
+    Setup { model, init, reference, arcs, exo_tc: circular_target(mission) }
+}
+
+/// The same circular target as the endo §6.1 four constraints with J = J*: Mode 43.
+fn circular_target(mission: X33Mission) -> Mode43 {
+    let (_, north) = launch_geometry(mission.inclination_rad()).unwrap();
+    Mode43::new(r_star(), 0.0, mission.inclination_rad(), north).unwrap()
+}
+
+/// A single-stage model after τ₁ is one free full-thrust burn at the vacuum thrust and mass
+/// flow T/(g₀ I_sp).
+#[test]
+fn single_stage_continues_as_one_free_burn() {
+    let s = setup();
+    let thrust = s.model.phases()[0].vacuum_thrust_newton();
+    let expected = ArcSpec::Burn {
         thrust_newton: thrust,
         mass_flow_kg_s: thrust / (G0_M_S2 * ISP_VAC_S),
         duration: BurnDuration::Free,
         jettison_before_kg: 0.0,
-    }];
-    // The same circular target as the endo §6.1 four constraints with J = J*: Mode 43.
-    let (_, north) = launch_geometry(mission.inclination_rad()).unwrap();
-    let exo_tc = Mode43::new(r_star(), 0.0, mission.inclination_rad(), north).unwrap();
-    Setup { model, init, reference, arcs, exo_tc }
+    };
+    assert_eq!(s.arcs.len(), 1);
+    match (s.arcs[0], expected) {
+        (
+            ArcSpec::Burn {
+                thrust_newton: t,
+                mass_flow_kg_s: m,
+                duration: d,
+                jettison_before_kg: j,
+            },
+            ArcSpec::Burn { thrust_newton: te, mass_flow_kg_s: me, .. },
+        ) => {
+            assert_eq!((t, d, j), (te, BurnDuration::Free, 0.0));
+            assert!((m - me).abs() < 1e-9 * me, "mass flow {m} vs {me}");
+        }
+        _ => panic!("not a burn"),
+    }
+}
+
+/// A two-stage variant (the same engine and aero, 3 t dropped at 240 s, above 120 km): linked at
+/// the staging instant and inside the second stage, the exo part starts with the drop as a
+/// jettison; both linked extremals converge and are within 0.1 % of the endo-only two-stage
+/// extremal in final mass.
+#[test]
+fn two_stage_link_at_and_after_staging() {
+    const STAGING_S: f64 = 240.0;
+    const DROPPED_KG: f64 = 3000.0;
+    let mission = X33Mission::I51_6;
+    let one = x33_model(mission, LAUNCH_MASS_KG, Some(Q_ALPHA_LIMIT_PA_RAD), None, Arc::new(Calm))
+        .unwrap();
+    let phase = |m0: f64, burn: Option<f64>| PhaseParams {
+        engine: x33_engine().unwrap(),
+        engine_count: ENGINE_COUNT,
+        aero: x33_aero().unwrap(),
+        initial_mass_kg: m0,
+        burn_time_s: burn,
+        throttle: 1.0,
+        acceleration_limit_m_s2: None,
+    };
+    let m_stage = one.mass_throttle(STAGING_S).0;
+    let (omega, _) = launch_geometry(mission.inclination_rad()).unwrap();
+    let model = EndoModel::new(ModelParams {
+        scales: *one.scales(),
+        atmosphere: Arc::new(ascent_models::atmosphere::Us76::new()),
+        wind: Arc::new(Calm),
+        earth_rotation_rad_s: omega,
+        surface_radius_m: lc39b().unwrap().radius_m(),
+        phases: vec![phase(LAUNCH_MASS_KG, Some(STAGING_S)), phase(m_stage - DROPPED_KG, None)],
+        start_time_s: 0.0,
+        q_alpha_limit_pa_rad: Some(Q_ALPHA_LIMIT_PA_RAD),
+    })
+    .unwrap();
+    let tc = x33_terminal(mission).unwrap();
+    let init = x33_initial_state(&model).unwrap();
+    let reference =
+        x33_cold_solution(&model, &init, tc.as_ref(), &FinalTimeOptions::auto(100)).unwrap();
+    let target = circular_target(mission);
+    for tau1 in [STAGING_S, 260.0] {
+        let arcs = exo_arcs_after(&model, tau1).unwrap();
+        assert_eq!(arcs.len(), 1);
+        let ArcSpec::Burn { jettison_before_kg, duration, .. } = arcs[0] else {
+            panic!("not a burn")
+        };
+        assert_eq!(duration, BurnDuration::Free);
+        let want = if tau1 == STAGING_S { DROPPED_KG } else { 0.0 };
+        assert!((jettison_before_kg - want).abs() < 1e-6, "jettison {jettison_before_kg}");
+        let l = link(&model, &init, &reference, &arcs, &target, &LinkOptions::auto(tau1)).unwrap();
+        assert_eq!(l.termination, LinkTermination::Converged, "τ₁ = {tau1} s");
+        let excess = l.final_mass_kg() - reference.final_mass_kg();
+        println!(
+            "two-stage τ₁ {tau1} s: {} iterations, t_f {:.4} s (endo-only {:.4}), m_f {:.3} kg ({excess:+.2})",
+            l.history.len(),
+            l.final_time_s(),
+            reference.final_time_s(),
+            l.final_mass_kg()
+        );
+        assert!(excess.abs() < 1e-3 * reference.final_mass_kg(), "τ₁ = {tau1} s: Δm_f {excess}");
+    }
+    // A first stage still burning at τ₁ continues as a fixed burn before the free one.
+    let arcs = exo_arcs_after(&model, 220.0).unwrap();
+    assert_eq!(arcs.len(), 2);
+    let ArcSpec::Burn { duration, .. } = arcs[0] else { panic!("not a burn") };
+    assert_eq!(duration, BurnDuration::Fixed { duration_s: 20.0 });
 }
 
 fn run(s: &Setup, opts: &LinkOptions) -> LinkedSolution {
