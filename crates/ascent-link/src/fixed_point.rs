@@ -22,7 +22,10 @@
 
 use crate::error::LinkError;
 use crate::junction::JunctionCostate;
-use ascent_endo::{EndoModel, InitialState, Mesh, NewtonOptions, Solution, solve_warm};
+use ascent_endo::{
+    ContinuationOptions, EndoModel, InitialState, Mesh, NewtonOptions, Solution, VacuumGuess,
+    linear_guess, solve_warm, solve_with_continuation,
+};
 use ascent_exo::{ArcSpec, ExoProblem, ExoSolution, SolverOptions};
 use ascent_modes::TerminalConditions;
 use nalgebra::{DMatrix, DVector, SVector, Vector3};
@@ -124,28 +127,50 @@ impl LinkedSolution {
     }
 }
 
-/// Runs the §10 iteration from the guess trajectory `guess` (any endo solution from the same
-/// initial state that reaches past τ₁, e.g. an endo-only solve to orbit or the previous guidance
-/// cycle's linked endo part), with `exo_arcs` the arcs after τ₁ and `terminal` the insertion
-/// conditions (module doc).
+/// Where the iteration starts.
+#[derive(Debug, Clone, Copy)]
+pub enum LinkStart<'a> {
+    /// A trajectory from the same initial state that reaches past τ₁ (an endo-only solve to
+    /// orbit, or the previous guidance cycle's linked endo part): x⁽⁰⁾(τ₁) and the first endo
+    /// solve's warm start are sampled from it, its costate scaled to |p̂_V|.
+    Trajectory(&'a Solution),
+    /// Only a guess of the junction state ("a starting estimate of the state at τ₁", §10): the
+    /// first endo solve is a cold start by density continuation (§5.4 eq. 19, ε = 0 → 1) from
+    /// the linear guess ending on (x⁽⁰⁾(τ₁), p̂⁽⁰⁾) ([`ascent_endo::linear_guess`]); no endo
+    /// solution is needed beforehand.
+    JunctionState {
+        /// Position at τ₁ (the solvers' inertial frame, from the Earth's centre), m.
+        position_m: Vector3<f64>,
+        /// Inertial velocity at τ₁, m/s.
+        velocity_m_s: Vector3<f64>,
+    },
+}
+
+/// Runs the §10 iteration from `start`, with `exo_arcs` the arcs after τ₁ (e.g.
+/// [`crate::exo_arcs_after`]) and `terminal` the insertion conditions of the exo part (module
+/// doc).
 ///
 /// # Errors
-/// [`LinkError`]: invalid options, τ₁ outside the guess, or a failed sub-solve (with the
-/// iteration at which it failed).
+/// [`LinkError`]: invalid options, τ₁ outside the guess trajectory, or a failed sub-solve (with
+/// the iteration at which it failed).
 pub fn link(
     model: &EndoModel,
     initial: &InitialState,
-    guess: &Solution,
+    start: LinkStart<'_>,
     exo_arcs: &[ArcSpec],
     terminal: &dyn TerminalConditions,
     opts: &LinkOptions,
 ) -> Result<LinkedSolution, LinkError> {
     check_options(opts)?;
-    if guess.nodes.len() < 2 {
-        return Err(LinkError::ShortGuess { nodes: guess.nodes.len() });
-    }
     let tau1 = opts.junction_time_s;
-    let (t0, t_end) = (initial.time_s, guess.final_time_s());
+    let t0 = initial.time_s;
+    let t_end = match start {
+        LinkStart::Trajectory(guess) if guess.nodes.len() < 2 => {
+            return Err(LinkError::ShortGuess { nodes: guess.nodes.len() });
+        }
+        LinkStart::Trajectory(guess) => guess.final_time_s(),
+        LinkStart::JunctionState { .. } => f64::INFINITY,
+    };
     if !(tau1 > t0 && tau1 < t_end) {
         return Err(LinkError::JunctionOutside {
             junction_time_s: tau1,
@@ -156,8 +181,14 @@ pub fn link(
     let mesh = Mesh::new(model, t0, tau1, opts.endo_intervals)
         .map_err(|source| LinkError::Endo { iteration: 0, source })?;
     let mass_kg = model.mass_throttle(tau1).0;
-    let (mut r, mut v) = state_at(guess, tau1);
-    let mut y = sample_unknowns(guess, model, &mesh);
+    // The first endo solve's start: a warm Y, or None for the continuation from x⁽⁰⁾.
+    let (mut r, mut v, mut y) = match start {
+        LinkStart::Trajectory(guess) => {
+            let (r, v) = state_at(guess, tau1);
+            (r, v, Some(sample_unknowns(guess, model, &mesh)))
+        }
+        LinkStart::JunctionState { position_m, velocity_m_s } => (position_m, velocity_m_s, None),
+    };
     let mut exo_prev: Option<ExoSolution> = None;
     let mut first = true;
     let mut history = Vec::new();
@@ -176,20 +207,25 @@ pub fn link(
         };
         let (p_r, p_v) = exo.initial_costate_nd();
         // Step 3: endo on [t₀, τ₁] with p(τ₁) = p̂.
-        if first {
-            let s = p_v.norm() / final_p_v(&y).norm();
-            scale_costate(&mut y, s);
-            first = false;
+        let junction = JunctionCostate { p_r, p_v };
+        let endo = match y.take() {
+            Some(mut y0) => {
+                if first {
+                    let s = p_v.norm() / final_p_v(&y0).norm();
+                    scale_costate(&mut y0, s);
+                }
+                solve_warm(model, initial, &junction, mesh.clone(), y0, &opts.endo_newton)
+            }
+            None => {
+                let guess = VacuumGuess { final_position_m: r, final_velocity_m_s: v, p_r, p_v };
+                let y0 = linear_guess(model, &mesh, initial, &guess);
+                let mut c = ContinuationOptions::auto();
+                c.newton = opts.endo_newton.clone();
+                solve_with_continuation(model, initial, &junction, mesh.clone(), y0, &c)
+            }
         }
-        let endo = solve_warm(
-            model,
-            initial,
-            &JunctionCostate { p_r, p_v },
-            mesh.clone(),
-            y.clone(),
-            &opts.endo_newton,
-        )
         .map_err(|source| LinkError::Endo { iteration: k, source })?;
+        first = false;
         let (r_new, v_new) = match endo.nodes.last() {
             Some(end) => (end.position_m, end.velocity_m_s),
             None => return Err(LinkError::ShortGuess { nodes: 0 }),
@@ -205,7 +241,7 @@ pub fn link(
             final_time_s: tau1 + exo.final_time_s(),
             final_mass_kg: exo.final_mass_kg(),
         });
-        y = endo.unknowns_nd().to_vec();
+        y = Some(endo.unknowns_nd().to_vec());
         // Step 4.
         if dr <= opts.position_tolerance_m && dv <= opts.velocity_tolerance_m_s {
             return Ok(LinkedSolution {

@@ -20,6 +20,9 @@
 //! still q ≈ 10 Pa; inverse-square gravity, which its burns replace by linear gravity, §7.3).
 //! The report's plain eq. (1) converges too (ε = 0.4: 30 iterations; ε = 1 diverges, ε = 0.5
 //! stalls: [`fixed_point::Anderson`]), to the same extremal within 1 ms and 0.01 kg.
+//! Started from a junction-state guess alone ([`LinkStart::JunctionState`], 5 km and 100 m/s
+//! off; the first endo solve is the §5.4 density continuation) it reaches the same extremal in
+//! 11 iterations (from the endo-only trajectory: 8), so no endo-only solution is needed.
 //! Staged: a two-stage variant (3 t dropped at 240 s) linked at the staging instant (the exo
 //! part starts with the drop as its jettison, [`exo_arcs_after`]) and at 260 s converges in
 //! 10 / 9 iterations, m_f +7.6 / +5.6 kg against its endo-only extremal (t_f within 0.03 s).
@@ -43,7 +46,7 @@ pub mod junction;
 
 pub use arcs::exo_arcs_after;
 pub use error::LinkError;
-pub use fixed_point::{LinkIterate, LinkOptions, LinkTermination, LinkedSolution, link};
+pub use fixed_point::{LinkIterate, LinkOptions, LinkStart, LinkTermination, LinkedSolution, link};
 pub use junction::JunctionCostate;
 
 #[cfg(test)]

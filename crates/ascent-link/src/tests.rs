@@ -124,7 +124,8 @@ fn two_stage_link_at_and_after_staging() {
         assert_eq!(duration, BurnDuration::Free);
         let want = if tau1 == STAGING_S { DROPPED_KG } else { 0.0 };
         assert!((jettison_before_kg - want).abs() < 1e-6, "jettison {jettison_before_kg}");
-        let l = link(&model, &init, &reference, &arcs, &target, &LinkOptions::auto(tau1)).unwrap();
+        let start = LinkStart::Trajectory(&reference);
+        let l = link(&model, &init, start, &arcs, &target, &LinkOptions::auto(tau1)).unwrap();
         assert_eq!(l.termination, LinkTermination::Converged, "τ₁ = {tau1} s");
         let excess = l.final_mass_kg() - reference.final_mass_kg();
         println!(
@@ -144,7 +145,7 @@ fn two_stage_link_at_and_after_staging() {
 }
 
 fn run(s: &Setup, opts: &LinkOptions) -> LinkedSolution {
-    link(&s.model, &s.init, &s.reference, &s.arcs, &s.exo_tc, opts).unwrap()
+    link(&s.model, &s.init, LinkStart::Trajectory(&s.reference), &s.arcs, &s.exo_tc, opts).unwrap()
 }
 
 /// At the fixed point the state and the costate are continuous at τ₁, and the report's plain
@@ -207,9 +208,46 @@ fn bad_options_are_reported() {
     let s = setup();
     let mut o = LinkOptions::auto(200.0);
     o.relaxation = 1.5;
-    let e = link(&s.model, &s.init, &s.reference, &s.arcs, &s.exo_tc, &o).unwrap_err();
+    let e = link(&s.model, &s.init, LinkStart::Trajectory(&s.reference), &s.arcs, &s.exo_tc, &o)
+        .unwrap_err();
     assert!(matches!(e, LinkError::InvalidOption { name: "relaxation", .. }), "{e}");
     let o = LinkOptions::auto(400.0);
-    let e = link(&s.model, &s.init, &s.reference, &s.arcs, &s.exo_tc, &o).unwrap_err();
+    let e = link(&s.model, &s.init, LinkStart::Trajectory(&s.reference), &s.arcs, &s.exo_tc, &o)
+        .unwrap_err();
     assert!(matches!(e, LinkError::JunctionOutside { .. }), "{e}");
+}
+
+/// From a junction-state guess only (no endo solution beforehand: the first endo solve is the
+/// density continuation from the linear guess), off the extremal's state at τ₁ by 5 km and
+/// 100 m/s, the iteration reaches the same linked extremal as from the endo-only trajectory.
+#[test]
+fn junction_state_guess_reaches_the_same_extremal() {
+    let s = setup();
+    let tau1 = 200.0;
+    let from_trajectory = run(&s, &LinkOptions::auto(tau1));
+    let k = s.reference.nodes.partition_point(|n| n.time_s <= tau1);
+    let (a, b) = (&s.reference.nodes[k - 1], &s.reference.nodes[k]);
+    let w = (tau1 - a.time_s) / (b.time_s - a.time_s);
+    let r = a.position_m.lerp(&b.position_m, w);
+    let v = a.velocity_m_s.lerp(&b.velocity_m_s, w);
+    let start = LinkStart::JunctionState {
+        position_m: r + r.normalize() * 5_000.0,
+        velocity_m_s: v - v.normalize() * 100.0,
+    };
+    let cold =
+        link(&s.model, &s.init, start, &s.arcs, &s.exo_tc, &LinkOptions::auto(tau1)).unwrap();
+    println!(
+        "junction-state start: {} iterations (trajectory start: {}), t_f {:.4} / {:.4} s, m_f {:.3} / {:.3} kg",
+        cold.history.len(),
+        from_trajectory.history.len(),
+        cold.final_time_s(),
+        from_trajectory.final_time_s(),
+        cold.final_mass_kg(),
+        from_trajectory.final_mass_kg()
+    );
+    assert_eq!(cold.termination, LinkTermination::Converged);
+    assert!((cold.final_time_s() - from_trajectory.final_time_s()).abs() < 1e-3);
+    assert!((cold.final_mass_kg() - from_trajectory.final_mass_kg()).abs() < 0.01);
+    let (e0, e1) = (cold.endo.nodes.last().unwrap(), from_trajectory.endo.nodes.last().unwrap());
+    assert!((e0.position_m - e1.position_m).norm() < 0.01);
 }
