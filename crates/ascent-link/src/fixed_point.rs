@@ -220,7 +220,7 @@ pub fn link(
                 let guess = VacuumGuess { final_position_m: r, final_velocity_m_s: v, p_r, p_v };
                 let y0 = linear_guess(model, &mesh, initial, &guess);
                 let mut c = ContinuationOptions::auto();
-                c.newton = opts.endo_newton.clone();
+                c.newton = opts.endo_newton;
                 solve_with_continuation(model, initial, &junction, mesh.clone(), y0, &c)
             }
         }
