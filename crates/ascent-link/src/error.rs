@@ -16,7 +16,7 @@ pub enum LinkError {
         /// Allowed range.
         allowed: &'static str,
     },
-    /// The junction time is not inside the endo guess or the vehicle's burn.
+    /// The junction time is not after the initial time and within the guess trajectory.
     #[error("junction time {junction_time_s} s is outside ({start_s} s, {end_s} s)")]
     JunctionOutside {
         /// τ₁, s.
@@ -34,6 +34,9 @@ pub enum LinkError {
         /// What it has.
         what: &'static str,
     },
+    /// A terminal-condition set could not be built.
+    #[error("terminal conditions: {0}")]
+    Mode(#[source] ascent_modes::ModeError),
     /// The guess trajectory has fewer than two nodes.
     #[error("the guess trajectory has {nodes} node(s); at least 2 are needed")]
     ShortGuess {

@@ -171,7 +171,7 @@ pub fn link(
         LinkStart::Trajectory(guess) => guess.final_time_s(),
         LinkStart::JunctionState { .. } => f64::INFINITY,
     };
-    if !(tau1 > t0 && tau1 < t_end) {
+    if !(tau1 > t0 && tau1 <= t_end) {
         return Err(LinkError::JunctionOutside {
             junction_time_s: tau1,
             start_s: t0,

@@ -27,6 +27,9 @@
 //! part starts with the drop as its jettison, [`exo_arcs_after`]) and at 260 s converges in
 //! 10 / 9 iterations, m_f +7.6 / +5.6 kg against its endo-only extremal (t_f within 0.03 s).
 //!
+//! Cost (`benches/link.rs`, `docs/benchmarks.md`): 9.3 ms for the τ₁ = 200 s link from the
+//! endo-only trajectory, 6.9 ms for the next 1 Hz cycle (6 iterations).
+//!
 //! ## Not yet
 //! A closed loop flying the linked solution (endo guidance to τ₁, then exo), the `ascent` CLI,
 //! a V&V table of the report's §12 vehicles (winged RLV, Ares I), and choosing τ₁ by altitude
@@ -41,6 +44,7 @@
 
 pub mod arcs;
 pub mod error;
+pub mod example;
 pub mod fixed_point;
 pub mod junction;
 

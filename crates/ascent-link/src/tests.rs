@@ -4,47 +4,21 @@
 //! flies from the pad to orbit, so linking must reproduce it up to what the exo model leaves out
 //! after τ₁ (drag, the inverse-square gravity of its linear-gravity burns).
 
+use crate::example::{X33Link, circular_target, x33_link};
 use crate::*;
 use ascent_endo::example::{
     ENGINE_COUNT, ISP_VAC_S, LAUNCH_MASS_KG, Q_ALPHA_LIMIT_PA_RAD, X33Mission, launch_geometry,
-    lc39b, r_star, x33_aero, x33_cold_solution, x33_engine, x33_initial_state, x33_model,
-    x33_terminal,
+    lc39b, x33_aero, x33_cold_solution, x33_engine, x33_initial_state, x33_model, x33_terminal,
 };
-use ascent_endo::{
-    Calm, EndoModel, FinalTimeOptions, InitialState, ModelParams, PhaseParams, Solution,
-};
+use ascent_endo::{Calm, EndoModel, FinalTimeOptions, ModelParams, PhaseParams};
 use ascent_exo::{ArcSpec, BurnDuration};
-use ascent_modes::Mode43;
 use std::sync::Arc;
 
 /// Standard gravity of the engine's I_sp, m/s².
 const G0_M_S2: f64 = 9.80665;
 
-struct Setup {
-    model: EndoModel,
-    init: InitialState,
-    reference: Solution,
-    arcs: Vec<ArcSpec>,
-    exo_tc: Mode43,
-}
-
-fn setup() -> Setup {
-    let mission = X33Mission::I51_6;
-    let model =
-        x33_model(mission, LAUNCH_MASS_KG, Some(Q_ALPHA_LIMIT_PA_RAD), None, Arc::new(Calm))
-            .unwrap();
-    let tc = x33_terminal(mission).unwrap();
-    let init = x33_initial_state(&model).unwrap();
-    let reference =
-        x33_cold_solution(&model, &init, tc.as_ref(), &FinalTimeOptions::auto(100)).unwrap();
-    let arcs = exo_arcs_after(&model, 200.0).unwrap();
-    Setup { model, init, reference, arcs, exo_tc: circular_target(mission) }
-}
-
-/// The same circular target as the endo §6.1 four constraints with J = J*: Mode 43.
-fn circular_target(mission: X33Mission) -> Mode43 {
-    let (_, north) = launch_geometry(mission.inclination_rad()).unwrap();
-    Mode43::new(r_star(), 0.0, mission.inclination_rad(), north).unwrap()
+fn setup() -> X33Link {
+    x33_link(200.0).unwrap()
 }
 
 /// A single-stage model after τ₁ is one free full-thrust burn at the vacuum thrust and mass
@@ -114,7 +88,7 @@ fn two_stage_link_at_and_after_staging() {
     let init = x33_initial_state(&model).unwrap();
     let reference =
         x33_cold_solution(&model, &init, tc.as_ref(), &FinalTimeOptions::auto(100)).unwrap();
-    let target = circular_target(mission);
+    let target = circular_target(mission).unwrap();
     for tau1 in [STAGING_S, 260.0] {
         let arcs = exo_arcs_after(&model, tau1).unwrap();
         assert_eq!(arcs.len(), 1);
@@ -144,8 +118,9 @@ fn two_stage_link_at_and_after_staging() {
     assert_eq!(duration, BurnDuration::Fixed { duration_s: 20.0 });
 }
 
-fn run(s: &Setup, opts: &LinkOptions) -> LinkedSolution {
-    link(&s.model, &s.init, LinkStart::Trajectory(&s.reference), &s.arcs, &s.exo_tc, opts).unwrap()
+fn run(s: &X33Link, opts: &LinkOptions) -> LinkedSolution {
+    link(&s.model, &s.initial, LinkStart::Trajectory(&s.reference), &s.arcs, &s.target, opts)
+        .unwrap()
 }
 
 /// At the fixed point the state and the costate are continuous at τ₁, and the report's plain
@@ -208,11 +183,11 @@ fn bad_options_are_reported() {
     let s = setup();
     let mut o = LinkOptions::auto(200.0);
     o.relaxation = 1.5;
-    let e = link(&s.model, &s.init, LinkStart::Trajectory(&s.reference), &s.arcs, &s.exo_tc, &o)
+    let e = link(&s.model, &s.initial, LinkStart::Trajectory(&s.reference), &s.arcs, &s.target, &o)
         .unwrap_err();
     assert!(matches!(e, LinkError::InvalidOption { name: "relaxation", .. }), "{e}");
     let o = LinkOptions::auto(400.0);
-    let e = link(&s.model, &s.init, LinkStart::Trajectory(&s.reference), &s.arcs, &s.exo_tc, &o)
+    let e = link(&s.model, &s.initial, LinkStart::Trajectory(&s.reference), &s.arcs, &s.target, &o)
         .unwrap_err();
     assert!(matches!(e, LinkError::JunctionOutside { .. }), "{e}");
 }
@@ -235,7 +210,7 @@ fn junction_state_guess_reaches_the_same_extremal() {
         velocity_m_s: v - v.normalize() * 100.0,
     };
     let cold =
-        link(&s.model, &s.init, start, &s.arcs, &s.exo_tc, &LinkOptions::auto(tau1)).unwrap();
+        link(&s.model, &s.initial, start, &s.arcs, &s.target, &LinkOptions::auto(tau1)).unwrap();
     println!(
         "junction-state start: {} iterations (trajectory start: {}), t_f {:.4} / {:.4} s, m_f {:.3} / {:.3} kg",
         cold.history.len(),
