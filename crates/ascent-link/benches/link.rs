@@ -2,7 +2,8 @@
 //! (a) `link_first`: the iteration from the endo-only trajectory (the first cycle of a linked
 //! guidance, or a planning solve); (b) `link_next_cycle`: the next 1 Hz cycle — the state 1 s
 //! later flown on the previous linked endo part ([`ascent_endo::Solution::flown_state`]), the
-//! iteration started from that endo part (the exo and endo solves warm). Inputs are built
+//! iteration started from the previous linked solution ([`ascent_link::LinkStart::Previous`]:
+//! the exo and endo solves warm from the first iteration on). Inputs are built
 //! outside the timed closures.
 
 use ascent_link::example::x33_link;
@@ -37,7 +38,7 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("link_next_cycle/tau200", |b| {
         b.iter(|| {
-            let start = LinkStart::Trajectory(&first.endo);
+            let start = LinkStart::Previous(&first);
             link(&s.model, black_box(&next), start, &s.arcs, &s.target, &opts)
         })
     });

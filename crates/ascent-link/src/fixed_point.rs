@@ -23,8 +23,8 @@
 use crate::error::LinkError;
 use crate::junction::JunctionCostate;
 use ascent_endo::{
-    ContinuationOptions, EndoModel, InitialState, Mesh, NewtonOptions, Solution, VacuumGuess,
-    linear_guess, solve_warm, solve_with_continuation,
+    ContinuationOptions, EndoModel, InitialState, Mesh, NewtonOptions, NewtonState, Solution,
+    VacuumGuess, linear_guess, solve_warm_with_state, solve_with_continuation,
 };
 use ascent_exo::{ArcSpec, ExoProblem, ExoSolution, SolverOptions};
 use ascent_modes::TerminalConditions;
@@ -144,6 +144,9 @@ pub enum LinkStart<'a> {
         /// Inertial velocity at τ₁, m/s.
         velocity_m_s: Vector3<f64>,
     },
+    /// The previous guidance cycle's linked solution (same τ₁ and arcs): as `Trajectory` with
+    /// its endo part, and the first exo solve warm-started from its exo part.
+    Previous(&'a LinkedSolution),
 }
 
 /// Runs the §10 iteration from `start`, with `exo_arcs` the arcs after τ₁ (e.g.
@@ -165,10 +168,14 @@ pub fn link(
     let tau1 = opts.junction_time_s;
     let t0 = initial.time_s;
     let t_end = match start {
-        LinkStart::Trajectory(guess) if guess.nodes.len() < 2 => {
+        LinkStart::Trajectory(guess) | LinkStart::Previous(LinkedSolution { endo: guess, .. })
+            if guess.nodes.len() < 2 =>
+        {
             return Err(LinkError::ShortGuess { nodes: guess.nodes.len() });
         }
-        LinkStart::Trajectory(guess) => guess.final_time_s(),
+        LinkStart::Trajectory(guess) | LinkStart::Previous(LinkedSolution { endo: guess, .. }) => {
+            guess.final_time_s()
+        }
         LinkStart::JunctionState { .. } => f64::INFINITY,
     };
     if !(tau1 > t0 && tau1 <= t_end) {
@@ -183,16 +190,22 @@ pub fn link(
     let mass_kg = model.mass_throttle(tau1).0;
     // The first endo solve's start: a warm Y, or None for the continuation from x⁽⁰⁾.
     let (mut r, mut v, mut y) = match start {
-        LinkStart::Trajectory(guess) => {
+        LinkStart::Trajectory(guess) | LinkStart::Previous(LinkedSolution { endo: guess, .. }) => {
             let (r, v) = state_at(guess, tau1);
             (r, v, Some(sample_unknowns(guess, model, &mesh)))
         }
         LinkStart::JunctionState { position_m, velocity_m_s } => (position_m, velocity_m_s, None),
     };
-    let mut exo_prev: Option<ExoSolution> = None;
+    let mut exo_prev: Option<ExoSolution> = match start {
+        LinkStart::Previous(p) => Some(p.exo.clone()),
+        _ => None,
+    };
     let mut first = true;
     let mut history = Vec::new();
     let mut anderson = Anderson::new(opts.anderson_depth);
+    // The endo LU factors carried from one iteration to the next (chord steps): p̂ changes the
+    // terminal rows' right-hand side only, their Jacobian [0 | I] is the same.
+    let mut newton_state = NewtonState::new(opts.endo_newton.linear);
     for k in 0..opts.max_iterations {
         // Step 2: exo from x⁽ᵏ⁾(τ₁).
         let problem = ExoProblem::new(r, v, mass_kg, exo_arcs.to_vec())
@@ -214,7 +227,15 @@ pub fn link(
                     let s = p_v.norm() / final_p_v(&y0).norm();
                     scale_costate(&mut y0, s);
                 }
-                solve_warm(model, initial, &junction, mesh.clone(), y0, &opts.endo_newton)
+                solve_warm_with_state(
+                    model,
+                    initial,
+                    &junction,
+                    mesh.clone(),
+                    y0,
+                    &opts.endo_newton,
+                    &mut newton_state,
+                )
             }
             None => {
                 let guess = VacuumGuess { final_position_m: r, final_velocity_m_s: v, p_r, p_v };

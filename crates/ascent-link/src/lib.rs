@@ -14,7 +14,7 @@
 //! Against the endo-only extremal of the same problem (the endo solver alone flies pad to
 //! orbit: t_f 321.318 s, m_f 33,854.7 kg at M = 100), linked at τ₁ = 200 / 230 / 260 / 290 s
 //! (altitude ≈ 86 km at 200 s, above 110 km from 230 s on) with the exo part a single free burn to the Mode 43
-//! circular target: converged in 8 / 10 / 10 / 14 iterations to δ = 1 mm, 1 mm/s; m_f higher
+//! circular target: converged in 8 / 9 / 10 / 14 iterations to δ = 1 mm, 1 mm/s; m_f higher
 //! by 19.5 / 10.4 / 6.3 / 2.9 kg (0.058 % … 0.009 %), t_f within 0.06 s. The excess shrinks
 //! with the vacuum part: it is what the exo model leaves out after τ₁ (drag, which at 200 s is
 //! still q ≈ 10 Pa; inverse-square gravity, which its burns replace by linear gravity, §7.3).
@@ -25,10 +25,11 @@
 //! 11 iterations (from the endo-only trajectory: 8), so no endo-only solution is needed.
 //! Staged: a two-stage variant (3 t dropped at 240 s) linked at the staging instant (the exo
 //! part starts with the drop as its jettison, [`exo_arcs_after`]) and at 260 s converges in
-//! 10 / 9 iterations, m_f +7.6 / +5.6 kg against its endo-only extremal (t_f within 0.03 s).
+//! 9 / 9 iterations, m_f +7.6 / +5.6 kg against its endo-only extremal (t_f within 0.03 s).
 //!
-//! Cost (`benches/link.rs`, `docs/benchmarks.md`): 9.3 ms for the τ₁ = 200 s link from the
-//! endo-only trajectory, 6.9 ms for the next 1 Hz cycle (6 iterations).
+//! Cost (`benches/link.rs`, `docs/benchmarks.md`): 3.4 ms for the τ₁ = 200 s link from the
+//! endo-only trajectory, 2.4 ms for the next 1 Hz cycle (6 iterations; the endo LU factors are
+//! carried across the iterations, the previous cycle's exo solution warms the first exo solve).
 //!
 //! ## Not yet
 //! A closed loop flying the linked solution (endo guidance to τ₁, then exo), the `ascent` CLI,
