@@ -226,3 +226,17 @@ fn junction_state_guess_reaches_the_same_extremal() {
     let (e0, e1) = (cold.endo.nodes.last().unwrap(), from_trajectory.endo.nodes.last().unwrap());
     assert!((e0.position_m - e1.position_m).norm() < 0.01);
 }
+
+/// Started from a converged linked solution at the same initial state, the iteration stops at
+/// once: the first exo and endo solves (both warm) reproduce the junction state within δ.
+#[test]
+fn a_linked_solution_is_a_fixed_point() {
+    let s = setup();
+    let opts = LinkOptions::auto(200.0);
+    let first = run(&s, &opts);
+    let again =
+        link(&s.model, &s.initial, LinkStart::Previous(&first), &s.arcs, &s.target, &opts).unwrap();
+    assert_eq!(again.termination, LinkTermination::Converged);
+    assert_eq!(again.history.len(), 1, "{:?}", again.history);
+    assert!((again.final_mass_kg() - first.final_mass_kg()).abs() < 0.01);
+}
