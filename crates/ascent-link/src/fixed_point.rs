@@ -1,18 +1,22 @@
-//! The §10 fixed-point iteration on the state at the junction τ₁ (eqs. 1–3).
+//! The §10 fixed-point iteration on the state at the junction τ₁ (eqs. 1–3), in the report's
+//! step numbering:
 //!
 //! ```text
-//! k = 0: x⁽⁰⁾(τ₁) from a guess trajectory
-//! 1. exo:  from x⁽ᵏ⁾(τ₁) and m(τ₁) to the target orbit      → p̂⁽ᵏ⁾ = p(τ₁)
-//! 2. endo: from the state at t₀, fixed final time τ₁, p(τ₁) = p̂⁽ᵏ⁾ → x̃⁽ᵏ⁺¹⁾(τ₁)
-//! 3. stop if ‖x̃⁽ᵏ⁺¹⁾ − x⁽ᵏ⁾‖ ≤ δ, else x⁽ᵏ⁺¹⁾ = ε x̃⁽ᵏ⁺¹⁾ + (1 − ε) x⁽ᵏ⁾      (eq. 1)
+//! 1. k = 0, x⁽⁰⁾(τ₁) from the start (LinkStart)
+//! 2. exo:  from x⁽ᵏ⁾(τ₁) and m(τ₁) to the target orbit             → p̂⁽ᵏ⁾ = p(τ₁)
+//! 3. endo: from the state at t₀, fixed final time τ₁, p(τ₁) = p̂⁽ᵏ⁾ → x̃⁽ᵏ⁺¹⁾(τ₁)
+//! 4. stop if ‖x̃⁽ᵏ⁺¹⁾ − x⁽ᵏ⁾‖ ≤ δ, else x⁽ᵏ⁺¹⁾ = ε x̃⁽ᵏ⁺¹⁾ + (1 − ε) x⁽ᵏ⁾   (eq. 1)
+//!    (optionally Anderson-accelerated, [`Anderson`]); k = k + 1, back to 2
 //! ```
 //!
 //! At the fixed point state and costate are continuous at τ₁ and the two solutions form one
 //! extremal from t₀ to orbit. The exo costate is defined up to a positive factor (its §8
 //! normalisation); the endo problem is homogeneous in p, so imposing p̂ as it comes fixes the
 //! endo costate's scale without changing its trajectory. The first endo solve starts from the
-//! guess trajectory sampled on the [t₀, τ₁] mesh with its costate scaled to |p̂_V|; later ones
-//! from the previous endo solution (warm, at ε = 1 density, no continuation).
+//! start trajectory sampled on the [t₀, τ₁] mesh with its costate scaled to |p̂_V|, or — from
+//! a junction-state guess alone — by density continuation; later ones warm from the previous
+//! endo solution with its LU factors (chord steps), the exo solves warm from the previous exo
+//! solution.
 //!
 //! Assumptions (stated, not checked): after τ₁ the vehicle flies in vacuum (the exo model: no
 //! drag, vacuum thrust, linear gravity per burn, §7.3), so τ₁ should lie where the atmosphere
