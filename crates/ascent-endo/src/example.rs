@@ -254,6 +254,18 @@ pub fn target_energy_nd() -> f64 {
     crate::final_time::target_energy_nd(r_star(), 1.0 / r_star().sqrt())
 }
 
+/// The unit normal of the third mission's target plane (i = 51.6°, Ω = −104°) in the launch
+/// plumbline frame.
+///
+/// # Errors
+/// From the launch geometry (not for the example's site).
+pub fn raan104_plane_normal() -> Result<Vector3<f64>, EndoError> {
+    let i = X33Mission::I51_6Raan104.inclination_rad();
+    let site = lc39b()?;
+    let t_ep = site.t_ep(azimuth(&site, i)?);
+    Ok(t_ep.apply(&orbit_normal_eci(i, (-104.0_f64).to_radians())))
+}
+
 /// The terminal conditions of `mission` (§6.1 four or five constraints).
 pub fn x33_terminal(
     mission: X33Mission,
@@ -265,10 +277,7 @@ pub fn x33_terminal(
             Box::new(FourConstraint::new(r_star(), i, 0.0, north)?)
         }
         X33Mission::I51_6Raan104 => {
-            let site = lc39b()?;
-            let t_ep = site.t_ep(azimuth(&site, i)?);
-            let h = t_ep.apply(&orbit_normal_eci(i, (-104.0_f64).to_radians()));
-            Box::new(FiveConstraint::new(r_star(), h)?)
+            Box::new(FiveConstraint::new(r_star(), raan104_plane_normal()?)?)
         }
     })
 }

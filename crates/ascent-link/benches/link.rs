@@ -6,6 +6,7 @@
 //! the exo and endo solves warm from the first iteration on). Inputs are built
 //! outside the timed closures.
 
+use ascent_endo::example::X33Mission;
 use ascent_link::example::x33_link;
 use ascent_link::{LinkOptions, LinkStart, link};
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -14,15 +15,27 @@ use std::time::Duration;
 
 fn bench(c: &mut Criterion) {
     let tau1 = 200.0;
-    let s = x33_link(tau1).expect("the example problem solves");
+    let s = x33_link(X33Mission::I51_6, tau1).expect("the example problem solves");
     let opts = LinkOptions::auto(tau1);
-    let first =
-        link(&s.model, &s.initial, LinkStart::Trajectory(&s.reference), &s.arcs, &s.target, &opts)
-            .expect("the example links");
+    let first = link(
+        &s.model,
+        &s.initial,
+        LinkStart::Trajectory(&s.reference),
+        &s.arcs,
+        s.target.as_ref(),
+        &opts,
+    )
+    .expect("the example links");
     let next = first.endo.flown_state(&s.model, s.initial.time_s + 1.0);
-    let second =
-        link(&s.model, &next, LinkStart::Trajectory(&first.endo), &s.arcs, &s.target, &opts)
-            .expect("the next cycle links");
+    let second = link(
+        &s.model,
+        &next,
+        LinkStart::Trajectory(&first.endo),
+        &s.arcs,
+        s.target.as_ref(),
+        &opts,
+    )
+    .expect("the next cycle links");
     println!(
         "link_first: {} iterations; link_next_cycle: {} iterations",
         first.history.len(),
@@ -33,13 +46,13 @@ fn bench(c: &mut Criterion) {
     g.bench_function("link_first/tau200", |b| {
         b.iter(|| {
             let start = LinkStart::Trajectory(&s.reference);
-            link(&s.model, black_box(&s.initial), start, &s.arcs, &s.target, &opts)
+            link(&s.model, black_box(&s.initial), start, &s.arcs, s.target.as_ref(), &opts)
         })
     });
     g.bench_function("link_next_cycle/tau200", |b| {
         b.iter(|| {
             let start = LinkStart::Previous(&first);
-            link(&s.model, black_box(&next), start, &s.arcs, &s.target, &opts)
+            link(&s.model, black_box(&next), start, &s.arcs, s.target.as_ref(), &opts)
         })
     });
     g.finish();

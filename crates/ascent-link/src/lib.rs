@@ -10,8 +10,8 @@
 //! ([`link`], module [`fixed_point`]). The exo arcs after τ₁ follow from the endo model's
 //! phases ([`exo_arcs_after`]: the rest of the current burn, later stages with their drops).
 //!
-//! ## Measured (crate tests, X-33 surrogate, mission i = 51.6°, |qα| limit, no 4 g limit)
-//! Against the endo-only extremal of the same problem (the endo solver alone flies pad to
+//! ## Measured (crate tests, X-33 surrogate, |qα| limit, no 4 g limit; [`example`])
+//! Mission i = 51.6°, against the endo-only extremal of the same problem (the endo solver alone flies pad to
 //! orbit: t_f 321.318 s, m_f 33,854.7 kg at M = 100), linked at τ₁ = 200 / 230 / 260 / 290 s
 //! (altitude ≈ 86 km at 200 s, above 110 km from 230 s on) with the exo part a single free burn to the Mode 43
 //! circular target: converged in 8 / 9 / 10 / 14 iterations to δ = 1 mm, 1 mm/s; m_f higher
@@ -20,6 +20,9 @@
 //! still q ≈ 10 Pa; inverse-square gravity, which its burns replace by linear gravity, §7.3).
 //! The report's plain eq. (1) converges too (ε = 0.4: 30 iterations; ε = 1 diverges, ε = 0.5
 //! stalls: [`fixed_point::Anderson`]), to the same extremal within 1 ms and 0.01 kg.
+//! The three §6.2 missions (the Ω = −104° one with its five constraints as Mode 51) linked at
+//! τ₁ = 230 s: 9 / 10 / 10 iterations, m_f +10.4 / +10.4 / +10.6 kg against their endo-only
+//! extremals, t_f within 0.04 s.
 //! Started from a junction-state guess alone ([`LinkStart::JunctionState`], 5 km and 100 m/s
 //! off; the first endo solve is the §5.4 density continuation) it reaches the same extremal in
 //! 11 iterations (from the endo-only trajectory: 8), so no endo-only solution is needed.

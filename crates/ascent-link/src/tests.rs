@@ -18,7 +18,7 @@ use std::sync::Arc;
 const G0_M_S2: f64 = 9.80665;
 
 fn setup() -> X33Link {
-    x33_link(200.0).unwrap()
+    x33_link(X33Mission::I51_6, 200.0).unwrap()
 }
 
 /// A single-stage model after τ₁ is one free full-thrust burn at the vacuum thrust and mass
@@ -99,7 +99,8 @@ fn two_stage_link_at_and_after_staging() {
         let want = if tau1 == STAGING_S { DROPPED_KG } else { 0.0 };
         assert!((jettison_before_kg - want).abs() < 1e-6, "jettison {jettison_before_kg}");
         let start = LinkStart::Trajectory(&reference);
-        let l = link(&model, &init, start, &arcs, &target, &LinkOptions::auto(tau1)).unwrap();
+        let l =
+            link(&model, &init, start, &arcs, target.as_ref(), &LinkOptions::auto(tau1)).unwrap();
         assert_eq!(l.termination, LinkTermination::Converged, "τ₁ = {tau1} s");
         let excess = l.final_mass_kg() - reference.final_mass_kg();
         println!(
@@ -119,8 +120,15 @@ fn two_stage_link_at_and_after_staging() {
 }
 
 fn run(s: &X33Link, opts: &LinkOptions) -> LinkedSolution {
-    link(&s.model, &s.initial, LinkStart::Trajectory(&s.reference), &s.arcs, &s.target, opts)
-        .unwrap()
+    link(
+        &s.model,
+        &s.initial,
+        LinkStart::Trajectory(&s.reference),
+        &s.arcs,
+        s.target.as_ref(),
+        opts,
+    )
+    .unwrap()
 }
 
 /// At the fixed point the state and the costate are continuous at τ₁, and the report's plain
@@ -183,12 +191,26 @@ fn bad_options_are_reported() {
     let s = setup();
     let mut o = LinkOptions::auto(200.0);
     o.relaxation = 1.5;
-    let e = link(&s.model, &s.initial, LinkStart::Trajectory(&s.reference), &s.arcs, &s.target, &o)
-        .unwrap_err();
+    let e = link(
+        &s.model,
+        &s.initial,
+        LinkStart::Trajectory(&s.reference),
+        &s.arcs,
+        s.target.as_ref(),
+        &o,
+    )
+    .unwrap_err();
     assert!(matches!(e, LinkError::InvalidOption { name: "relaxation", .. }), "{e}");
     let o = LinkOptions::auto(400.0);
-    let e = link(&s.model, &s.initial, LinkStart::Trajectory(&s.reference), &s.arcs, &s.target, &o)
-        .unwrap_err();
+    let e = link(
+        &s.model,
+        &s.initial,
+        LinkStart::Trajectory(&s.reference),
+        &s.arcs,
+        s.target.as_ref(),
+        &o,
+    )
+    .unwrap_err();
     assert!(matches!(e, LinkError::JunctionOutside { .. }), "{e}");
 }
 
@@ -210,7 +232,8 @@ fn junction_state_guess_reaches_the_same_extremal() {
         velocity_m_s: v - v.normalize() * 100.0,
     };
     let cold =
-        link(&s.model, &s.initial, start, &s.arcs, &s.target, &LinkOptions::auto(tau1)).unwrap();
+        link(&s.model, &s.initial, start, &s.arcs, s.target.as_ref(), &LinkOptions::auto(tau1))
+            .unwrap();
     println!(
         "junction-state start: {} iterations (trajectory start: {}), t_f {:.4} / {:.4} s, m_f {:.3} / {:.3} kg",
         cold.history.len(),
@@ -235,8 +258,29 @@ fn a_linked_solution_is_a_fixed_point() {
     let opts = LinkOptions::auto(200.0);
     let first = run(&s, &opts);
     let again =
-        link(&s.model, &s.initial, LinkStart::Previous(&first), &s.arcs, &s.target, &opts).unwrap();
+        link(&s.model, &s.initial, LinkStart::Previous(&first), &s.arcs, s.target.as_ref(), &opts)
+            .unwrap();
     assert_eq!(again.termination, LinkTermination::Converged);
     assert_eq!(again.history.len(), 1, "{:?}", again.history);
     assert!((again.final_mass_kg() - first.final_mass_kg()).abs() < 0.01);
+}
+
+/// The three §6.2 missions (the Ω = −104° one with its five constraints as Mode 51) link at
+/// τ₁ = 230 s and land within 0.1 % of their endo-only final masses.
+#[test]
+fn the_three_missions_link() {
+    for mission in [X33Mission::I51_6, X33Mission::I28_5, X33Mission::I51_6Raan104] {
+        let s = x33_link(mission, 230.0).unwrap();
+        let l = run(&s, &LinkOptions::auto(230.0));
+        let excess = l.final_mass_kg() - s.reference.final_mass_kg();
+        println!(
+            "{mission:?}: {} iterations, t_f {:.4} s (endo-only {:.4}), m_f {:.3} kg ({excess:+.2})",
+            l.history.len(),
+            l.final_time_s(),
+            s.reference.final_time_s(),
+            l.final_mass_kg()
+        );
+        assert_eq!(l.termination, LinkTermination::Converged, "{mission:?}");
+        assert!(excess.abs() < 1e-3 * s.reference.final_mass_kg(), "{mission:?}: {excess} kg");
+    }
 }
