@@ -8,8 +8,8 @@
 //! | item | value | fixture provenance |
 //! |---|---|---|
 //! | engine | 2 × 1,151,500 N vacuum, I_sp 711.395 s, exit area 2 × 2.714 m², throttle 0.4–1.0 | report Table 4 (Super X-33), note §3.1 |
-//! | launch mass | 139,926 kg (dry 37,557 kg + propellant 102,369 kg) | Table 4 dry mass; propellant [E] |
-//! | aero | 24 Mach × 11 α body-axis table, S_ref 149.4 m² | surrogate [E], `fixtures/aero/PROVENANCE.md` |
+//! | launch mass | 139,926 kg (dry 37,557 kg + propellant 102,369 kg) | Table 4 dry mass; propellant \[E\] |
+//! | aero | 24 Mach × 11 α body-axis table, S_ref 149.4 m² | surrogate \[E\], `fixtures/aero/PROVENANCE.md` |
 //! | site | LC-39B, geodetic 28.627222° N, 80.620833° W, on the ellipsoid | note §6.2 |
 //! | limits | \|qα\| ≤ 626.74 N·rad/m² (eq. 16), T ≤ 4 g (eq. 17) | §6.2 |
 //! | target | 185.2 km circular; i = 51.6°, 28.5°, or 51.6° with Ω = −104° | §6.2 |
@@ -31,9 +31,9 @@ use ascent_modes::{FiveConstraint, FourConstraint};
 use nalgebra::Vector3;
 use std::sync::Arc;
 
-/// Launch mass, kg (vehicle fixture: dry 31,000 + propellant 108,926; [E] from Table 1).
+/// Launch mass, kg (vehicle fixture: dry 31,000 + propellant 108,926; \[E\] from Table 1).
 pub const LAUNCH_MASS_KG: f64 = 139_926.0;
-/// Dry mass, kg (vehicle fixture: the low end of the X-33's public dry + residuals, [C]).
+/// Dry mass, kg (vehicle fixture: the low end of the X-33's public dry + residuals, \[C\]).
 pub const DRY_MASS_KG: f64 = 31_000.0;
 /// Vacuum thrust of one XRS-2200 with the doubled I_sp ("Super X-33"), N — report Table 4 / 2.
 pub const THRUST_VAC_PER_ENGINE_NEWTON: f64 = 1_151_500.0;
@@ -41,7 +41,7 @@ pub const THRUST_VAC_PER_ENGINE_NEWTON: f64 = 1_151_500.0;
 pub const ENGINE_COUNT: u32 = 2;
 /// Vacuum I_sp, s — report Table 4.
 pub const ISP_VAC_S: f64 = 711.395;
-/// Back-pressure (nozzle exit) area per engine, m² (note §3.1 [C]).
+/// Back-pressure (nozzle exit) area per engine, m² (note §3.1 \[C\]).
 pub const EXIT_AREA_PER_ENGINE_M2: f64 = 2.714;
 /// Throttle range (vehicle fixture: 0.4 to 1.0).
 pub const THROTTLE_RANGE: (f64, f64) = (0.4, 1.0);

@@ -206,7 +206,7 @@ impl Solution {
     }
 
     /// The planned state at mission time `t_s`, linearly interpolated between the nodes
-    /// (clamped to the first and last interval), as an [`InitialState`] for the next solve
+    /// (clamped to the first and last interval), as an [`InitialState`](crate::InitialState) for the next solve
     /// (benches and examples that stand in for a simulator).
     pub fn interpolated_state(&self, t_s: f64) -> crate::continuation::InitialState {
         let n = &self.nodes;

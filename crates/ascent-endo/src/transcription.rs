@@ -15,7 +15,7 @@
 //! With J = ∂f/∂y at the interval midpoint, ∂E_k/∂y_{k−1} = −I − (h_k/2) J and
 //! ∂E_k/∂y_k = I − (h_k/2) J, so one 12×12 J per interval is needed, obtained either by
 //! central finite differences of f (the report's choice, §5.2) or by forward-mode AD. The AD
-//! block is one pass of f in `HyperDualSVec64<9, 6>` ([`crate::costate::rhs_jacobian_hyperdual`]):
+//! block is one pass of f in `HyperDualSVec64<9, 6>` (`costate::rhs_jacobian_hyperdual`):
 //! ε₁ carries the derivatives with respect to y (through the α root via one dual Newton
 //! correction, [`crate::control`]), ε₂ those of the AD costate with respect to x, and the 9 × 6
 //! mixed part is ∂p'/∂y. It replaced nested duals (`DualVec<DualSVec64<9>, 6>` inside a

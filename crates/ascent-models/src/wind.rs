@@ -19,7 +19,7 @@
 //!
 //! # Assumptions and limitations
 //! * Winds are horizontal (no vertical component) and depend on altitude only.
-//! * The generator's climatology and change statistics are engineering estimates ([E]/[U] in the
+//! * The generator's climatology and change statistics are engineering estimates (\[E\]/\[U\] in the
 //!   data note §5.2–5.3), not measured KSC tables.
 //!
 //! # References

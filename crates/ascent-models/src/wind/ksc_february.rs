@@ -152,8 +152,8 @@ const NOTE_TABLE_5_2: [(f64, f64, f64, f64, f64); 16] = [
 ];
 
 impl KscFebruaryParams {
-    /// The data note's recipe (`environment-and-vehicles.md` §5.2–5.4); every value is [E]
-    /// (engineering estimate) or [U] there, chosen inside the note's stated range.
+    /// The data note's recipe (`environment-and-vehicles.md` §5.2–5.4); every value is \[E\]
+    /// (engineering estimate) or \[U\] there, chosen inside the note's stated range.
     pub fn from_note() -> Self {
         Self {
             // §5.4 step 1: Δz = 50–100 m; 100 m keeps the 114-pair library ≈ 1 MB.
