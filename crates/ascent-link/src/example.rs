@@ -7,10 +7,13 @@
 use crate::arcs::exo_arcs_after;
 use crate::error::LinkError;
 use ascent_endo::example::{
-    LAUNCH_MASS_KG, Q_ALPHA_LIMIT_PA_RAD, X33Mission, launch_geometry, r_star,
-    raan104_plane_normal, x33_cold_solution, x33_initial_state, x33_model, x33_terminal,
+    ENGINE_COUNT, LAUNCH_MASS_KG, Q_ALPHA_LIMIT_PA_RAD, X33Mission, launch_geometry, lc39b, r_star,
+    raan104_plane_normal, x33_aero, x33_cold_solution, x33_engine, x33_initial_state, x33_model,
+    x33_terminal,
 };
-use ascent_endo::{Calm, EndoModel, FinalTimeOptions, InitialState, Solution};
+use ascent_endo::{
+    Calm, EndoModel, FinalTimeOptions, InitialState, ModelParams, PhaseParams, Solution,
+};
 use ascent_exo::ArcSpec;
 use ascent_modes::{Apsis, Mode43, Mode51, TerminalConditions};
 use std::sync::Arc;
@@ -55,15 +58,62 @@ pub fn circular_target(
     })
 }
 
-/// The problem of `mission` with the junction at `junction_time_s` (for the arcs).
+/// The single-stage model of `mission` (|qα| limit, no acceleration limit, calm).
 ///
 /// # Errors
-/// A failed reference solve or model construction.
-pub fn x33_link(mission: X33Mission, junction_time_s: f64) -> Result<X33Link, LinkError> {
+/// From the model's validation (not for the example).
+pub fn x33_link_model(mission: X33Mission) -> Result<EndoModel, LinkError> {
+    x33_model(mission, LAUNCH_MASS_KG, Some(Q_ALPHA_LIMIT_PA_RAD), None, Arc::new(Calm))
+        .map_err(|source| LinkError::Endo { iteration: 0, source })
+}
+
+/// A two-stage variant of [`x33_link_model`] (mission i = 51.6°): the same engine and aero,
+/// `dropped_kg` jettisoned at `staging_s` (the first stage burns for `staging_s`, the second to
+/// the end).
+///
+/// # Errors
+/// From the model's validation (e.g. a drop larger than the mass at staging).
+pub fn x33_two_stage_model(staging_s: f64, dropped_kg: f64) -> Result<EndoModel, LinkError> {
     let endo = |source| LinkError::Endo { iteration: 0, source };
-    let model =
-        x33_model(mission, LAUNCH_MASS_KG, Some(Q_ALPHA_LIMIT_PA_RAD), None, Arc::new(Calm))
-            .map_err(endo)?;
+    let mission = X33Mission::I51_6;
+    let one = x33_link_model(mission)?;
+    let phase = |m0: f64, burn: Option<f64>| -> Result<PhaseParams, LinkError> {
+        Ok(PhaseParams {
+            engine: x33_engine().map_err(endo)?,
+            engine_count: ENGINE_COUNT,
+            aero: x33_aero().map_err(endo)?,
+            initial_mass_kg: m0,
+            burn_time_s: burn,
+            throttle: 1.0,
+            acceleration_limit_m_s2: None,
+        })
+    };
+    let m_stage = one.mass_throttle(staging_s).0;
+    let (omega, _) = launch_geometry(mission.inclination_rad()).map_err(endo)?;
+    EndoModel::new(ModelParams {
+        scales: *one.scales(),
+        atmosphere: Arc::new(ascent_models::atmosphere::Us76::new()),
+        wind: Arc::new(Calm),
+        earth_rotation_rad_s: omega,
+        surface_radius_m: lc39b().map_err(endo)?.radius_m(),
+        phases: vec![phase(LAUNCH_MASS_KG, Some(staging_s))?, phase(m_stage - dropped_kg, None)?],
+        start_time_s: 0.0,
+        q_alpha_limit_pa_rad: Some(Q_ALPHA_LIMIT_PA_RAD),
+    })
+    .map_err(endo)
+}
+
+/// The problem of `mission` on `model` (from [`x33_link_model`] or [`x33_two_stage_model`])
+/// with the junction at `junction_time_s` (for the arcs).
+///
+/// # Errors
+/// A failed reference solve.
+pub fn x33_link_on(
+    model: EndoModel,
+    mission: X33Mission,
+    junction_time_s: f64,
+) -> Result<X33Link, LinkError> {
+    let endo = |source| LinkError::Endo { iteration: 0, source };
     let tc = x33_terminal(mission).map_err(endo)?;
     let initial = x33_initial_state(&model).map_err(endo)?;
     let reference = x33_cold_solution(
@@ -75,4 +125,12 @@ pub fn x33_link(mission: X33Mission, junction_time_s: f64) -> Result<X33Link, Li
     .map_err(endo)?;
     let arcs = exo_arcs_after(&model, junction_time_s)?;
     Ok(X33Link { model, initial, reference, arcs, target: circular_target(mission)? })
+}
+
+/// The problem of `mission` with the junction at `junction_time_s` (for the arcs).
+///
+/// # Errors
+/// A failed reference solve or model construction.
+pub fn x33_link(mission: X33Mission, junction_time_s: f64) -> Result<X33Link, LinkError> {
+    x33_link_on(x33_link_model(mission)?, mission, junction_time_s)
 }

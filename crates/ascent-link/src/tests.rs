@@ -4,15 +4,10 @@
 //! flies from the pad to orbit, so linking must reproduce it up to what the exo model leaves out
 //! after τ₁ (drag, the inverse-square gravity of its linear-gravity burns).
 
-use crate::example::{X33Link, circular_target, x33_link};
+use crate::example::{X33Link, circular_target, x33_link, x33_link_on, x33_two_stage_model};
 use crate::*;
-use ascent_endo::example::{
-    ENGINE_COUNT, ISP_VAC_S, LAUNCH_MASS_KG, Q_ALPHA_LIMIT_PA_RAD, X33Mission, launch_geometry,
-    lc39b, x33_aero, x33_cold_solution, x33_engine, x33_initial_state, x33_model, x33_terminal,
-};
-use ascent_endo::{Calm, EndoModel, FinalTimeOptions, ModelParams, PhaseParams};
+use ascent_endo::example::{ISP_VAC_S, X33Mission};
 use ascent_exo::{ArcSpec, BurnDuration};
-use std::sync::Arc;
 
 /// Standard gravity of the engine's I_sp, m/s².
 const G0_M_S2: f64 = 9.80665;
@@ -60,37 +55,12 @@ fn two_stage_link_at_and_after_staging() {
     const STAGING_S: f64 = 240.0;
     const DROPPED_KG: f64 = 3000.0;
     let mission = X33Mission::I51_6;
-    let one = x33_model(mission, LAUNCH_MASS_KG, Some(Q_ALPHA_LIMIT_PA_RAD), None, Arc::new(Calm))
+    let s = x33_link_on(x33_two_stage_model(STAGING_S, DROPPED_KG).unwrap(), mission, STAGING_S)
         .unwrap();
-    let phase = |m0: f64, burn: Option<f64>| PhaseParams {
-        engine: x33_engine().unwrap(),
-        engine_count: ENGINE_COUNT,
-        aero: x33_aero().unwrap(),
-        initial_mass_kg: m0,
-        burn_time_s: burn,
-        throttle: 1.0,
-        acceleration_limit_m_s2: None,
-    };
-    let m_stage = one.mass_throttle(STAGING_S).0;
-    let (omega, _) = launch_geometry(mission.inclination_rad()).unwrap();
-    let model = EndoModel::new(ModelParams {
-        scales: *one.scales(),
-        atmosphere: Arc::new(ascent_models::atmosphere::Us76::new()),
-        wind: Arc::new(Calm),
-        earth_rotation_rad_s: omega,
-        surface_radius_m: lc39b().unwrap().radius_m(),
-        phases: vec![phase(LAUNCH_MASS_KG, Some(STAGING_S)), phase(m_stage - DROPPED_KG, None)],
-        start_time_s: 0.0,
-        q_alpha_limit_pa_rad: Some(Q_ALPHA_LIMIT_PA_RAD),
-    })
-    .unwrap();
-    let tc = x33_terminal(mission).unwrap();
-    let init = x33_initial_state(&model).unwrap();
-    let reference =
-        x33_cold_solution(&model, &init, tc.as_ref(), &FinalTimeOptions::auto(100)).unwrap();
+    let (model, init, reference) = (&s.model, &s.initial, &s.reference);
     let target = circular_target(mission).unwrap();
     for tau1 in [STAGING_S, 260.0] {
-        let arcs = exo_arcs_after(&model, tau1).unwrap();
+        let arcs = exo_arcs_after(model, tau1).unwrap();
         assert_eq!(arcs.len(), 1);
         let ArcSpec::Burn { jettison_before_kg, duration, .. } = arcs[0] else {
             panic!("not a burn")
@@ -98,9 +68,8 @@ fn two_stage_link_at_and_after_staging() {
         assert_eq!(duration, BurnDuration::Free);
         let want = if tau1 == STAGING_S { DROPPED_KG } else { 0.0 };
         assert!((jettison_before_kg - want).abs() < 1e-6, "jettison {jettison_before_kg}");
-        let start = LinkStart::Trajectory(&reference);
-        let l =
-            link(&model, &init, start, &arcs, target.as_ref(), &LinkOptions::auto(tau1)).unwrap();
+        let start = LinkStart::Trajectory(reference);
+        let l = link(model, init, start, &arcs, target.as_ref(), &LinkOptions::auto(tau1)).unwrap();
         assert_eq!(l.termination, LinkTermination::Converged, "τ₁ = {tau1} s");
         let excess = l.final_mass_kg() - reference.final_mass_kg();
         println!(
@@ -113,7 +82,7 @@ fn two_stage_link_at_and_after_staging() {
         assert!(excess.abs() < 1e-3 * reference.final_mass_kg(), "τ₁ = {tau1} s: Δm_f {excess}");
     }
     // A first stage still burning at τ₁ continues as a fixed burn before the free one.
-    let arcs = exo_arcs_after(&model, 220.0).unwrap();
+    let arcs = exo_arcs_after(model, 220.0).unwrap();
     assert_eq!(arcs.len(), 2);
     let ArcSpec::Burn { duration, .. } = arcs[0] else { panic!("not a burn") };
     assert_eq!(duration, BurnDuration::Fixed { duration_s: 20.0 });
