@@ -18,7 +18,7 @@
 //! by 19.5 / 10.4 / 6.3 / 2.9 kg (0.058 % … 0.009 %), t_f within 0.06 s. The excess shrinks
 //! with the vacuum part: it is what the exo model leaves out after τ₁ (drag, which at 200 s is
 //! still q ≈ 10 Pa; inverse-square gravity, which its burns replace by linear gravity, §7.3).
-//! The report's plain eq. (1) converges too (ε = 0.4: 30 iterations; ε = 1 diverges, ε = 0.5
+//! The report's plain eq. (1) converges too (ε = 0.4: 29 iterations; ε = 1 diverges, ε = 0.5
 //! stalls: [`fixed_point::Anderson`]), to the same extremal within 1 ms and 0.01 kg.
 //! The three §6.2 missions (the Ω = −104° one with its five constraints as Mode 51) linked at
 //! τ₁ = 230 s: 9 / 10 / 10 iterations, m_f +10.4 / +10.4 / +10.6 kg against their endo-only
@@ -34,10 +34,11 @@
 //! endo-only trajectory, 2.4 ms for the next 1 Hz cycle (6 iterations; the endo LU factors are
 //! carried across the iterations, the previous cycle's exo solution warms the first exo solve).
 //!
+//! The V&V table of these cases is `cargo xtask vv link` (`docs/vv/link.md`, `--check` in CI).
+//!
 //! ## Not yet
 //! A closed loop flying the linked solution (endo guidance to τ₁, then exo), the `ascent` CLI,
-//! a V&V table of the report's §12 vehicles (winged RLV, Ares I), and choosing τ₁ by altitude
-//! instead of time.
+//! the report's §12 vehicles (winged RLV, Ares I), and choosing τ₁ by altitude instead of time.
 //!
 //! ## What it never touches
 //! The physics models, the two solvers' internals, files and the simulator. App. C's

@@ -102,7 +102,7 @@ fn run(s: &X33Link, opts: &LinkOptions) -> LinkedSolution {
 
 /// At the fixed point the state and the costate are continuous at τ₁, and the report's plain
 /// relaxation (eq. 1, ε = 0.4) and its Anderson-accelerated form reach the same extremal; the
-/// accelerated one in fewer iterations (measured: 8 against 30).
+/// accelerated one in fewer iterations (measured: 8 against 29).
 #[test]
 fn anderson_and_plain_relaxation_reach_the_same_fixed_point() {
     let s = setup();

@@ -5,6 +5,7 @@
 //! cargo xtask vv exo-robustness [--trials 1000] [--seed S] [--check]
 //! cargo xtask vv endo [--check]
 //! cargo xtask vv endo-export [--out FILE] [--no-fd]
+//! cargo xtask vv link [--check]
 //! cargo xtask bench [NAME]
 //! ```
 
@@ -24,6 +25,7 @@ pub mod endo_model;
 mod endo_record;
 mod exo;
 mod insertion;
+mod link;
 mod markdown;
 mod open_loop;
 mod record;
@@ -49,7 +51,9 @@ tables:
   endo [--check]  the three X-33 open-loop missions of §6.2 vs Table 1 and the collocation
                   optimum (docs/vv/endo.md, docs/vv/endo.json)
   endo-export [--out FILE] [--no-fd]
-                  the endo problems as JSON for xtask/crosscheck/endo_x33.py";
+                  the endo problems as JSON for xtask/crosscheck/endo_x33.py
+  link [--check]  the §10 endo-exo link on the X-33 surrogate vs the endo-only extremals
+                  (docs/vv/link.md, docs/vv/link.json)";
 
 /// Dispatches `cargo xtask vv <table> …`.
 pub fn run(args: &[String]) -> anyhow::Result<()> {
@@ -58,6 +62,7 @@ pub fn run(args: &[String]) -> anyhow::Result<()> {
         Some("exo-robustness") => robustness::run(&args[1..]),
         Some("endo") => endo::run(&args[1..]),
         Some("endo-export") => endo_export::run(&args[1..]),
+        Some("link") => link::run(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())
