@@ -88,16 +88,13 @@ fn two_stage_link_at_and_after_staging() {
     assert_eq!(duration, BurnDuration::Fixed { duration_s: 20.0 });
 }
 
+fn try_run(s: &X33Link, opts: &LinkOptions) -> Result<LinkedSolution, LinkError> {
+    let start = LinkStart::Trajectory(&s.reference);
+    link(&s.model, &s.initial, start, &s.arcs, s.target.as_ref(), opts)
+}
+
 fn run(s: &X33Link, opts: &LinkOptions) -> LinkedSolution {
-    link(
-        &s.model,
-        &s.initial,
-        LinkStart::Trajectory(&s.reference),
-        &s.arcs,
-        s.target.as_ref(),
-        opts,
-    )
-    .unwrap()
+    try_run(s, opts).unwrap()
 }
 
 /// At the fixed point the state and the costate are continuous at τ₁, and the report's plain
@@ -160,26 +157,10 @@ fn bad_options_are_reported() {
     let s = setup();
     let mut o = LinkOptions::auto(200.0);
     o.relaxation = 1.5;
-    let e = link(
-        &s.model,
-        &s.initial,
-        LinkStart::Trajectory(&s.reference),
-        &s.arcs,
-        s.target.as_ref(),
-        &o,
-    )
-    .unwrap_err();
+    let e = try_run(&s, &o).unwrap_err();
     assert!(matches!(e, LinkError::InvalidOption { name: "relaxation", .. }), "{e}");
     let o = LinkOptions::auto(400.0);
-    let e = link(
-        &s.model,
-        &s.initial,
-        LinkStart::Trajectory(&s.reference),
-        &s.arcs,
-        s.target.as_ref(),
-        &o,
-    )
-    .unwrap_err();
+    let e = try_run(&s, &o).unwrap_err();
     assert!(matches!(e, LinkError::JunctionOutside { .. }), "{e}");
 }
 
@@ -191,11 +172,7 @@ fn junction_state_guess_reaches_the_same_extremal() {
     let s = setup();
     let tau1 = 200.0;
     let from_trajectory = run(&s, &LinkOptions::auto(tau1));
-    let k = s.reference.nodes.partition_point(|n| n.time_s <= tau1);
-    let (a, b) = (&s.reference.nodes[k - 1], &s.reference.nodes[k]);
-    let w = (tau1 - a.time_s) / (b.time_s - a.time_s);
-    let r = a.position_m.lerp(&b.position_m, w);
-    let v = a.velocity_m_s.lerp(&b.velocity_m_s, w);
+    let (r, v) = s.reference_state_at(tau1);
     let start = LinkStart::JunctionState {
         position_m: r + r.normalize() * 5_000.0,
         velocity_m_s: v - v.normalize() * 100.0,

@@ -135,7 +135,7 @@ fn run_all() -> anyhow::Result<LinkRecord> {
     plain.max_iterations = 60;
     let start = LinkStart::Trajectory(&s.reference);
     cases.push(run_case("x33-i51.6", "eq. (1) alone, ε = 0.4", &s, start, &plain)?);
-    let (r, v) = state_at(&s, 200.0)?;
+    let (r, v) = s.reference_state_at(200.0);
     let start = LinkStart::JunctionState {
         position_m: r + r.normalize() * JUNCTION_OFFSET.0,
         velocity_m_s: v - v.normalize() * JUNCTION_OFFSET.1,
@@ -149,21 +149,6 @@ fn run_all() -> anyhow::Result<LinkRecord> {
     let name = "x33-i51.6 two-stage (3 t at 240 s)";
     cases.push(run_case(name, anderson, &s, start, &LinkOptions::auto(staging_s))?);
     Ok(LinkRecord { schema: 1, cases })
-}
-
-/// The reference's state at `t_s`, linear between its nodes.
-fn state_at(
-    s: &X33Link,
-    t_s: f64,
-) -> anyhow::Result<(nalgebra::Vector3<f64>, nalgebra::Vector3<f64>)> {
-    let nodes = &s.reference.nodes;
-    let k = nodes.partition_point(|n| n.time_s <= t_s);
-    if k == 0 || k >= nodes.len() {
-        bail!("{t_s} s is outside the reference");
-    }
-    let (a, b) = (&nodes[k - 1], &nodes[k]);
-    let w = (t_s - a.time_s) / (b.time_s - a.time_s);
-    Ok((a.position_m.lerp(&b.position_m, w), a.velocity_m_s.lerp(&b.velocity_m_s, w)))
 }
 
 fn render(rec: &LinkRecord) -> String {
