@@ -206,8 +206,9 @@ impl Solution {
     }
 
     /// The planned state at mission time `t_s`, linearly interpolated between the nodes
-    /// (clamped to the first and last interval), as an [`InitialState`](crate::InitialState) for the next solve
-    /// (benches and examples that stand in for a simulator).
+    /// (clamped to the first and last interval), as an [`InitialState`](crate::InitialState)
+    /// for the next solve (benches, examples and the link's start that stand in for a
+    /// simulator).
     pub fn interpolated_state(&self, t_s: f64) -> crate::continuation::InitialState {
         let n = &self.nodes;
         let j = n.partition_point(|x| x.time_s <= t_s).clamp(1, n.len().max(2) - 1);

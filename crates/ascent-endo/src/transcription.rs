@@ -368,9 +368,10 @@ impl<TC: TerminalConditions + ?Sized> FdSystem<'_, TC> {
         block_rate_jacobian(self.model, t_nd, y, method, hint.as_ref()).0
     }
 
-    /// The same ∂f/∂y as [`JacobianMethod::ForwardAd`] (one hyper-dual pass) by nested duals: `DualSVec64<9>` through f,
-    /// whose AD costate then runs in `DualVec<DualSVec64<9>, 6>` (the previous production path;
-    /// reference of test `hyperdual_jacobian_equals_nested_dual_jacobian`).
+    /// The same ∂f/∂y as [`JacobianMethod::ForwardAd`] (one hyper-dual pass) by nested duals:
+    /// `DualSVec64<9>` through f, whose AD costate then runs in `DualVec<DualSVec64<9>, 6>`
+    /// (the previous production path; reference of test
+    /// `hyperdual_jacobian_equals_nested_dual_jacobian`).
     #[cfg(test)]
     pub(crate) fn rhs_jacobian_nested9(
         &self,

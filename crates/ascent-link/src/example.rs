@@ -35,18 +35,6 @@ pub struct X33Link {
     pub target: Box<dyn TerminalConditions + Send + Sync>,
 }
 
-impl X33Link {
-    /// The reference's position (m) and velocity (m/s) at `t_s`, linear between its nodes
-    /// (clamped to its first and last interval).
-    pub fn reference_state_at(&self, t_s: f64) -> (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>) {
-        let nodes = &self.reference.nodes;
-        let k = nodes.partition_point(|n| n.time_s <= t_s).clamp(1, nodes.len() - 1);
-        let (a, b) = (&nodes[k - 1], &nodes[k]);
-        let w = ((t_s - a.time_s) / (b.time_s - a.time_s)).clamp(0.0, 1.0);
-        (a.position_m.lerp(&b.position_m, w), a.velocity_m_s.lerp(&b.velocity_m_s, w))
-    }
-}
-
 /// The circular 185.2 km target of `mission` in exo form: Mode 43 (a = r*, e = 0, i*) for the
 /// endo §6.1 four constraints with J = J*, Mode 51 (a = r*, e = 0 at perigee, the target plane)
 /// for the five.

@@ -195,8 +195,8 @@ pub fn link(
     // The first endo solve's start: a warm Y, or None for the continuation from x⁽⁰⁾.
     let (mut r, mut v, mut y) = match start {
         LinkStart::Trajectory(guess) | LinkStart::Previous(LinkedSolution { endo: guess, .. }) => {
-            let (r, v) = state_at(guess, tau1);
-            (r, v, Some(sample_unknowns(guess, model, &mesh)))
+            let x = guess.interpolated_state(tau1);
+            (x.position_m, x.velocity_m_s, Some(sample_unknowns(guess, model, &mesh)))
         }
         LinkStart::JunctionState { position_m, velocity_m_s } => (position_m, velocity_m_s, None),
     };
@@ -204,7 +204,6 @@ pub fn link(
         LinkStart::Previous(p) => Some(p.exo.clone()),
         _ => None,
     };
-    let mut first = true;
     let mut history = Vec::new();
     let mut anderson = Anderson::new(opts.anderson_depth);
     // The endo LU factors carried from one iteration to the next (chord steps): p̂ changes the
@@ -227,7 +226,7 @@ pub fn link(
         let junction = JunctionCostate { p_r, p_v };
         let endo = match y.take() {
             Some(mut y0) => {
-                if first {
+                if k == 0 {
                     let s = p_v.norm() / final_p_v(&y0).norm();
                     scale_costate(&mut y0, s);
                 }
@@ -250,7 +249,6 @@ pub fn link(
             }
         }
         .map_err(|source| LinkError::Endo { iteration: k, source })?;
-        first = false;
         let (r_new, v_new) = match endo.nodes.last() {
             Some(end) => (end.position_m, end.velocity_m_s),
             None => return Err(LinkError::ShortGuess { nodes: 0 }),
@@ -268,23 +266,11 @@ pub fn link(
         });
         y = Some(endo.unknowns_nd().to_vec());
         // Step 4.
-        if dr <= opts.position_tolerance_m && dv <= opts.velocity_tolerance_m_s {
-            return Ok(LinkedSolution {
-                endo,
-                exo,
-                junction_time_s: tau1,
-                history,
-                termination: LinkTermination::Converged,
-            });
-        }
-        if k + 1 == opts.max_iterations {
-            return Ok(LinkedSolution {
-                endo,
-                exo,
-                junction_time_s: tau1,
-                history,
-                termination: LinkTermination::MaxIterations,
-            });
+        let converged = dr <= opts.position_tolerance_m && dv <= opts.velocity_tolerance_m_s;
+        if converged || k + 1 == opts.max_iterations {
+            let termination =
+                if converged { LinkTermination::Converged } else { LinkTermination::MaxIterations };
+            return Ok(LinkedSolution { endo, exo, junction_time_s: tau1, history, termination });
         }
         // Eq. (1), or its Anderson-accelerated form on the nd junction state.
         let (l, u) = (model.scales().length_m(), model.scales().speed_m_s());
@@ -371,7 +357,7 @@ impl Anderson {
         }
         let dfm = DMatrix::from_fn(6, m, |i, j| self.df[j][i]);
         let rhs = DVector::from_fn(6, |i, _| f[i]);
-        let gamma = match dfm.clone().svd(true, true).solve(&rhs, 1e-12) {
+        let gamma = match dfm.svd(true, true).solve(&rhs, 1e-12) {
             Ok(g) if g.iter().all(|v| v.is_finite()) => g,
             _ => return x + f * eps,
         };
@@ -390,13 +376,6 @@ fn bracket(sol: &Solution, t_s: f64) -> (usize, f64) {
     let (a, b) = (&sol.nodes[j - 1], &sol.nodes[j]);
     let w = ((t_s - a.time_s) / (b.time_s - a.time_s)).clamp(0.0, 1.0);
     (j, w)
-}
-
-/// Position (m) and velocity (m/s) of `sol` at `t_s`, linear between its nodes.
-fn state_at(sol: &Solution, t_s: f64) -> (Vector3<f64>, Vector3<f64>) {
-    let (j, w) = bracket(sol, t_s);
-    let (a, b) = (&sol.nodes[j - 1], &sol.nodes[j]);
-    (a.position_m.lerp(&b.position_m, w), a.velocity_m_s.lerp(&b.velocity_m_s, w))
 }
 
 /// The unknowns Y (nd) of `mesh` sampled linearly from `sol`'s nodes.

@@ -88,9 +88,18 @@ fn two_stage_link_at_and_after_staging() {
     assert_eq!(duration, BurnDuration::Fixed { duration_s: 20.0 });
 }
 
-fn try_run(s: &X33Link, opts: &LinkOptions) -> Result<LinkedSolution, LinkError> {
-    let start = LinkStart::Trajectory(&s.reference);
+/// The link of `s` from `start`.
+fn try_run_from(
+    s: &X33Link,
+    start: LinkStart<'_>,
+    opts: &LinkOptions,
+) -> Result<LinkedSolution, LinkError> {
     link(&s.model, &s.initial, start, &s.arcs, s.target.as_ref(), opts)
+}
+
+/// The link of `s` from its endo-only trajectory.
+fn try_run(s: &X33Link, opts: &LinkOptions) -> Result<LinkedSolution, LinkError> {
+    try_run_from(s, LinkStart::Trajectory(&s.reference), opts)
 }
 
 fn run(s: &X33Link, opts: &LinkOptions) -> LinkedSolution {
@@ -172,14 +181,13 @@ fn junction_state_guess_reaches_the_same_extremal() {
     let s = setup();
     let tau1 = 200.0;
     let from_trajectory = run(&s, &LinkOptions::auto(tau1));
-    let (r, v) = s.reference_state_at(tau1);
+    let x = s.reference.interpolated_state(tau1);
+    let (r, v) = (x.position_m, x.velocity_m_s);
     let start = LinkStart::JunctionState {
         position_m: r + r.normalize() * 5_000.0,
         velocity_m_s: v - v.normalize() * 100.0,
     };
-    let cold =
-        link(&s.model, &s.initial, start, &s.arcs, s.target.as_ref(), &LinkOptions::auto(tau1))
-            .unwrap();
+    let cold = try_run_from(&s, start, &LinkOptions::auto(tau1)).unwrap();
     println!(
         "junction-state start: {} iterations (trajectory start: {}), t_f {:.4} / {:.4} s, m_f {:.3} / {:.3} kg",
         cold.history.len(),
@@ -203,9 +211,7 @@ fn a_linked_solution_is_a_fixed_point() {
     let s = setup();
     let opts = LinkOptions::auto(200.0);
     let first = run(&s, &opts);
-    let again =
-        link(&s.model, &s.initial, LinkStart::Previous(&first), &s.arcs, s.target.as_ref(), &opts)
-            .unwrap();
+    let again = try_run_from(&s, LinkStart::Previous(&first), &opts).unwrap();
     assert_eq!(again.termination, LinkTermination::Converged);
     assert_eq!(again.history.len(), 1, "{:?}", again.history);
     assert!((again.final_mass_kg() - first.final_mass_kg()).abs() < 0.01);

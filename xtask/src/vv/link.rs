@@ -19,6 +19,7 @@
 //! m_f 0.01 kg, iterations +50 % + 2. The code is deterministic, so these only absorb
 //! floating-point differences between builds.
 
+use super::endo::MISSIONS;
 use anyhow::{Context, bail};
 use ascent_endo::example::X33Mission;
 use ascent_link::example::{X33Link, x33_link, x33_link_on, x33_two_stage_model};
@@ -67,14 +68,6 @@ pub struct LinkRecord {
     pub cases: Vec<LinkCase>,
 }
 
-fn mission_name(m: X33Mission) -> &'static str {
-    match m {
-        X33Mission::I51_6 => "x33-i51.6",
-        X33Mission::I28_5 => "x33-i28.5",
-        X33Mission::I51_6Raan104 => "x33-i51.6-raan-104",
-    }
-}
-
 fn run_case(
     name: &str,
     method: &str,
@@ -119,29 +112,33 @@ fn run_case(
 fn run_all() -> anyhow::Result<LinkRecord> {
     let mut cases = Vec::new();
     let anderson = "Anderson m = 4, ε = 0.4";
-    for m in [X33Mission::I51_6, X33Mission::I28_5, X33Mission::I51_6Raan104] {
+    // The same order as the endo V&V's mission files.
+    let missions = [X33Mission::I51_6, X33Mission::I28_5, X33Mission::I51_6Raan104];
+    for (m, name) in missions.into_iter().zip(MISSIONS) {
         let s = x33_link(m, 230.0)?;
         let start = LinkStart::Trajectory(&s.reference);
-        cases.push(run_case(mission_name(m), anderson, &s, start, &LinkOptions::auto(230.0))?);
+        cases.push(run_case(name, anderson, &s, start, &LinkOptions::auto(230.0))?);
     }
+    let i51 = MISSIONS[0];
     for tau1 in [200.0, 260.0, 290.0] {
         let s = x33_link(X33Mission::I51_6, tau1)?;
         let start = LinkStart::Trajectory(&s.reference);
-        cases.push(run_case("x33-i51.6", anderson, &s, start, &LinkOptions::auto(tau1))?);
+        cases.push(run_case(i51, anderson, &s, start, &LinkOptions::auto(tau1))?);
     }
     let s = x33_link(X33Mission::I51_6, 200.0)?;
     let mut plain = LinkOptions::auto(200.0);
     plain.anderson_depth = 0;
     plain.max_iterations = 60;
     let start = LinkStart::Trajectory(&s.reference);
-    cases.push(run_case("x33-i51.6", "eq. (1) alone, ε = 0.4", &s, start, &plain)?);
-    let (r, v) = s.reference_state_at(200.0);
+    cases.push(run_case(i51, "eq. (1) alone, ε = 0.4", &s, start, &plain)?);
+    let x = s.reference.interpolated_state(200.0);
+    let (r, v) = (x.position_m, x.velocity_m_s);
     let start = LinkStart::JunctionState {
         position_m: r + r.normalize() * JUNCTION_OFFSET.0,
         velocity_m_s: v - v.normalize() * JUNCTION_OFFSET.1,
     };
     let method = "junction-state start 5 km / 100 m/s off, Anderson";
-    cases.push(run_case("x33-i51.6", method, &s, start, &LinkOptions::auto(200.0))?);
+    cases.push(run_case(i51, method, &s, start, &LinkOptions::auto(200.0))?);
     let (staging_s, dropped_kg) = TWO_STAGE;
     let model = x33_two_stage_model(staging_s, dropped_kg)?;
     let s = x33_link_on(model, X33Mission::I51_6, staging_s)?;
