@@ -27,6 +27,7 @@
 
 pub mod cli;
 pub mod config;
+pub mod feasibility;
 pub mod flight;
 pub mod guidance;
 pub mod output;

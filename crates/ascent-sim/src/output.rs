@@ -58,8 +58,8 @@ pub use self::figures::{
     vacuum_ascent_figure,
 };
 pub use self::json::{
-    ArcKind, ArcSummary, Command, InsertionError, InsertionSummary, McRunRow, McSummary,
-    MetricStatistics, RunSummary, statistics, to_json_string,
+    ArcKind, ArcSummary, Command, DeltaVSummary, FlownSummary, InsertionError, InsertionSummary,
+    McRunRow, McSummary, MetricStatistics, RunSummary, statistics, to_json_string,
 };
 pub use self::series::{Column, Table, TableBuilder, names};
 pub use self::svg::{

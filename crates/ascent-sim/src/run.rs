@@ -22,6 +22,7 @@ mod insertion;
 mod output;
 mod plan;
 mod plan_endo;
+mod progress;
 
 #[cfg(test)]
 mod endo_tests;
@@ -30,7 +31,7 @@ mod tests;
 
 use std::path::PathBuf;
 
-pub use fly::{FlownArc, FlyOptions, FlyReport, PathLimits, fly};
+pub use fly::{DEFAULT_MAX_CONSECUTIVE_FAILURES, FlownArc, FlyOptions, FlyReport, PathLimits, fly};
 pub use fly_endo::{fly_endo, fly_endo_with_wind, resolve_wind};
 pub use insertion::{Insertion, InsertionErrors, insertion_errors};
 pub use output::{
@@ -41,6 +42,19 @@ pub use plan::{PLAN_SAMPLE_PERIOD_S, PlanArc, PlanReport, PlanSample, plan};
 pub use plan_endo::{EndoPlanReport, plan_endo};
 
 use crate::flight::FlightError;
+
+/// Lowest point (geodetic altitude, time) of a trajectory table with ECI positions
+/// ([`crate::feasibility::lowest_altitude`]).
+pub fn lowest_altitude_of_table(table: &crate::output::Table) -> Option<(f64, f64)> {
+    use crate::output::names;
+    let t = table.values(names::T_S).ok()?;
+    let x = table.values(names::R_ECI_X_M).ok()?;
+    let y = table.values(names::R_ECI_Y_M).ok()?;
+    let z = table.values(names::R_ECI_Z_M).ok()?;
+    crate::feasibility::lowest_altitude(
+        (0..t.len()).map(|k| (t[k], nalgebra::Vector3::new(x[k], y[k], z[k]))),
+    )
+}
 use crate::output::OutputError;
 use crate::setup::SetupError;
 

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::report::{Report, report_for};
-use super::{EXIT_INVALID, EXIT_OK, EXIT_USAGE};
+use super::{EXIT_INFEASIBLE, EXIT_INVALID, EXIT_OK, EXIT_USAGE};
 use crate::config::load_any;
 
 /// Arguments of `ascent check`.
@@ -118,7 +118,29 @@ pub fn run(args: &CheckArgs) -> u8 {
             }
         }
         let n_ok = outcomes.len() - n_bad;
-        println!("{n_ok} valid, {n_bad} invalid ({} files checked)", outcomes.len());
+        let n_unreachable = outcomes
+            .iter()
+            .filter(|o| o.result.as_ref().is_ok_and(|r| !r.unreachable.is_empty()))
+            .count();
+        println!(
+            "{n_ok} valid, {n_bad} invalid ({} files checked){}",
+            outcomes.len(),
+            if n_unreachable > 0 {
+                format!("; {n_unreachable} valid mission(s) CANNOT REACH their target")
+            } else {
+                String::new()
+            }
+        );
     }
-    if n_bad == 0 { EXIT_OK } else { EXIT_INVALID }
+    let n_unreachable = outcomes
+        .iter()
+        .filter(|o| o.result.as_ref().is_ok_and(|r| !r.unreachable.is_empty()))
+        .count();
+    if n_bad > 0 {
+        EXIT_INVALID
+    } else if n_unreachable > 0 {
+        EXIT_INFEASIBLE
+    } else {
+        EXIT_OK
+    }
 }

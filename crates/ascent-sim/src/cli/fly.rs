@@ -11,10 +11,12 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::EXIT_OK;
+use super::EXIT_USAGE;
 use super::plan::{
-    CliOutput, EXIT_RUN_FAILED, fail, insertion_text, json_line, kind_word, load, write_files,
+    CliOutput, check_out_dir, final_state_text, insertion_text, json_line, kind_word, load,
+    write_files,
 };
+use super::verdict;
 use crate::run::{FlyOptions, FlyReport, fly};
 
 /// Arguments of `ascent fly`.
@@ -49,15 +51,16 @@ pub struct FlyArgs {
     /// Endo missions: the attitude law (default nodes-limited: the planned 1_b with the |qα|
     /// load-relief limiter; `nodes` is the report's pure-1_b law, see the `ascent-sim` endo
     /// guidance doc, "Winds").
-    #[arg(long, value_enum, value_name = "LAW", default_value = "nodes-limited")]
-    pub attitude: AttitudeArg,
+    #[arg(long, value_enum, value_name = "LAW")]
+    pub attitude: Option<AttitudeArg>,
     /// Endo missions with a wind pair: plan with the told profile only, without correcting it
     /// by the wind sensed in flight (the guidance's Kalman estimate of the sensed − told
     /// difference is on by default; `ascent-sim` endo guidance doc, "Winds").
     #[arg(long)]
     pub no_wind_estimate: bool,
     /// Stop the flight (guidance lost, not inserted) after more than N consecutive failed
-    /// guidance cycles (default: fly on the last good solution to the end).
+    /// guidance cycles; until then the vehicle flies the last good solution (default 10, every
+    /// mission kind).
     #[arg(long, value_name = "N")]
     pub max_failures: Option<u32>,
 }
@@ -95,12 +98,18 @@ pub fn fly_text(r: &FlyReport, files: &[String]) -> String {
     let _ = writeln!(out, "fly {} ({})", r.mission_name, r.mission_file.display());
     let _ = writeln!(out, "  target:    {}", r.target_mode);
     let g = &r.guidance;
+    let last_solve_failed = r
+        .cycles
+        .iter()
+        .rev()
+        .find(|c| c.kind != crate::guidance::CycleKind::Hold)
+        .is_some_and(|c| c.kind == crate::guidance::CycleKind::Failed);
     let _ = writeln!(
         out,
-        "  outcome:   {:?} at t = {:.3} s{}",
+        "  outcome:   {} at t = {:.3} s{}",
         r.outcome,
         r.final_state.t_s,
-        if r.converged { "" } else { " — guidance NOT converged at the end" }
+        if last_solve_failed { " — the last guidance cycle did NOT converge" } else { "" }
     );
     let _ = writeln!(
         out,
@@ -170,11 +179,58 @@ pub fn fly_text(r: &FlyReport, files: &[String]) -> String {
             lim(r.limits.accel_max_m_s2.map(|a| a / 9.80665), " g"),
         );
     }
-    insertion_text(&mut out, &r.insertion, &r.insertion_error);
+    if r.inserted {
+        insertion_text(&mut out, &r.insertion, &r.insertion_error);
+    } else {
+        final_state_text(&mut out, &r.insertion);
+    }
     for f in files {
         let _ = writeln!(out, "  wrote {f}");
     }
     out
+}
+
+/// Refuses options that would do nothing for this mission.
+fn refuse_unused_options(
+    args: &FlyArgs,
+    mission: &crate::config::MissionConfig,
+) -> Result<(), CliOutput> {
+    let usage = |m: String| Err(CliOutput::error(m, EXIT_USAGE));
+    let endo = crate::setup::is_endo_mission(mission);
+    if !endo {
+        let endo_only = [
+            (args.wind_pair.is_some(), "--wind-pair"),
+            (args.wind_library.is_some(), "--wind-library"),
+            (args.perfect_wind, "--perfect-wind"),
+            (args.no_wind_estimate, "--no-wind-estimate"),
+            (args.attitude.is_some(), "--attitude"),
+        ];
+        if let Some((_, name)) = endo_only.iter().find(|(given, _)| *given) {
+            return usage(format!(
+                "{}: {name} applies to missions with an atmospheric phase; this is an \
+                 exo-atmospheric mission (no atmosphere, no wind)",
+                args.mission.display()
+            ));
+        }
+        return Ok(());
+    }
+    let has_pair = args.wind_pair.is_some()
+        || matches!(mission.winds, crate::config::WindSelection::LibraryPair { .. });
+    if args.wind_library.is_some() && args.wind_pair.is_none() {
+        return usage("--wind-library needs --wind-pair N".into());
+    }
+    for (given, name) in
+        [(args.perfect_wind, "--perfect-wind"), (args.no_wind_estimate, "--no-wind-estimate")]
+    {
+        if given && !has_pair {
+            return usage(format!(
+                "{name} needs a wind pair (--wind-pair N, or `winds: LibraryPair(...)` in the \
+                 mission); {} flies calm",
+                args.mission.display()
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Runs `ascent fly` in-process.
@@ -183,22 +239,44 @@ pub fn execute(args: &FlyArgs) -> CliOutput {
         Ok(m) => m,
         Err(out) => return out,
     };
+    if let Err(out) = refuse_unused_options(args, &mission) {
+        return out;
+    }
+    if let Err(out) = check_out_dir(args.out.as_deref()) {
+        return out;
+    }
+    let diag = match verdict::preflight(&mission, "fly", args.json) {
+        Ok(d) => d,
+        Err(out) => return out,
+    };
+    let standard = FlyOptions::standard();
     let options = FlyOptions {
         j2: args.j2,
         terminal_hold_s: args.hold,
         wind_pair: args.wind_pair,
         wind_library: args.wind_library.clone(),
         perfect_wind_knowledge: args.perfect_wind,
-        endo_attitude: args.attitude.into(),
+        endo_attitude: args.attitude.map_or(standard.endo_attitude, Into::into),
         endo_wind_estimate: !args.no_wind_estimate,
-        max_consecutive_failures: args.max_failures,
-        ..FlyOptions::standard()
+        max_consecutive_failures: args.max_failures.or(standard.max_consecutive_failures),
+        progress: !args.json || std::io::IsTerminal::is_terminal(&std::io::stderr()),
+        ..standard
     };
     let report = match fly(&mission, &options) {
         Ok(r) => r,
-        Err(e) => return fail(&e),
+        Err(e) => return verdict::run_failure(&mission, &e, &diag),
     };
+    let v = report.verdict.clone();
     let mut summary = report.summary();
+    summary.mission = Some(mission.name.clone());
+    summary.target = Some(mission.target.mode_name().into());
+    summary.delta_v = verdict::delta_v_summary(&diag);
+    summary.termination = Some(report.outcome.to_string());
+    verdict::apply(&mut summary, &v);
+    if !report.inserted {
+        summary.final_state = summary.insertion.take();
+        summary.insertion_error = None;
+    }
     let limits = report.atmospheric.then_some(&report.limits);
     if let Err(out) =
         write_files(args.out.as_deref(), report.table(), &report.mission_name, &mut summary, limits)
@@ -211,9 +289,12 @@ pub fn execute(args: &FlyArgs) -> CliOutput {
             Err(out) => return out,
         }
     } else {
-        fly_text(&report, &summary.files)
+        let mut t = fly_text(&report, &summary.files);
+        verdict::delta_v_text(&mut t, &diag);
+        verdict::verdict_text(&mut t, "verdict", &v);
+        t
     };
-    let code = if report.inserted { EXIT_OK } else { EXIT_RUN_FAILED };
+    let code = verdict::exit_code(&v, verdict::run_failed(&report));
     CliOutput { stdout, stderr: String::new(), code }
 }
 

@@ -12,6 +12,7 @@ pub mod check;
 pub mod fly;
 pub mod plan;
 pub mod report;
+mod verdict;
 
 use std::process::ExitCode;
 
@@ -23,6 +24,12 @@ pub const EXIT_OK: u8 = 0;
 pub const EXIT_INVALID: u8 = 1;
 /// Exit code for usage errors.
 pub const EXIT_USAGE: u8 = 2;
+/// Exit code when the mission cannot be flown as given: the pre-flight diagnosis proves the
+/// target out of reach, or the result fails a physics check (final mass below the empty stack,
+/// below the surface, target missed, propellant out before insertion) — [`crate::feasibility`].
+/// (3, [`plan::EXIT_RUN_FAILED`], is a run that could not finish: no converged solve, a lost
+/// guidance.)
+pub const EXIT_INFEASIBLE: u8 = 4;
 
 /// `ascent`: closed-loop optimal ascent guidance — mission files, planning, simulation.
 #[derive(Debug, Parser)]

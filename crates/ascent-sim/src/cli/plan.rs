@@ -13,12 +13,14 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use super::{EXIT_INVALID, EXIT_OK};
+use super::verdict;
+use super::{EXIT_INFEASIBLE, EXIT_INVALID, EXIT_OK};
 use crate::config::{MissionConfig, load_mission_file};
-use crate::output::{RunSummary, to_json_string};
+use crate::feasibility::{Diagnosis, Verdict, Violation};
+use crate::output::{FlownSummary, RunSummary, to_json_string};
 use crate::run::{
-    EndoPlanReport, FlyOptions, Insertion, InsertionErrors, PathLimits, PlanReport, RunError, plan,
-    plan_endo, write_atmospheric_outputs, write_outputs,
+    EndoPlanReport, FlyOptions, Insertion, InsertionErrors, PathLimits, PlanReport, RunError, fly,
+    plan, plan_endo, write_atmospheric_outputs, write_outputs,
 };
 
 /// Exit code when the mission is valid but the solve (plan) or the flight (fly) failed.
@@ -41,6 +43,10 @@ pub struct PlanArgs {
     /// The wind library of --wind-pair (default: the one the mission's `winds` names).
     #[arg(long, value_name = "FILE")]
     pub wind_library: Option<PathBuf>,
+    /// Do not fly the plan through the full dynamics (the nominal closed loop) to verify it:
+    /// report the guidance-model optimum alone, labelled "not verified".
+    #[arg(long)]
+    pub no_fly: bool,
 }
 
 /// What a command prints and its exit code (the commands run in-process, so tests can read
@@ -116,22 +122,22 @@ pub(crate) fn insertion_text(out: &mut String, ins: &Insertion, err: &InsertionE
     if let Some(e) = ins.elements {
         let _ = writeln!(
             out,
-            "  orbit:     a = {:.3} km, e = {:.6}, i = {:.4}°, Ω = {:.4}°, ω = {:.4}°, ν = {:.4}°",
+            "  orbit:     a = {:.3} km, e = {:.6}, i = {}, Ω = {}, ω = {}, ν = {}",
             e.semi_major_axis_m / 1e3,
             e.eccentricity,
-            e.inclination_rad.to_degrees(),
-            e.raan_rad.to_degrees(),
-            e.arg_periapsis_rad.to_degrees(),
-            e.true_anomaly_rad.to_degrees(),
+            angle_deg(e.inclination_rad, 4),
+            angle_deg(e.raan_rad, 4),
+            angle_deg(e.arg_periapsis_rad, 4),
+            angle_deg(e.true_anomaly_rad, 4),
         );
     }
     let _ = writeln!(
         out,
-        "  state:     r = {:.3} km (altitude {:.3} km), V = {:.3} m/s, γ = {:.4}°",
+        "  state:     r = {:.3} km (altitude {:.3} km above R₀), V = {:.3} m/s, γ = {}",
         ins.radius_m / 1e3,
         (ins.radius_m - r0) / 1e3,
         ins.speed_m_s,
-        ins.flight_path_angle_rad.to_degrees()
+        angle_deg(ins.flight_path_angle_rad, 4)
     );
     let mut parts = Vec::new();
     let mut add = |name: &str, v: Option<f64>, unit: &str, scale: f64| {
@@ -150,6 +156,33 @@ pub(crate) fn insertion_text(out: &mut String, ins: &Insertion, err: &InsertionE
     if !parts.is_empty() {
         let _ = writeln!(out, "  vs target: {}", parts.join(", "));
     }
+}
+
+/// The final state of a flight that did not insert (no "vs target" line: it is not an
+/// insertion).
+pub(crate) fn final_state_text(out: &mut String, ins: &Insertion) {
+    let r0 = ascent_models::earth::EQUATORIAL_RADIUS_M;
+    let _ = writeln!(
+        out,
+        "  final state (not an insertion): r = {:.3} km (altitude {:.3} km above R₀), V = {:.3} m/s, γ = {}",
+        ins.radius_m / 1e3,
+        (ins.radius_m - r0) / 1e3,
+        ins.speed_m_s,
+        angle_deg(ins.flight_path_angle_rad, 4)
+    );
+}
+
+/// An angle in degrees for display: `-0.0000` and a wrap-around `360.0000` print as `0.0000`.
+pub(crate) fn angle_deg(x_rad: f64, decimals: usize) -> String {
+    let mut d = x_rad.to_degrees();
+    let s = format!("{d:.decimals$}");
+    let full = format!("{:.decimals$}", 360.0);
+    if s == full {
+        d = 0.0;
+    }
+    let s = format!("{d:.decimals$}");
+    let zero = format!("{:.decimals$}", 0.0);
+    if s == format!("-{zero}") { format!("{zero}°") } else { format!("{s}°") }
 }
 
 /// Arc kind in words.
@@ -196,13 +229,6 @@ pub fn plan_text(r: &PlanReport, files: &[String]) -> String {
         r.insertion_time_s, r.final_mass_kg
     );
     insertion_text(&mut out, &r.insertion, &r.insertion_error);
-    if let Some(m) = r.propellant_margin_kg {
-        let _ = writeln!(
-            out,
-            "  last-stage propellant margin: {m:.2} kg{}",
-            if m < 0.0 { " — NOT ENOUGH PROPELLANT" } else { "" }
-        );
-    }
     for f in files {
         let _ = writeln!(out, "  wrote {f}");
     }
@@ -255,7 +281,131 @@ pub fn endo_plan_text(r: &EndoPlanReport, files: &[String]) -> String {
     out
 }
 
-fn execute_endo(args: &PlanArgs, mission: &MissionConfig) -> CliOutput {
+/// The verification flight of a plan: the mission flown in closed loop through the full
+/// dynamics with the plan's environment (calm, or the wind pair's told profile flown as told).
+fn verification_flight(
+    args: &PlanArgs,
+    mission: &MissionConfig,
+) -> (Option<crate::run::FlyReport>, Verdict) {
+    let options = FlyOptions {
+        wind_pair: args.wind_pair,
+        wind_library: args.wind_library.clone(),
+        perfect_wind_knowledge: true,
+        progress: !args.json,
+        ..FlyOptions::standard()
+    };
+    match fly(mission, &options) {
+        Ok(r) => {
+            let v = r.verdict.clone();
+            (Some(r), v)
+        }
+        Err(e) => {
+            let v = Verdict {
+                violations: vec![Violation::NotInserted {
+                    why: format!("the flight could not be flown ({e})"),
+                    t_s: 0.0,
+                }],
+                propellant_margin_kg: f64::NAN,
+                empty_mass_kg: f64::NAN,
+            };
+            (None, v)
+        }
+    }
+}
+
+/// The summary of the verification flight.
+fn flown_summary(r: &crate::run::FlyReport, v: &Verdict) -> FlownSummary {
+    FlownSummary {
+        inserted: r.inserted,
+        feasible: v.feasible(),
+        outcome: r.outcome.to_string(),
+        final_mass_kg: r.final_mass_kg,
+        final_state: r.insertion.summary(),
+        insertion_error: r.inserted.then(|| r.insertion_error.summary()),
+        failed_cycles: r.guidance.n_failures,
+    }
+}
+
+/// The text lines of the verification flight.
+fn flown_text(out: &mut String, flown: Option<&crate::run::FlyReport>, v: &Verdict) {
+    match flown {
+        Some(r) => {
+            let _ = writeln!(
+                out,
+                "  flown through the full dynamics (nominal closed loop): {} at t = {:.3} s, final mass {:.2} kg, {} failed guidance cycles",
+                r.outcome, r.final_state.t_s, r.final_mass_kg, r.guidance.n_failures
+            );
+            if r.inserted {
+                insertion_text(out, &r.insertion, &r.insertion_error);
+            }
+        }
+        None => {
+            let _ = writeln!(out, "  flown through the full dynamics: could not be flown");
+        }
+    }
+    verdict::verdict_text(out, "flown verdict", v);
+}
+
+/// Everything `plan` reports beyond the solver's own summary: the physics verdict of the
+/// guidance-model optimum, the verification flight and its verdict, the exit code.
+struct Checked {
+    model: Verdict,
+    flown: Option<(Option<crate::run::FlyReport>, Verdict)>,
+}
+
+impl Checked {
+    fn new(args: &PlanArgs, mission: &MissionConfig, model: Verdict) -> Self {
+        let flown = (!args.no_fly && model.feasible()).then(|| verification_flight(args, mission));
+        Self { model, flown }
+    }
+
+    fn apply(&self, summary: &mut RunSummary, diag: &Diagnosis) {
+        summary.delta_v = verdict::delta_v_summary(diag);
+        summary.solver_converged = Some(summary.converged);
+        verdict::apply(summary, &self.model);
+        if let Some((r, v)) = &self.flown {
+            summary.flown = r.as_ref().map(|r| flown_summary(r, v));
+            if !v.feasible() {
+                summary.feasible = Some(false);
+                summary.converged = false;
+                summary.reason = v.reason().map(|x| format!("flown: {x}"));
+                summary.violations.extend(v.violations.iter().map(|x| format!("flown: {x}")));
+            }
+        }
+    }
+
+    fn text(&self, out: &mut String) {
+        verdict::verdict_text(out, "model verdict", &self.model);
+        match &self.flown {
+            Some((r, v)) => flown_text(out, r.as_ref(), v),
+            None if self.model.feasible() => {
+                let _ = writeln!(
+                    out,
+                    "  NOT verified in the full dynamics (--no-fly): the numbers above hold in the guidance model only"
+                );
+            }
+            None => {}
+        }
+    }
+
+    fn code(&self) -> u8 {
+        if !self.model.feasible() {
+            return EXIT_INFEASIBLE;
+        }
+        match &self.flown {
+            Some((r, v)) if !v.feasible() => {
+                if r.as_ref().is_none_or(verdict::run_failed) {
+                    EXIT_RUN_FAILED
+                } else {
+                    EXIT_INFEASIBLE
+                }
+            }
+            _ => EXIT_OK,
+        }
+    }
+}
+
+fn execute_endo(args: &PlanArgs, mission: &MissionConfig, diag: &Diagnosis) -> CliOutput {
     let options = FlyOptions {
         wind_pair: args.wind_pair,
         wind_library: args.wind_library.clone(),
@@ -263,12 +413,18 @@ fn execute_endo(args: &PlanArgs, mission: &MissionConfig) -> CliOutput {
     };
     let report = match plan_endo(mission, &options) {
         Ok(r) => r,
-        Err(e) => return fail(&e),
+        Err(e) => return verdict::run_failure(mission, &e, diag),
     };
+    let table = report.table();
+    let model = report.verdict.clone();
+    let checked = Checked::new(args, mission, model);
     let mut summary = report.summary();
+    summary.mission = Some(mission.name.clone());
+    summary.target = Some(mission.target.mode_name().into());
+    checked.apply(&mut summary, diag);
     if let Err(out) = write_files(
         args.out.as_deref(),
-        report.table(),
+        table,
         &report.mission_name,
         &mut summary,
         Some(report.limits()),
@@ -281,9 +437,30 @@ fn execute_endo(args: &PlanArgs, mission: &MissionConfig) -> CliOutput {
             Err(out) => return out,
         }
     } else {
-        endo_plan_text(&report, &summary.files)
+        let mut t = endo_plan_text(&report, &summary.files);
+        verdict::delta_v_text(&mut t, diag);
+        checked.text(&mut t);
+        t
     };
-    CliOutput { stdout, stderr: String::new(), code: EXIT_OK }
+    CliOutput { stdout, stderr: String::new(), code: checked.code() }
+}
+
+/// Refuses options that would do nothing for this mission.
+fn refuse_unused_options(args: &PlanArgs, endo: bool) -> Result<(), CliOutput> {
+    if !endo && (args.wind_pair.is_some() || args.wind_library.is_some()) {
+        return Err(CliOutput::error(
+            format!(
+                "{}: --wind-pair and --wind-library apply to missions with an atmospheric phase; \
+                 this is an exo-atmospheric mission (no atmosphere, no wind)",
+                args.mission.display()
+            ),
+            super::EXIT_USAGE,
+        ));
+    }
+    if args.wind_library.is_some() && args.wind_pair.is_none() {
+        return Err(CliOutput::error("--wind-library needs --wind-pair N", super::EXIT_USAGE));
+    }
+    Ok(())
 }
 
 /// Runs `ascent plan` in-process.
@@ -292,14 +469,30 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
         Ok(m) => m,
         Err(out) => return out,
     };
-    if crate::setup::is_endo_mission(&mission) {
-        return execute_endo(args, &mission);
+    let endo = crate::setup::is_endo_mission(&mission);
+    if let Err(out) = refuse_unused_options(args, endo) {
+        return out;
+    }
+    if let Err(out) = check_out_dir(args.out.as_deref()) {
+        return out;
+    }
+    let diag = match verdict::preflight(&mission, "plan", args.json) {
+        Ok(d) => d,
+        Err(out) => return out,
+    };
+    if endo {
+        return execute_endo(args, &mission, &diag);
     }
     let report = match plan(&mission) {
         Ok(r) => r,
-        Err(e) => return fail(&e),
+        Err(e) => return verdict::run_failure(&mission, &e, &diag),
     };
+    let model = report.verdict.clone();
+    let checked = Checked::new(args, &mission, model);
     let mut summary = report.summary();
+    summary.mission = Some(mission.name.clone());
+    summary.target = Some(mission.target.mode_name().into());
+    checked.apply(&mut summary, &diag);
     if let Err(out) =
         write_files(args.out.as_deref(), report.table(), &report.mission_name, &mut summary, None)
     {
@@ -311,10 +504,28 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
             Err(out) => return out,
         }
     } else {
-        plan_text(&report, &summary.files)
+        let mut t = plan_text(&report, &summary.files);
+        verdict::delta_v_text(&mut t, &diag);
+        checked.text(&mut t);
+        t
     };
-    let code = if summary.converged { EXIT_OK } else { EXIT_RUN_FAILED };
-    CliOutput { stdout, stderr: String::new(), code }
+    CliOutput { stdout, stderr: String::new(), code: checked.code() }
+}
+
+/// Checks before any solve that `--out DIR` can be written: creates it and writes (then
+/// removes) a probe file.
+pub(crate) fn check_out_dir(out: Option<&Path>) -> Result<(), CliOutput> {
+    let Some(dir) = out else { return Ok(()) };
+    let probe = dir.join(".ascent-write-probe");
+    std::fs::create_dir_all(dir)
+        .and_then(|()| std::fs::write(&probe, b""))
+        .and_then(|()| std::fs::remove_file(&probe))
+        .map_err(|e| {
+            CliOutput::error(
+                format!("--out {}: cannot write into this directory: {e}", dir.display()),
+                super::EXIT_USAGE,
+            )
+        })
 }
 
 /// Runs `ascent plan`, printing; returns the exit code.

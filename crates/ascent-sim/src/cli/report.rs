@@ -47,6 +47,9 @@ pub struct Report {
     pub name: String,
     /// The sections.
     pub sections: Vec<Section>,
+    /// For a mission: every proven reason it cannot reach its target
+    /// ([`crate::feasibility::diagnose`]); empty otherwise.
+    pub unreachable: Vec<String>,
 }
 
 impl Report {
@@ -54,6 +57,9 @@ impl Report {
     pub fn to_text(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(s, "{}: valid {} \"{}\"", self.file, self.kind, self.name);
+        for u in &self.unreachable {
+            let _ = writeln!(s, "  CANNOT REACH THE TARGET: {u}");
+        }
         for sec in &self.sections {
             let _ = writeln!(s, "  {}", sec.title);
             let w = sec.rows.iter().map(|(k, _)| k.chars().count()).max().unwrap_or(0);
@@ -85,6 +91,8 @@ impl Report {
             "kind": self.kind,
             "name": self.name,
             "valid": true,
+            "reachable": self.unreachable.is_empty(),
+            "unreachable": self.unreachable,
             "sections": sections,
         })
     }
@@ -95,12 +103,22 @@ pub fn report_for(file: &Path, loaded: &Loaded) -> Report {
     let file = file.display().to_string();
     match loaded {
         Loaded::Mission(m) => {
-            Report { file, kind: "mission", name: m.name.clone(), sections: mission_sections(m) }
+            let d = crate::feasibility::diagnose(m);
+            let mut sections = mission_sections(m);
+            sections.insert(2, feasibility_section(&d));
+            Report {
+                file,
+                kind: "mission",
+                name: m.name.clone(),
+                sections,
+                unreachable: d.unreachable.iter().map(ToString::to_string).collect(),
+            }
         }
         Loaded::Vehicle(v) => Report {
             file,
             kind: "vehicle",
             name: v.name.clone(),
+            unreachable: Vec::new(),
             sections: {
                 let mut s = vehicle_sections(v, &v.model);
                 s.push(defaults_section(&v.defaults));
@@ -112,12 +130,14 @@ pub fn report_for(file: &Path, loaded: &Loaded) -> Report {
             kind: "launch site",
             name: s.name.clone(),
             sections: vec![site_section(s), defaults_section(&s.defaults)],
+            unreachable: Vec::new(),
         },
         Loaded::Aero(a) => Report {
             file,
             kind: "aero table",
             name: a.name.clone(),
             sections: vec![aero_section(a)],
+            unreachable: Vec::new(),
         },
         Loaded::WindLibrary(w) => {
             let mut sec = Section::new("wind library");
@@ -126,9 +146,42 @@ pub fn report_for(file: &Path, loaded: &Loaded) -> Report {
             if let Some(g) = &w.generator {
                 sec.row("generator master seed", g.master_seed.to_string());
             }
-            Report { file, kind: "wind library", name: w.name.clone(), sections: vec![sec] }
+            Report {
+                file,
+                kind: "wind library",
+                name: w.name.clone(),
+                sections: vec![sec],
+                unreachable: Vec::new(),
+            }
         }
     }
+}
+
+/// The pre-flight diagnosis as a section: the Δv bounds and the verdict.
+fn feasibility_section(d: &crate::feasibility::Diagnosis) -> Section {
+    let mut sec = Section::new("feasibility (necessary conditions, crate::feasibility)");
+    if let Some(b) = d.budget {
+        sec.row(
+            "dv needed",
+            format!(
+                "at least {:.0} m/s (lower bound without gravity and drag losses: energy {:.0}, \
+                 plane {:.0})",
+                b.needed_lower_bound_m_s, b.energy_bound_m_s, b.plane_bound_m_s
+            ),
+        );
+        sec.row("dv carried", format!("at most {:.0} m/s (ideal, vacuum)", b.available_m_s));
+    }
+    if d.unreachable.is_empty() {
+        sec.row(
+            "verdict",
+            "no reason found why the target cannot be reached (`ascent plan` decides)",
+        );
+    } else {
+        for u in &d.unreachable {
+            sec.row("CANNOT REACH THE TARGET", u.to_string());
+        }
+    }
+    sec
 }
 
 fn deg(x_rad: f64) -> String {

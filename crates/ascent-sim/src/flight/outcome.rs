@@ -31,6 +31,33 @@ pub enum FlightOutcome {
     },
 }
 
+impl std::fmt::Display for FlightOutcome {
+    /// In words, for summaries.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        use super::events::CutoffCause;
+        match self {
+            Self::Inserted => f.write_str("inserted (the guidance cut the last stage off)"),
+            Self::LastStageBurnout { cause } => f.write_str(match cause {
+                CutoffCause::PropellantDepleted => {
+                    "the last stage ran out of propellant before insertion"
+                }
+                CutoffCause::ThrustCurveEnded => {
+                    "the last stage's motors burned out before insertion"
+                }
+                CutoffCause::StagingTime => "the last stage was staged by time before insertion",
+                CutoffCause::Commanded => "the last stage was shut down before insertion",
+            }),
+            Self::GroundImpact => f.write_str("the vehicle hit the ground"),
+            Self::TimeLimit => f.write_str("the flight-time limit was reached before insertion"),
+            Self::GuidanceLost { consecutive_failures } => write!(
+                f,
+                "the guidance lost the solution ({consecutive_failures} consecutive guidance cycles \
+                 found no trajectory to the target)"
+            ),
+        }
+    }
+}
+
 /// The state at the end of the flight (the insertion state for [`FlightOutcome::Inserted`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FinalState {

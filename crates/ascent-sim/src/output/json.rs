@@ -136,8 +136,45 @@ pub struct RunSummary {
     pub final_mass_kg: f64,
     /// Burn/coast sequence in flight order.
     pub arcs: Vec<ArcSummary>,
-    /// Orbit and state at insertion.
-    pub insertion: InsertionSummary,
+    /// Mission name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mission: Option<String>,
+    /// The mission's target, in words.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<String>,
+    /// The result passed every physics check (`ascent_sim::feasibility`): final mass at least
+    /// the empty stack, trajectory above the surface, target reached (for `fly`, and for the
+    /// flight that verifies a `plan`). `converged` is true only when this is.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub feasible: Option<bool>,
+    /// Why the result is not feasible or the run failed, in physical terms (first failed
+    /// check).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    /// Every failed physics check, in words.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub violations: Vec<String>,
+    /// Propellant left at the end: final mass minus the mass with every tank empty, kg
+    /// (negative: more propellant than the vehicle carries).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub propellant_margin_kg: Option<f64>,
+    /// Plan: the solver's own convergence (before the physics checks).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver_converged: Option<bool>,
+    /// Lower bound of the Δv the target needs and the vehicle's ideal Δv (upper bound), m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub delta_v: Option<DeltaVSummary>,
+    /// Orbit and state at insertion (absent when the flight did not insert: see
+    /// `final_state`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub insertion: Option<InsertionSummary>,
+    /// State at the end of a flight that did not insert.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub final_state: Option<InsertionSummary>,
+    /// Plan: the plan flown through the full dynamics (the nominal closed loop), labelled
+    /// separately from the guidance-model optimum above.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flown: Option<FlownSummary>,
     /// Plan: solver (Newton/shooting) iterations. Fly: total solver iterations of all guidance
     /// cycles.
     pub iterations: usize,
@@ -199,7 +236,17 @@ impl RunSummary {
             converged,
             final_mass_kg,
             arcs,
-            insertion,
+            mission: None,
+            target: None,
+            feasible: None,
+            reason: None,
+            violations: Vec::new(),
+            propellant_margin_kg: None,
+            solver_converged: None,
+            delta_v: None,
+            insertion: Some(insertion),
+            final_state: None,
+            flown: None,
             iterations,
             termination: None,
             residual_norm: None,
@@ -216,6 +263,35 @@ impl RunSummary {
             files: Vec::new(),
         }
     }
+}
+
+/// The Δv bounds of `ascent_sim::feasibility` (m/s).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DeltaVSummary {
+    /// Lower bound of the Δv the target needs (no gravity or drag losses), m/s.
+    pub needed_lower_bound_m_s: f64,
+    /// Upper bound of the ideal Δv the vehicle carries from the initial state, m/s.
+    pub available_m_s: f64,
+}
+
+/// A plan flown through the full dynamics (the nominal closed loop).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlownSummary {
+    /// The flight reached insertion.
+    pub inserted: bool,
+    /// The flight passed every physics check.
+    pub feasible: bool,
+    /// How the flight ended, in words.
+    pub outcome: String,
+    /// Mass at the end, kg.
+    pub final_mass_kg: f64,
+    /// Orbit and state at the end of the flight.
+    pub final_state: InsertionSummary,
+    /// Achieved minus targeted insertion conditions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub insertion_error: Option<InsertionError>,
+    /// Guidance cycles that failed.
+    pub failed_cycles: usize,
 }
 
 /// One Monte Carlo run (a row of the per-run table).

@@ -19,6 +19,12 @@ use crate::flight::{
 use crate::guidance::{CycleKind, CycleRecord, ExoGuidance, ExoGuidanceOptions, GuidanceStats};
 use crate::setup::{CoastAfter, exo_setup};
 
+/// Consecutive failed guidance cycles after which a flight ends as guidance lost (10 s at the
+/// 1 Hz rate): long enough to ride out a transient (the V&V flights have none), short enough
+/// that a guidance which cannot converge at all is reported in seconds, not after a minute of
+/// flying the last good command.
+pub const DEFAULT_MAX_CONSECUTIVE_FAILURES: u32 = 10;
+
 /// Options of [`fly`] beyond the mission file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlyOptions {
@@ -54,8 +60,12 @@ pub struct FlyOptions {
     /// ```
     pub endo_nodes: Option<usize>,
     /// End the flight ([`crate::flight::FlightOutcome::GuidanceLost`]) after more than this many
-    /// consecutive failed guidance cycles (`None`: fly on the last good command to the end).
+    /// consecutive failed guidance cycles (`None`: fly on the last good command to the end). One
+    /// rule for every mission kind; default [`DEFAULT_MAX_CONSECUTIVE_FAILURES`].
     pub max_consecutive_failures: Option<u32>,
+    /// Print a progress line on stderr for a flight that runs longer than
+    /// [`super::progress::PROGRESS_AFTER_S`] of wall time (the CLI; off for library callers).
+    pub progress: bool,
     /// Trajectory sample period, s (events are sampled too).
     /// ```text
     /// finite, > 0
@@ -70,8 +80,8 @@ pub struct FlyOptions {
 
 impl FlyOptions {
     /// Inverse-square gravity, the guidance's default terminal hold, the mission's winds, the
-    /// endo guidance's default attitude law ([`crate::guidance::DEFAULT_ENDO_ATTITUDE`]), 1 s
-    /// samples, 3600 s limit.
+    /// endo guidance's default attitude law ([`crate::guidance::DEFAULT_ENDO_ATTITUDE`]),
+    /// [`DEFAULT_MAX_CONSECUTIVE_FAILURES`], no progress lines, 1 s samples, 3600 s limit.
     pub fn standard() -> Self {
         Self {
             j2: false,
@@ -81,7 +91,8 @@ impl FlyOptions {
             perfect_wind_knowledge: false,
             endo_attitude: crate::guidance::DEFAULT_ENDO_ATTITUDE,
             endo_wind_estimate: true,
-            max_consecutive_failures: None,
+            max_consecutive_failures: Some(DEFAULT_MAX_CONSECUTIVE_FAILURES),
+            progress: false,
             endo_nodes: None,
             sample_period_s: 1.0,
             max_flight_s: 3600.0,
@@ -148,7 +159,8 @@ pub struct FlyReport {
     pub outcome: FlightOutcome,
     /// The guidance cut the last stage off (orbit insertion).
     pub inserted: bool,
-    /// Inserted, and the last guidance cycle that solved (before the terminal hold) converged.
+    /// Inserted, the last guidance cycle that solved (before the terminal hold) converged, and
+    /// the flight passed the physics checks ([`Self::verdict`]).
     pub converged: bool,
     /// Final state (insertion state if inserted).
     pub final_state: FinalState,
@@ -187,6 +199,36 @@ pub struct FlyReport {
     pub trajectory: Trajectory,
     /// Wall-clock time of the whole flight, s.
     pub wall_time_s: f64,
+    /// The physics checks of the flight: inserted, final mass at least the empty stack, above the
+    /// surface, the target reached within [`crate::feasibility::InsertionTolerance::standard`]
+    /// ([`crate::feasibility`]).
+    pub verdict: crate::feasibility::Verdict,
+}
+
+impl FlyReport {
+    /// Computes [`Self::verdict`] (the constructors call it once the report is complete).
+    pub(super) fn with_verdict(mut self, mission: &MissionConfig) -> Self {
+        use crate::feasibility::{
+            InsertionTolerance, ResultFacts, Violation, check_result, lowest_altitude,
+        };
+        let lowest = lowest_altitude(self.trajectory.samples.iter().map(|s| (s.t_s, s.r_eci_m)));
+        let facts = ResultFacts {
+            stage_index: self.final_state.stage_index,
+            final_mass_kg: self.final_mass_kg,
+            lowest_altitude: lowest,
+            insertion_error: self.inserted.then_some(&self.insertion_error),
+        };
+        let mut v = check_result(mission, &facts, &InsertionTolerance::standard());
+        if !self.inserted {
+            v.violations.insert(
+                0,
+                Violation::NotInserted { why: self.outcome.to_string(), t_s: self.final_state.t_s },
+            );
+        }
+        self.converged &= v.feasible();
+        self.verdict = v;
+        self
+    }
 }
 
 /// The closed-loop flight of an exo-atmospheric mission (module doc of [`crate::run`]).
@@ -243,7 +285,11 @@ pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, R
     };
     let vehicle = setup.vehicle.clone();
     let mut guidance = ExoGuidance::new(setup.vehicle, setup.terminal, guidance_options);
-    let result = simulate(&spec, &mut guidance).map_err(flight_err)?;
+    let result = simulate(
+        &spec,
+        &mut super::progress::Progress::new(&mut guidance, &mission.name, options.progress),
+    )
+    .map_err(flight_err)?;
     let inserted = result.outcome == FlightOutcome::Inserted;
     let cycles = guidance.cycles().to_vec();
     let last_solve_ok = last_solve_converged(&cycles);
@@ -275,7 +321,9 @@ pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, R
         atmospheric: false,
         trajectory: result.trajectory,
         wall_time_s: wall.elapsed().as_secs_f64(),
-    })
+        verdict: crate::feasibility::Verdict::unchecked(),
+    }
+    .with_verdict(mission))
 }
 
 /// The simulator options of a mission: its integration and guidance rates, the run's sample

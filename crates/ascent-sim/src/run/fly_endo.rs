@@ -136,8 +136,11 @@ pub fn fly_endo_with_wind(
         ..standard
     };
     let mut guidance = EndoGuidance::new(setup, guidance_options);
-    let result = simulate(&spec, &mut guidance)
-        .map_err(|source| RunError::Flight { file: file.clone(), source })?;
+    let result = simulate(
+        &spec,
+        &mut super::progress::Progress::new(&mut guidance, &mission.name, options.progress),
+    )
+    .map_err(|source| RunError::Flight { file: file.clone(), source })?;
     let inserted = result.outcome == FlightOutcome::Inserted;
     let cycles = guidance.cycles().to_vec();
     let last_solve_ok = last_solve_converged(&cycles);
@@ -167,7 +170,9 @@ pub fn fly_endo_with_wind(
         atmospheric: true,
         trajectory: result.trajectory,
         wall_time_s: wall.elapsed().as_secs_f64(),
-    })
+        verdict: crate::feasibility::Verdict::unchecked(),
+    }
+    .with_verdict(mission))
 }
 
 /// The simulated environment of an endo flight: US-76, the wind the vehicle flies, altitude over

@@ -263,7 +263,7 @@ fn outcome_words(r: &FlyReport) -> String {
     use crate::flight::FlightOutcome as O;
     match r.outcome {
         O::Inserted => "inserted".into(),
-        O::LastStageBurnout { cause } => format!("last-stage burnout ({cause:?})").to_lowercase(),
+        O::LastStageBurnout { .. } => r.outcome.to_string(),
         O::GroundImpact => "impact".into(),
         O::TimeLimit => "time limit".into(),
         O::GuidanceLost { consecutive_failures } => {

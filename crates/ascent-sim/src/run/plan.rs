@@ -10,6 +10,7 @@ use nalgebra::Vector3;
 use super::RunError;
 use super::insertion::{Insertion, InsertionErrors, insertion_errors};
 use crate::config::MissionConfig;
+use crate::feasibility::{InsertionTolerance, ResultFacts, Verdict, check_result, lowest_altitude};
 use crate::flight::LaunchFrames;
 use crate::setup::{SequencePoint, exo_setup};
 
@@ -100,6 +101,9 @@ pub struct PlanReport {
     pub solution: ExoSolution,
     /// Wall-clock time of the solve, s.
     pub wall_time_s: f64,
+    /// The physics checks of the solution in the guidance model (final mass, surface, target;
+    /// [`crate::feasibility`]).
+    pub verdict: Verdict,
 }
 
 /// The launch frames of the recorded Euler angles: the mission's site at its inertial
@@ -164,6 +168,22 @@ pub fn plan(mission: &MissionConfig) -> Result<PlanReport, RunError> {
     let dcm = frames.map(|f| f.dcm_p_eci());
     let trajectory = sample_plan(&solution, t0, dcm.as_ref());
     let stats = *solution.stats();
+    let insertion_error = insertion_errors(&mission.target, &insertion);
+    let stage_index = arcs
+        .iter()
+        .rev()
+        .find_map(|a| a.stage)
+        .unwrap_or_else(|| mission.model.stages().len().saturating_sub(1));
+    let verdict = check_result(
+        mission,
+        &ResultFacts {
+            stage_index,
+            final_mass_kg: solution.final_mass_kg(),
+            lowest_altitude: lowest_altitude(trajectory.iter().map(|p| (p.t_s, p.r_eci_m))),
+            insertion_error: Some(&insertion_error),
+        },
+        &InsertionTolerance::standard(),
+    );
     Ok(PlanReport {
         mission_name: mission.name.clone(),
         mission_file: mission.file.clone(),
@@ -171,7 +191,7 @@ pub fn plan(mission: &MissionConfig) -> Result<PlanReport, RunError> {
         start_time_s: t0,
         final_mass_kg: solution.final_mass_kg(),
         insertion_time_s: t0 + solution.final_time_s(),
-        insertion_error: insertion_errors(&mission.target, &insertion),
+        insertion_error,
         insertion,
         arcs,
         termination: stats.termination,
@@ -184,6 +204,7 @@ pub fn plan(mission: &MissionConfig) -> Result<PlanReport, RunError> {
         trajectory,
         solution,
         wall_time_s,
+        verdict,
     })
 }
 

@@ -69,6 +69,8 @@ pub struct EndoPlanReport {
     frames: crate::flight::LaunchFrames,
     /// Wall-clock time of the solve, s.
     pub wall_time_s: f64,
+    /// The physics checks of the solution in the guidance model ([`crate::feasibility`]).
+    pub verdict: crate::feasibility::Verdict,
 }
 
 /// The open-loop optimal ascent of an endo mission (module doc). `options.wind_pair` (or the
@@ -154,10 +156,30 @@ pub fn plan_endo(
         dcm_eci_p,
         frames: setup.frames,
         wall_time_s,
-    })
+        verdict: crate::feasibility::Verdict::unchecked(),
+    }
+    .with_verdict(mission))
 }
 
 impl EndoPlanReport {
+    /// Computes [`Self::verdict`] from the solution's nodes (the last stage burns at
+    /// insertion).
+    fn with_verdict(mut self, mission: &MissionConfig) -> Self {
+        use crate::feasibility::{InsertionTolerance, ResultFacts, check_result};
+        let lowest = self.table().ok().and_then(|t| super::lowest_altitude_of_table(&t));
+        self.verdict = check_result(
+            mission,
+            &ResultFacts {
+                stage_index: mission.model.stages().len().saturating_sub(1),
+                final_mass_kg: self.final_mass_kg,
+                lowest_altitude: lowest,
+                insertion_error: Some(&self.insertion_error),
+            },
+            &InsertionTolerance::standard(),
+        );
+        self
+    }
+
     /// The `--json` summary (`command: "plan"`; peaks at the nodes).
     pub fn summary(&self) -> RunSummary {
         let arcs = vec![ArcSummary {

@@ -43,6 +43,7 @@ fn plan_json_and_out_files() {
         out: Some(dir.clone()),
         wind_pair: None,
         wind_library: None,
+        no_fly: false,
     };
     let out = execute(&args);
     assert_eq!(out.code, EXIT_OK, "{out:?}");
@@ -81,7 +82,7 @@ fn fly_json_has_the_required_keys_and_out_writes_files() {
         wind_pair: None,
         wind_library: None,
         perfect_wind: false,
-        attitude: crate::cli::fly::AttitudeArg::NodesLimited,
+        attitude: None,
         no_wind_estimate: false,
         max_failures: None,
     };
@@ -104,6 +105,7 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         out: None,
         wind_pair: None,
         wind_library: None,
+        no_fly: false,
     });
     assert_eq!(missing.code, EXIT_INVALID, "{missing:?}");
     assert!(missing.stdout.is_empty());
@@ -117,7 +119,7 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         wind_pair: None,
         wind_library: None,
         perfect_wind: false,
-        attitude: crate::cli::fly::AttitudeArg::NodesLimited,
+        attitude: None,
         no_wind_estimate: false,
         max_failures: None,
     });
@@ -136,7 +138,7 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         wind_pair: None,
         wind_library: None,
         perfect_wind: false,
-        attitude: crate::cli::fly::AttitudeArg::NodesLimited,
+        attitude: None,
         no_wind_estimate: false,
         max_failures: None,
     });
@@ -155,7 +157,7 @@ fn fly_library_pair_0(perfect_wind: bool) -> serde_json::Value {
         wind_pair: Some(0),
         wind_library: Some(mission_path("../winds/ksc-february-114.ron")),
         perfect_wind,
-        attitude: crate::cli::fly::AttitudeArg::NodesLimited,
+        attitude: None,
         no_wind_estimate: false,
         max_failures: None,
     });
