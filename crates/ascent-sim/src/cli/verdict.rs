@@ -137,3 +137,6 @@ pub(crate) fn delta_v_text(out: &mut String, d: &Diagnosis) {
         );
     }
 }
+
+#[cfg(test)]
+mod tests;
