@@ -259,7 +259,7 @@ pub fn execute(args: &FlyArgs) -> CliOutput {
         endo_attitude: args.attitude.map_or(standard.endo_attitude, Into::into),
         endo_wind_estimate: !args.no_wind_estimate,
         max_consecutive_failures: args.max_failures.or(standard.max_consecutive_failures),
-        progress: !args.json || std::io::IsTerminal::is_terminal(&std::io::stderr()),
+        progress: true,
         ..standard
     };
     let report = match fly(&mission, &options) {
@@ -295,7 +295,8 @@ pub fn execute(args: &FlyArgs) -> CliOutput {
         t
     };
     let code = verdict::exit_code(&v, verdict::run_failed(&report));
-    CliOutput { stdout, stderr: String::new(), code }
+    let stderr = verdict::error_line(&args.mission, code, summary.reason.as_deref());
+    CliOutput { stdout, stderr, code }
 }
 
 /// Runs `ascent fly`, printing; returns the exit code.

@@ -291,7 +291,7 @@ fn verification_flight(
         wind_pair: args.wind_pair,
         wind_library: args.wind_library.clone(),
         perfect_wind_knowledge: true,
-        progress: !args.json,
+        progress: true,
         ..FlyOptions::standard()
     };
     match fly(mission, &options) {
@@ -442,7 +442,9 @@ fn execute_endo(args: &PlanArgs, mission: &MissionConfig, diag: &Diagnosis) -> C
         checked.text(&mut t);
         t
     };
-    CliOutput { stdout, stderr: String::new(), code: checked.code() }
+    let code = checked.code();
+    let stderr = verdict::error_line(&args.mission, code, summary.reason.as_deref());
+    CliOutput { stdout, stderr, code }
 }
 
 /// Refuses options that would do nothing for this mission.
@@ -509,7 +511,9 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
         checked.text(&mut t);
         t
     };
-    CliOutput { stdout, stderr: String::new(), code: checked.code() }
+    let code = checked.code();
+    let stderr = verdict::error_line(&args.mission, code, summary.reason.as_deref());
+    CliOutput { stdout, stderr, code }
 }
 
 /// Checks before any solve that `--out DIR` can be written: creates it and writes (then

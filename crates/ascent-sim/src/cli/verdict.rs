@@ -109,6 +109,15 @@ pub(crate) fn exit_code(v: &Verdict, run_failed: bool) -> u8 {
     }
 }
 
+/// The first error line of a result that is not a success (empty for exit 0): the reason in
+/// physical terms, on stderr, whatever the stdout format.
+pub(crate) fn error_line(file: &std::path::Path, code: u8, reason: Option<&str>) -> String {
+    if code == EXIT_OK {
+        return String::new();
+    }
+    format!("error: {}: {}\n", file.display(), reason.unwrap_or("the run failed"))
+}
+
 /// The verdict lines of the text summary.
 pub(crate) fn verdict_text(out: &mut String, label: &str, v: &Verdict) {
     if v.feasible() {
