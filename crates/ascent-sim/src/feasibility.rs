@@ -571,7 +571,8 @@ pub fn check_result(
     let empty = empty_mass_kg(mission, facts.stage_index);
     let margin = facts.final_mass_kg - empty;
     let mut violations = Vec::new();
-    if !(margin >= -1e-6) {
+    // NaN (a non-finite mass) fails too.
+    if margin.is_nan() || margin < -1e-6 {
         violations.push(Violation::BelowEmptyMass {
             final_mass_kg: facts.final_mass_kg,
             empty_mass_kg: empty,
@@ -596,7 +597,7 @@ pub fn check_result(
         ];
         for (quantity, e, tol, scale, unit) in checks {
             if let Some(e) = e
-                && !(e.abs() <= tol)
+                && (e.is_nan() || e.abs() > tol)
             {
                 violations.push(Violation::TargetMissed {
                     quantity,

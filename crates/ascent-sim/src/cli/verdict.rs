@@ -124,8 +124,8 @@ pub(crate) fn verdict_text(out: &mut String, label: &str, v: &Verdict) {
         let _ = writeln!(
             out,
             "  {label}: feasible (propellant margin {:.2} kg above the {:.2} kg empty stack, above the \
-             surface{})",
-            v.propellant_margin_kg, v.empty_mass_kg, ", target reached"
+             surface, target reached)",
+            v.propellant_margin_kg, v.empty_mass_kg
         );
     } else {
         let _ = writeln!(out, "  {label}: NOT FEASIBLE");
