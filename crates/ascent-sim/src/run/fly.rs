@@ -64,7 +64,7 @@ pub struct FlyOptions {
     /// rule for every mission kind; default [`DEFAULT_MAX_CONSECUTIVE_FAILURES`].
     pub max_consecutive_failures: Option<u32>,
     /// Print a progress line on stderr for a flight that runs longer than
-    /// [`super::progress::PROGRESS_AFTER_S`] of wall time (the CLI; off for library callers).
+    /// 2 s of wall time, then every 2 s (the CLI; off for library callers).
     pub progress: bool,
     /// Trajectory sample period, s (events are sampled too).
     /// ```text
