@@ -27,7 +27,9 @@
 //!
 //! # User guide
 //! ```
-//! use ascent_sim::output::{Column, Table, names, vacuum_ascent_figure, VacuumColumns};
+//! use ascent_sim::output::{
+//!     Column, FigureOptions, Table, VacuumColumns, names, vacuum_ascent_figure,
+//! };
 //! let t: Vec<f64> = (0..50).map(|k| k as f64).collect();
 //! let table = Table::new(vec![
 //!     Column::new(names::T_S, "s", t.clone()),
@@ -37,7 +39,8 @@
 //!     Column::new(names::YAW_DEG, "deg", vec![0.0; 50]),
 //! ])
 //! .unwrap();
-//! let svg = vacuum_ascent_figure(&[&table], &VacuumColumns::default(), &["case 9"])
+//! let options = FigureOptions::default();
+//! let svg = vacuum_ascent_figure(&[&table], &VacuumColumns::default(), &["case 9"], &options)
 //!     .unwrap()
 //!     .to_svg_string();
 //! assert!(svg.starts_with("<?xml"));
@@ -53,8 +56,11 @@ mod svg;
 pub use self::csv::{format_value, read_csv, table_to_csv_string, write_csv};
 pub use self::error::OutputError;
 pub use self::figures::{
-    AtmosphericColumns, HistogramOptions, OverlayOptions, VacuumColumns,
-    atmospheric_ascent_figures, histogram, histogram_bins, monte_carlo_overlay,
+    ACCEL_MIN_SPAN_G, ALTITUDE_MIN_SPAN_KM, ANGLE_MIN_SPAN_DEG, AccelQuantity, AltitudeReference,
+    AtmosphericColumns, Enforcement, EventMarker, FigureOptions, G0_M_S2, HistogramOptions, Limit,
+    LimitLines, MarkerKind, OverlayOptions, PITCH_LABEL, Q_ALPHA_MIN_SPAN_PA_RAD, Q_MIN_SPAN_KPA,
+    ROLL_LABEL, ROLL_MASK_ALPHA_DEG, SPEED_MIN_SPAN_M_S, THROTTLE_MIN_SPAN, VacuumColumns,
+    YAW_LABEL, atmospheric_ascent_figures, histogram, histogram_bins, monte_carlo_overlay,
     vacuum_ascent_figure,
 };
 pub use self::json::{
@@ -63,6 +69,6 @@ pub use self::json::{
 };
 pub use self::series::{Column, Table, TableBuilder, names};
 pub use self::svg::{
-    Bars, Figure, LegendPosition, LimitLine, LineStyle, Panel, Series, Ticks, decimate, nice_ticks,
-    write_svg,
+    Bars, Figure, LegendPosition, LimitLine, LineStyle, Marker, Panel, PanelLayout, Rect, Series,
+    Ticks, decimate, nice_ticks, write_svg,
 };

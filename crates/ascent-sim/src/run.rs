@@ -35,7 +35,7 @@ pub use fly::{DEFAULT_MAX_CONSECUTIVE_FAILURES, FlownArc, FlyOptions, FlyReport,
 pub use fly_endo::{fly_endo, fly_endo_with_wind, resolve_wind};
 pub use insertion::{Insertion, InsertionErrors, insertion_errors};
 pub use output::{
-    FIGURE_FILE, GEODETIC_ALT_M, TRAJECTORY_FILE, write_atmospheric_outputs, write_outputs,
+    FIGURE_FILE, FigureSet, GEODETIC_ALT_M, RunFigures, TRAJECTORY_FILE, write_outputs,
 };
 pub(crate) use plan::launch_frames;
 pub use plan::{PLAN_SAMPLE_PERIOD_S, PlanArc, PlanReport, PlanSample, plan};

@@ -277,10 +277,14 @@ pub fn execute(args: &FlyArgs) -> CliOutput {
         summary.final_state = summary.insertion.take();
         summary.insertion_error = None;
     }
-    let limits = report.atmospheric.then_some(&report.limits);
-    if let Err(out) =
-        write_files(args.out.as_deref(), report.table(), &report.mission_name, &mut summary, limits)
-    {
+    let figures = super::plan::figures_with_verdict(report.figures(), &summary);
+    if let Err(out) = write_files(
+        args.out.as_deref(),
+        report.table(),
+        &report.mission_name,
+        &mut summary,
+        &figures,
+    ) {
         return out;
     }
     let stdout = if args.json {

@@ -19,8 +19,8 @@ use crate::config::{MissionConfig, load_mission_file};
 use crate::feasibility::{Diagnosis, Verdict, Violation};
 use crate::output::{FlownSummary, RunSummary, to_json_string};
 use crate::run::{
-    EndoPlanReport, FlyOptions, Insertion, InsertionErrors, PathLimits, PlanReport, RunError, fly,
-    plan, plan_endo, write_atmospheric_outputs, write_outputs,
+    EndoPlanReport, FlyOptions, Insertion, InsertionErrors, PlanReport, RunError, RunFigures, fly,
+    plan, plan_endo, write_outputs,
 };
 
 /// Exit code when the mission is valid but the solve (plan) or the flight (fly) failed.
@@ -89,21 +89,27 @@ pub(crate) fn fail(e: &RunError) -> CliOutput {
     CliOutput::error(e, code)
 }
 
+/// The figures of a run, their title carrying the physics verdict when it failed.
+pub(crate) fn figures_with_verdict(mut figures: RunFigures, summary: &RunSummary) -> RunFigures {
+    if summary.feasible == Some(false) {
+        let reason = summary.reason.as_deref().unwrap_or("a physics check failed");
+        figures.options.title = format!("{} — NOT FEASIBLE: {reason}", figures.options.title);
+    }
+    figures
+}
+
 /// Writes the outputs if asked and records them in the summary.
 pub(crate) fn write_files(
     out: Option<&Path>,
     table: Result<crate::output::Table, crate::output::OutputError>,
     label: &str,
     summary: &mut RunSummary,
-    atmospheric: Option<&PathLimits>,
+    figures: &RunFigures,
 ) -> Result<(), CliOutput> {
     let Some(dir) = out else { return Ok(()) };
     let files = table
         .map_err(RunError::from)
-        .and_then(|t| match atmospheric {
-            Some(limits) => write_atmospheric_outputs(dir, &t, label, limits),
-            None => write_outputs(dir, &t, label),
-        })
+        .and_then(|t| write_outputs(dir, &t, label, figures))
         .map_err(|e| fail(&e))?;
     summary.files = files.iter().map(|p| p.display().to_string()).collect();
     Ok(())
@@ -422,13 +428,10 @@ fn execute_endo(args: &PlanArgs, mission: &MissionConfig, diag: &Diagnosis) -> C
     summary.mission = Some(mission.name.clone());
     summary.target = Some(mission.target.mode_name().into());
     checked.apply(&mut summary, diag);
-    if let Err(out) = write_files(
-        args.out.as_deref(),
-        table,
-        &report.mission_name,
-        &mut summary,
-        Some(report.limits()),
-    ) {
+    let figures = figures_with_verdict(report.figures(), &summary);
+    if let Err(out) =
+        write_files(args.out.as_deref(), table, &report.mission_name, &mut summary, &figures)
+    {
         return out;
     }
     let stdout = if args.json {
@@ -495,9 +498,14 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
     summary.mission = Some(mission.name.clone());
     summary.target = Some(mission.target.mode_name().into());
     checked.apply(&mut summary, &diag);
-    if let Err(out) =
-        write_files(args.out.as_deref(), report.table(), &report.mission_name, &mut summary, None)
-    {
+    let figures = figures_with_verdict(report.figures(), &summary);
+    if let Err(out) = write_files(
+        args.out.as_deref(),
+        report.table(),
+        &report.mission_name,
+        &mut summary,
+        &figures,
+    ) {
         return out;
     }
     let stdout = if args.json {

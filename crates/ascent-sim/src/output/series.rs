@@ -26,8 +26,13 @@ pub mod names {
     pub const V_ECI_Y_M_S: &str = "v_eci_y_m_s";
     /// ECI (inertial) velocity, z component, m/s.
     pub const V_ECI_Z_M_S: &str = "v_eci_z_m_s";
-    /// Geodetic altitude, m.
+    /// Altitude above the sphere of the equatorial radius R₀ = 6,378,137 m, |r| − R₀, m: the
+    /// reference of the mission files' target and initial-state altitudes and of the report
+    /// (§4.4); the altitude the figures plot.
     pub const ALT_M: &str = "alt_m";
+    /// Geodetic altitude (height above the WGS-84 ellipsoid, the altitude the simulator's
+    /// atmosphere and winds are evaluated at), m.
+    pub const GEODETIC_ALT_M: &str = "geodetic_alt_m";
     /// Magnitude of the inertial velocity, m/s.
     pub const SPEED_M_S: &str = "speed_m_s";
     /// Inertial flight-path angle, deg.
@@ -40,11 +45,12 @@ pub mod names {
     pub const U_ECI_Y: &str = "u_eci_y";
     /// Thrust direction (unit vector) in ECI, z component, dimensionless.
     pub const U_ECI_Z: &str = "u_eci_z";
-    /// Pitch Euler angle (report §2, Fig. 3), deg.
+    /// Pitch θ of the body axis: the first of the 2-3-1 Euler angles of the body frame in the
+    /// launch plumbline frame (report §3.5 eq. (8)), deg.
     pub const PITCH_DEG: &str = "pitch_deg";
-    /// Yaw Euler angle (report §2, Fig. 3), deg.
+    /// Yaw ψ of the body axis: the second 2-3-1 Euler angle (§3.5 eq. (8)), deg.
     pub const YAW_DEG: &str = "yaw_deg";
-    /// Roll Euler angle (report §2, Fig. 3), deg.
+    /// Roll φ: the third 2-3-1 Euler angle (§3.5 eq. (8)), deg.
     pub const ROLL_DEG: &str = "roll_deg";
     /// Angle of attack α (total angle of attack where sideslip is non-zero), deg.
     pub const ALPHA_DEG: &str = "alpha_deg";

@@ -1,6 +1,9 @@
 //! A self-contained SVG plot writer with no font or plotting dependency: [`Figure`] (a grid of
-//! [`Panel`]s) with line [`Series`], dashed [`LimitLine`]s and histogram [`Bars`]; "nice" 1-2-5
-//! axis ticks ([`nice_ticks`]); min/max-preserving decimation ([`decimate`]).
+//! [`Panel`]s) with line [`Series`], dashed or dotted [`LimitLine`]s, vertical event
+//! [`Marker`]s and histogram [`Bars`]; "nice" 1-2-5 axis ticks ([`nice_ticks`]); min/max-
+//! preserving decimation ([`decimate`]); the geometry of a panel ([`Panel::layout`]: axis ranges,
+//! a minimum y span, label and legend placement so that the legend never covers data, limit
+//! lines, markers or labels).
 //!
 //! Plain SVG 1.1 is written by hand: `<polyline>`, `<rect>`, `<line>` and `<text>` with the
 //! generic `font-family="sans-serif"`, so any viewer renders it with whatever font it has
@@ -15,6 +18,10 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::error::OutputError;
+
+mod layout;
+
+pub use layout::{PanelLayout, Rect};
 
 /// Default colour cycle (the Tableau-10 palette, a common plotting default).
 const PALETTE: [&str; 10] = [
@@ -92,12 +99,41 @@ impl Series {
     }
 }
 
-/// A horizontal dashed limit line (e.g. the q or qα limit) with a label drawn above it.
+/// A horizontal limit line (e.g. the q or qα limit) with a label next to it: above or below
+/// the line, at its left or right end, wherever it overlaps no other label and the least data.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LimitLine {
     /// Ordinate of the line, in the panel's data units.
     pub y: f64,
     /// Label text (e.g. `"qα limit"`).
+    pub label: String,
+    /// SVG colour.
+    pub color: String,
+    /// Drawn dotted (a reference value the plotted data is not held to) instead of dashed (a
+    /// limit the data is held to).
+    pub dotted: bool,
+}
+
+impl LimitLine {
+    /// A dashed limit line (a limit the plotted data is held to).
+    pub fn enforced(y: f64, label: impl Into<String>, color: impl Into<String>) -> Self {
+        Self { y, label: label.into(), color: color.into(), dotted: false }
+    }
+
+    /// A dotted reference line (a value the plotted data is not held to).
+    pub fn reference(y: f64, label: impl Into<String>, color: impl Into<String>) -> Self {
+        Self { y, label: label.into(), color: color.into(), dotted: true }
+    }
+}
+
+/// A vertical event marker (stage separation, ignition, cut-off, coast start or end, a guidance
+/// hand-over) at abscissa `x`, with its label written upwards along the line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marker {
+    /// Abscissa, in the panel's data units (outside the x range: not drawn).
+    pub x: f64,
+    /// Label text (markers closer than a label's height share one label, texts joined by
+    /// `" / "`).
     pub label: String,
     /// SVG colour.
     pub color: String,
@@ -127,8 +163,9 @@ pub enum LegendPosition {
     BottomRight,
     /// Lower left corner.
     BottomLeft,
-    /// The corner whose legend box covers the fewest plotted points (and limit lines);
-    /// ties go in the order top right, top left, bottom right, bottom left.
+    /// The first corner (top right, top left, bottom right, bottom left) whose box touches no
+    /// data, limit line, marker or label; if no corner is free, right of the plot area (the plot
+    /// narrows to make room).
     Auto,
     /// No legend.
     Hidden,
@@ -147,12 +184,18 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Horizontal limit lines.
     pub limits: Vec<LimitLine>,
+    /// Vertical event markers.
+    pub markers: Vec<Marker>,
     /// Histogram bars, drawn below the series.
     pub bars: Option<Bars>,
     /// Fixed x range; `None` fits the data with nice ticks.
     pub x_range: Option<(f64, f64)>,
     /// Fixed y range; `None` fits the data (and limit lines) with nice ticks.
     pub y_range: Option<(f64, f64)>,
+    /// Smallest span of an auto-fitted y axis, in the panel's data units (0: none). Data that
+    /// spans less (e.g. a yaw angle of 5e-6°, numerical noise) gets this span about its midpoint
+    /// rounded to a tenth of the span, instead of being stretched to the full height.
+    pub min_y_span: f64,
     /// Legend placement.
     pub legend: LegendPosition,
     /// Decimation budget per series, points (≥ 8; see [`decimate`]).
@@ -168,9 +211,11 @@ impl Panel {
             y_label: y_label.to_owned(),
             series: Vec::new(),
             limits: Vec::new(),
+            markers: Vec::new(),
             bars: None,
             x_range: None,
             y_range: None,
+            min_y_span: 0.0,
             legend: LegendPosition::Auto,
             max_points_per_series: DEFAULT_MAX_POINTS,
         }
@@ -566,31 +611,42 @@ fn axis_ticks(
     }
 }
 
+/// Colour of the "no data" note.
+const MUTED_GREY: &str = "#888888";
+
+/// Writes a placed label (with its white halo, if it has one).
+fn write_label(s: &mut String, label: &layout::Label) {
+    let anchor = if label.anchor_end { "end" } else { "start" };
+    let halo = if label.halo {
+        " stroke=\"white\" stroke-width=\"3\" stroke-opacity=\"0.85\" paint-order=\"stroke\""
+    } else {
+        ""
+    };
+    let transform = if label.vertical {
+        format!(" transform=\"rotate(-90 {} {})\"", px(label.x), px(label.y))
+    } else {
+        String::new()
+    };
+    let _ = writeln!(
+        s,
+        "<text x=\"{}\" y=\"{}\" font-size=\"{}\" text-anchor=\"{anchor}\" fill=\"{}\"{halo}{transform}>{}</text>",
+        px(label.x),
+        px(label.y),
+        px(label.font_px),
+        escape(&label.color),
+        escape(&label.text)
+    );
+}
+
 /// Renders one panel into `s` with its cell's top-left corner at (`ox`, `oy`).
 fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w: f64, h: f64) {
-    let extent = data_extent(panel);
-    let (x_lo, x_hi, y_lo, y_hi) = extent.unwrap_or((0.0, 1.0, 0.0, 1.0));
-
-    // Vertical layout first (fixed), so the y ticks can be fitted to the plot height.
-    let top = oy + if panel.title.is_empty() { 12.0 } else { 30.0 };
-    let bottom = oy + h - (TICK_LEN_PX + TICK_LABEL_PX + 8.0 + AXIS_LABEL_PX + 10.0);
-    let plot_h = (bottom - top).max(10.0);
-    // Bars stand on y = 0: no margin below them.
-    let y_margins = Margins { low: panel.bars.is_none(), high: true };
-    let (y_ticks, y0, y1) = axis_ticks(panel.y_range, y_lo, y_hi, plot_h, false, y_margins);
-    let y_label_w = y_ticks
-        .values
-        .iter()
-        .map(|&v| text_width(&tick_label(v, &y_ticks), TICK_LABEL_PX))
-        .fold(0.0, f64::max);
-    let left = ox + 8.0 + AXIS_LABEL_PX + 8.0 + y_label_w + TICK_LEN_PX + 4.0;
-    let right = ox + w - 24.0;
-    let plot_w = (right - left).max(10.0);
-    let no_margin = Margins { low: false, high: false };
-    let (x_ticks, x0, x1) = axis_ticks(panel.x_range, x_lo, x_hi, plot_w, true, no_margin);
-
-    let sx = |x: f64| left + (x - x0) / (x1 - x0) * plot_w;
-    let sy = |y: f64| top + plot_h - (y - y0) / (y1 - y0) * plot_h;
+    let lay = layout::layout_at(panel, ox, oy, w, h);
+    let axes = &lay.axes;
+    let plot = axes.plot;
+    let (left, top, plot_w, plot_h) = (plot.x, plot.y, plot.width, plot.height);
+    let (x_ticks, y_ticks) = (&axes.x_ticks, &axes.y_ticks);
+    let sx = |x: f64| axes.sx(x);
+    let sy = |y: f64| axes.sy(y);
 
     let _ = writeln!(s, "<g id=\"panel{index}\">");
     let _ = writeln!(
@@ -611,6 +667,19 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
     }
     let _ =
         writeln!(s, "<path d=\"{grid}\" stroke=\"#dddddd\" stroke-width=\"0.8\" fill=\"none\"/>");
+
+    // Event markers, under the data.
+    for &(x, k) in &lay.marker_lines {
+        let _ = writeln!(
+            s,
+            "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"1\" stroke-dasharray=\"5 2 1 2\"/>",
+            px(x),
+            px(top),
+            px(x),
+            px(top + plot_h),
+            escape(&panel.markers[k].color)
+        );
+    }
 
     let _ = writeln!(s, "<g clip-path=\"url(#clip{index})\">");
     if let Some(bars) = &panel.bars {
@@ -673,32 +742,23 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
     }
     s.push_str("</g>\n");
 
-    // Limit lines with labels (outside the clip group so the label stays legible).
-    for limit in &panel.limits {
-        if !limit.y.is_finite() || limit.y < y0.min(y1) || limit.y > y0.max(y1) {
-            continue;
-        }
-        let y = sy(limit.y);
+    // Limit lines and their labels (outside the clip group so the labels stay legible).
+    for (limit, placed) in panel.limits.iter().zip(&lay.limit_labels) {
+        let Some((y, label)) = placed else { continue };
+        let dash = if limit.dotted { "2 3" } else { "8 4" };
         let _ = writeln!(
             s,
-            "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"1.2\" stroke-dasharray=\"8 4\"/>",
+            "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"1.2\" stroke-dasharray=\"{dash}\"/>",
             px(left),
-            px(y),
+            px(*y),
             px(left + plot_w),
-            px(y),
+            px(*y),
             escape(&limit.color)
         );
-        // Above the line unless that would leave the plot area.
-        let label_y = if y - 4.0 - TICK_LABEL_PX < top { y + TICK_LABEL_PX + 2.0 } else { y - 4.0 };
-        let _ = writeln!(
-            s,
-            "<text x=\"{}\" y=\"{}\" font-size=\"{}\" text-anchor=\"start\" fill=\"{}\" stroke=\"white\" stroke-width=\"3\" stroke-opacity=\"0.85\" paint-order=\"stroke\">{}</text>",
-            px(left + 6.0),
-            px(label_y),
-            px(TICK_LABEL_PX),
-            escape(&limit.color),
-            escape(&limit.label)
-        );
+        write_label(s, label);
+    }
+    for label in &lay.marker_labels {
+        write_label(s, label);
     }
 
     // Frame, ticks and tick labels.
@@ -726,7 +786,7 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
             "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
             px(sx(v)),
             px(top + plot_h + TICK_LEN_PX + TICK_LABEL_PX + 1.0),
-            escape(&tick_label(v, &x_ticks))
+            escape(&tick_label(v, x_ticks))
         );
     }
     for &v in &y_ticks.values {
@@ -735,7 +795,7 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
             "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{}</text>",
             px(left - TICK_LEN_PX - 3.0),
             px(sy(v) + TICK_LABEL_PX * 0.35),
-            escape(&tick_label(v, &y_ticks))
+            escape(&tick_label(v, y_ticks))
         );
     }
     s.push_str("</g>\n");
@@ -769,31 +829,18 @@ fn render_panel(s: &mut String, panel: &Panel, index: usize, ox: f64, oy: f64, w
             escape(&panel.title)
         );
     }
-    if extent.is_none() {
+    if !axes.has_data {
         let _ = writeln!(
             s,
-            "<text x=\"{}\" y=\"{}\" font-size=\"{}\" text-anchor=\"middle\" fill=\"#888888\">no data</text>",
+            "<text x=\"{}\" y=\"{}\" font-size=\"{}\" text-anchor=\"middle\" fill=\"{MUTED_GREY}\">no data</text>",
             px(left + plot_w / 2.0),
             px(y_mid),
             px(AXIS_LABEL_PX)
         );
     }
-    // Pixel positions of the drawn points and limit lines, for automatic legend placement.
-    let mut occupied: Vec<(f64, f64)> = Vec::new();
-    if panel.legend == LegendPosition::Auto {
-        for series in &panel.series {
-            for segment in decimate(&series.x, &series.y, panel.max_points_per_series) {
-                occupied.extend(segment.iter().map(|&(x, y)| (sx(x), sy(y))));
-            }
-        }
-        for limit in &panel.limits {
-            let y = sy(limit.y);
-            let n = 40;
-            occupied.extend((0..=n).map(|k| (left + plot_w * k as f64 / n as f64, y)));
-        }
+    if let Some(rect) = lay.legend {
+        render_legend(s, panel, rect);
     }
-    let area = PlotArea { left, top, width: plot_w, height: plot_h };
-    render_legend(s, panel, area, &occupied);
     s.push_str("</g>\n");
 }
 
@@ -802,27 +849,14 @@ fn series_style(series: &Series, k: usize) -> LineStyle {
     series.style.clone().unwrap_or_else(|| LineStyle::solid(PALETTE[k % PALETTE.len()]))
 }
 
-/// Legend box with one swatch per labelled series (and the bars, if labelled).
-/// Pixel rectangle of a plot area.
-#[derive(Clone, Copy)]
-struct PlotArea {
-    left: f64,
-    top: f64,
-    width: f64,
-    height: f64,
+/// A legend entry's swatch.
+enum Swatch {
+    Line(LineStyle),
+    Fill(String),
 }
 
-/// Legend box with one swatch per labelled series (and the bars, if labelled); `occupied`
-/// holds pixel points that [`LegendPosition::Auto`] tries not to cover.
-fn render_legend(s: &mut String, panel: &Panel, area: PlotArea, occupied: &[(f64, f64)]) {
-    let PlotArea { left, top, width: plot_w, height: plot_h } = area;
-    if panel.legend == LegendPosition::Hidden {
-        return;
-    }
-    enum Swatch {
-        Line(LineStyle),
-        Fill(String),
-    }
+/// The legend entries of `panel`: the bars (if labelled), then every labelled series.
+fn legend_entries(panel: &Panel) -> Vec<(String, Swatch)> {
     let mut entries: Vec<(String, Swatch)> = Vec::new();
     if let Some(bars) = &panel.bars
         && let Some(label) = &bars.label
@@ -838,51 +872,23 @@ fn render_legend(s: &mut String, panel: &Panel, area: PlotArea, occupied: &[(f64
             entries.push((label.clone(), Swatch::Line(style)));
         }
     }
-    if entries.is_empty() {
-        return;
-    }
+    entries
+}
+
+/// Legend box at `rect` (placed by [`layout::layout_at`]) with one swatch per entry.
+fn render_legend(s: &mut String, panel: &Panel, rect: Rect) {
+    let entries = legend_entries(panel);
     let row_h = LEGEND_PX + 5.0;
     let swatch_w = 20.0;
-    let text_w = entries.iter().map(|(l, _)| text_width(l, LEGEND_PX)).fold(0.0, f64::max);
-    let box_w = (8.0 + swatch_w + 6.0 + text_w + 8.0).min(plot_w);
-    let box_h = (6.0 + row_h * entries.len() as f64 + 2.0).min(plot_h);
-    let margin = 6.0;
-    let top_right = (left + plot_w - margin - box_w, top + margin);
-    let top_left = (left + margin, top + margin);
-    let bottom_right = (left + plot_w - margin - box_w, top + plot_h - margin - box_h);
-    let bottom_left = (left + margin, top + plot_h - margin - box_h);
-    let (bx, by) = match panel.legend {
-        LegendPosition::TopLeft => top_left,
-        LegendPosition::BottomLeft => bottom_left,
-        LegendPosition::BottomRight => bottom_right,
-        LegendPosition::TopRight | LegendPosition::Hidden => top_right,
-        LegendPosition::Auto => {
-            let covered = |(x0, y0): (f64, f64)| {
-                occupied
-                    .iter()
-                    .filter(|&&(x, y)| x >= x0 && x <= x0 + box_w && y >= y0 && y <= y0 + box_h)
-                    .count()
-            };
-            let mut best = top_right;
-            let mut best_count = covered(top_right);
-            for corner in [top_left, bottom_right, bottom_left] {
-                let count = covered(corner);
-                if count < best_count {
-                    best = corner;
-                    best_count = count;
-                }
-            }
-            best
-        }
-    };
+    let (bx, by) = (rect.x, rect.y);
     let _ = writeln!(
         s,
         "<g font-size=\"{}\"><rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999999\" stroke-width=\"0.8\"/>",
         px(LEGEND_PX),
         px(bx),
         px(by),
-        px(box_w),
-        px(box_h)
+        px(rect.width),
+        px(rect.height)
     );
     for (j, (label, swatch)) in entries.iter().enumerate() {
         let cy = by + 4.0 + row_h * (j as f64 + 0.5);
@@ -1068,7 +1074,7 @@ mod tests {
             Series::new(Some("case 2"), x.clone(), y.iter().map(|v| v * 0.8).collect())
                 .with_style(LineStyle::thin("black", 0.3)),
         ]);
-        p.limits.push(LimitLine { y: 1600.0, label: "qα limit".into(), color: "#d62728".into() });
+        p.limits.push(LimitLine::enforced(1600.0, "qα limit", "#d62728"));
         let mut h = Panel::new("hist", "Δa [m]", "count");
         h.bars = Some(Bars {
             edges: vec![0.0, 1.0, 2.0, 3.0],
@@ -1087,6 +1093,125 @@ mod tests {
         assert_eq!(a.matches("<polyline").count(), 2);
         assert_eq!(a.matches("fill-opacity=\"0.8\" stroke=\"white\"").count(), 3, "3 bars");
         assert!(a.contains("font-family=\"sans-serif\""));
+    }
+
+    /// A dense scribble filling the box [x0, x1] × [y0, y1] (data units).
+    fn blob(label: &str, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Series {
+        let n = 60;
+        let x = (0..=n).map(|k| x0 + (x1 - x0) * (k as f64 / n as f64)).collect();
+        let y = (0..=n).map(|k| if k % 2 == 0 { y0 } else { y1 }).collect();
+        Series::new(Some(label), x, y)
+    }
+
+    /// Cell size of the legend tests, px.
+    const CELL: (f64, f64) = (480.0, 320.0);
+
+    /// Whether any drawn segment of `panel` enters `rect` (pixel coordinates of `lay`).
+    fn covers_data(panel: &Panel, lay: &PanelLayout, rect: &Rect) -> bool {
+        panel.series.iter().any(|s| {
+            decimate(&s.x, &s.y, panel.max_points_per_series).iter().any(|seg| {
+                let px: Vec<(f64, f64)> =
+                    seg.iter().map(|&(x, y)| (lay.axes.sx(x), lay.axes.sy(y))).collect();
+                px.windows(2).any(|p| rect.hits_segment(p[0], p[1]))
+            })
+        })
+    }
+
+    /// Data in three corners: the legend lands in the fourth (bottom right), covering nothing.
+    #[test]
+    fn legend_goes_to_the_free_corner() {
+        let mut p = Panel::new("three corners", "x", "y");
+        p.series.push(blob("top left", (0.0, 3.5), (6.5, 10.0)));
+        p.series.push(blob("top right", (6.5, 10.0), (6.5, 10.0)));
+        p.series.push(blob("bottom left", (0.0, 3.5), (0.0, 3.5)));
+        let lay = p.layout(CELL.0, CELL.1);
+        let legend = lay.legend.expect("a legend");
+        let plot = lay.plot;
+        assert!(plot.contains(&legend), "inside the plot: {legend:?} in {plot:?}");
+        assert!(legend.x > plot.x + plot.width / 2.0, "right half: {legend:?}");
+        assert!(legend.y > plot.y + plot.height / 2.0, "bottom half: {legend:?}");
+        assert!(!covers_data(&p, &lay, &legend), "the legend covers data");
+        // The rendered legend box is that rectangle.
+        let svg = Figure::new("", vec![p], 1).to_svg_string();
+        check_well_formed(&svg).unwrap();
+        assert!(svg.contains(&format!(
+            "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"white\" fill-opacity=\"0.85\"",
+            px(legend.x),
+            px(legend.y),
+            px(legend.width),
+            px(legend.height)
+        )));
+    }
+
+    /// Data in all four corners: the legend goes right of the plot area, which narrows.
+    #[test]
+    fn legend_goes_outside_when_no_corner_is_free() {
+        let mut p = Panel::new("four corners", "x", "y");
+        p.series.push(blob("top left", (0.0, 3.5), (6.5, 10.0)));
+        p.series.push(blob("top right", (6.5, 10.0), (6.5, 10.0)));
+        p.series.push(blob("bottom left", (0.0, 3.5), (0.0, 3.5)));
+        p.series.push(blob("bottom right", (6.5, 10.0), (0.0, 3.5)));
+        let lay = p.layout(CELL.0, CELL.1);
+        let legend = lay.legend.expect("a legend");
+        assert!(legend.x >= lay.plot.right(), "outside the plot: {legend:?} vs {:?}", lay.plot);
+        assert!(legend.right() <= CELL.0, "inside the cell: {legend:?}");
+        let mut one_free = p.clone();
+        one_free.series.pop();
+        assert!(lay.plot.width < one_free.layout(CELL.0, CELL.1).plot.width, "plot narrowed");
+        check_well_formed(&Figure::new("", vec![p], 1).to_svg_string()).unwrap();
+    }
+
+    /// Limit lines, event markers and their labels block corners too; a limit label avoids
+    /// the marker labels.
+    #[test]
+    fn legend_avoids_limit_lines_and_markers() {
+        let mut p = Panel::new("limits and markers", "time [s]", "q [kPa]");
+        p.series.push(blob("flight", (0.0, 3.5), (0.0, 3.5)));
+        p.series.push(Series::new(None, vec![10.0], vec![10.0])); // sets the ranges
+        p.limits.push(LimitLine::enforced(9.6, "q limit 9.6 kPa", "#d62728"));
+        let lay = p.layout(CELL.0, CELL.1);
+        let legend = lay.legend.expect("a legend");
+        // Top corners are crossed by the limit line: bottom right is the free corner.
+        assert!(legend.y > lay.plot.y + lay.plot.height / 2.0, "{legend:?}");
+        assert!(legend.x > lay.plot.x + lay.plot.width / 2.0, "{legend:?}");
+        // A marker near the right edge blocks that corner as well: outside.
+        p.markers.push(Marker { x: 9.5, label: "stage 0 cut-off".into(), color: "#555".into() });
+        let lay = p.layout(CELL.0, CELL.1);
+        assert!(lay.legend.unwrap().x >= lay.plot.right());
+        // A marker at the left: its label and the limit label do not overlap.
+        p.markers.push(Marker { x: 0.3, label: "guidance on".into(), color: "#555".into() });
+        let lay = p.layout(CELL.0, CELL.1);
+        let (_, limit_label) = lay.limit_labels[0].as_ref().unwrap();
+        assert!(lay.marker_labels.iter().all(|m| !m.rect.intersects(&limit_label.rect)));
+        assert!(lay.plot.contains(&limit_label.rect));
+        check_well_formed(&Figure::new("", vec![p], 1).to_svg_string()).unwrap();
+    }
+
+    /// Markers at the same pixel share one label; a marker outside the x range is not drawn.
+    #[test]
+    fn nearby_markers_share_a_label() {
+        let mut p = Panel::new("", "t", "y");
+        p.series.push(Series::new(None, vec![0.0, 100.0], vec![0.0, 1.0]));
+        for (x, label) in [(50.0, "stage 0 cut-off"), (50.0, "coast start"), (500.0, "late")] {
+            p.markers.push(Marker { x, label: label.into(), color: "#555".into() });
+        }
+        let lay = p.layout(CELL.0, CELL.1);
+        assert_eq!(lay.marker_lines.len(), 2);
+        assert_eq!(lay.marker_labels.len(), 1);
+        assert_eq!(lay.marker_labels[0].text, "stage 0 cut-off / coast start");
+        let svg = Figure::new("", vec![p], 1).to_svg_string();
+        check_well_formed(&svg).unwrap();
+        assert!(svg.contains(">stage 0 cut-off / coast start</text>") && !svg.contains("late"));
+    }
+
+    #[test]
+    fn segments_crossing_a_box_without_a_vertex_in_it_count() {
+        let r = Rect { x: 10.0, y: 10.0, width: 10.0, height: 10.0 };
+        assert!(r.hits_segment((0.0, 15.0), (30.0, 15.0)), "straight through");
+        assert!(r.hits_segment((0.0, 0.0), (30.0, 30.0)), "diagonal");
+        assert!(r.hits_segment((12.0, 12.0), (12.0, 12.0)), "a point inside");
+        assert!(!r.hits_segment((0.0, 0.0), (30.0, 5.0)), "above");
+        assert!(!r.hits_segment((0.0, 25.0), (5.0, 40.0)), "beside");
     }
 
     #[test]
