@@ -25,7 +25,10 @@
 //!     ],
 //! )
 //! ```
-//! Wind components are toward east / north in m/s, written rounded to [`ROUNDING_M_S`].
+//! Wind components are toward east / north in m/s, written rounded to [`ROUNDING_M_S`], each
+//! within ±[`MAX_WIND_SPEED_M_S`]; at most [`MAX_WIND_PAIRS`] pairs on at most
+//! [`MAX_WIND_LEVELS`] levels (`crate::config::limits`). The top-level struct name
+//! `WindLibrary` may be written or left out.
 //! Loading reports every problem as a [`ConfigError`] naming file, line:column and field path
 //! (e.g. `pairs[3].actual.north_m_s`).
 
@@ -43,6 +46,7 @@ use ascent_models::wind::{
 use serde::{Deserialize, Serialize};
 
 use crate::config::ConfigError;
+use crate::config::limits::{MAX_WIND_LEVELS, MAX_WIND_PAIRS, MAX_WIND_SPEED_M_S};
 use crate::config::source::{SCHEMA_VERSION, Source};
 
 #[cfg(test)]
@@ -70,9 +74,9 @@ about 2 h later flown by the vehicle. Regenerate with `cargo xtask gen-winds`.";
 
 // ------------------------------------------------------------------------------------ DTOs
 
-/// A wind library file as written.
+/// A wind library file as written (the top-level struct name, optional, is `WindLibrary`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(rename = "WindLibrary", deny_unknown_fields)]
 pub struct WindLibraryDto {
     /// File-format version; 1.
     pub schema: u32,
@@ -347,14 +351,32 @@ pub fn load_library(path: &Path) -> Result<Vec<WindPair>, ConfigError> {
 
 /// Reads and validates the library at `path`, with its name, provenance and generator.
 pub fn read_library(path: &Path) -> Result<WindLibrary, ConfigError> {
-    let src = Source::read(path)?;
+    library_from_source(&Source::read(path)?)
+}
+
+/// Validates the library in a file already read.
+pub fn library_from_source(src: &Source) -> Result<WindLibrary, ConfigError> {
     let dto: WindLibraryDto = src.parse()?;
-    from_dto(&src, dto)
+    from_dto(src, dto)
 }
 
 fn from_dto(src: &Source, dto: WindLibraryDto) -> Result<WindLibrary, ConfigError> {
     if dto.pairs.is_empty() {
         return Err(src.invalid("pairs", "[]", "at least one pair"));
+    }
+    if dto.pairs.len() > MAX_WIND_PAIRS {
+        return Err(src.invalid(
+            "pairs",
+            format!("{} pairs", dto.pairs.len()),
+            format!("at most {MAX_WIND_PAIRS} pairs"),
+        ));
+    }
+    if dto.alt_m.len() > MAX_WIND_LEVELS {
+        return Err(src.invalid(
+            "alt_m",
+            format!("{} levels", dto.alt_m.len()),
+            format!("at most {MAX_WIND_LEVELS} levels"),
+        ));
     }
     let generator = match &dto.generator {
         None => None,
@@ -377,12 +399,22 @@ fn from_dto(src: &Source, dto: WindLibraryDto) -> Result<WindLibrary, ConfigErro
         }
         let profile = |which: &str, d: ProfileDto| {
             for (component, values) in [("east_m_s", &d.east_m_s), ("north_m_s", &d.north_m_s)] {
+                let field = format!("pairs[{k}].{which}.{component}");
                 if values.len() != dto.alt_m.len() {
                     return Err(src.invalid(
-                        &format!("pairs[{k}].{which}.{component}"),
+                        &field,
                         format!("{} values", values.len()),
                         format!("{} values, one per alt_m entry", dto.alt_m.len()),
                     ));
+                }
+                for (j, &w) in values.iter().enumerate() {
+                    src.within(
+                        &format!("{field}[{j}]"),
+                        w,
+                        -MAX_WIND_SPEED_M_S,
+                        MAX_WIND_SPEED_M_S,
+                        " m/s",
+                    )?;
                 }
             }
             src.model(

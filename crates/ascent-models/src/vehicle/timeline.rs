@@ -218,13 +218,27 @@ impl StageTimeline {
     /// Ideal (vacuum, gravity-free) Δv = ∫ T_vac / m dt from ignition to staging, m/s, with
     /// `mass_above_kg` carried on top. Gauss–Legendre (8 points) on pieces between events and
     /// thrust-curve knots (where the integrand is smooth), split to at most [`MAX_PIECE_S`]
-    /// and a mass ratio of [`MAX_PIECE_MASS_RATIO`].
+    /// and a mass ratio of [`MAX_PIECE_MASS_RATIO`], with at most [`MAX_QUADRATURE_SPLITS`]
+    /// splits in all: the work is bounded whatever the burn time and mass ratio. When that
+    /// budget does not suffice (a burn of more than about 300,000 s, far beyond the
+    /// configuration layer's bounds) the result is NaN, not an inaccurate number.
     pub(crate) fn ideal_delta_v_m_s(
         &self,
         params: &StageParams,
         loaded_kg: f64,
         mass_above_kg: f64,
     ) -> f64 {
+        self.ideal_delta_v_counted(params, loaded_kg, mass_above_kg).0
+    }
+
+    /// [`Self::ideal_delta_v_m_s`] and the number of quadrature pieces it used (at most the
+    /// number of event and knot intervals plus [`MAX_QUADRATURE_SPLITS`]).
+    pub(crate) fn ideal_delta_v_counted(
+        &self,
+        params: &StageParams,
+        loaded_kg: f64,
+        mass_above_kg: f64,
+    ) -> (f64, usize) {
         let end = self.stage_end_s;
         let mut breaks = vec![0.0, end, self.core_burnout_s.min(end)];
         for bt in &self.boosters {
@@ -259,6 +273,9 @@ impl StageTimeline {
                 })
                 .sum()
         };
+        let mut splits_left = MAX_QUADRATURE_SPLITS;
+        let mut pieces = 0_usize;
+        let mut exhausted = false;
         for w in breaks.windows(2) {
             let (a, b) = (w[0], w[1]);
             if b <= a {
@@ -269,18 +286,20 @@ impl StageTimeline {
             let mut stack = vec![(a, b, 0_u32)];
             while let Some((lo, hi, depth)) = stack.pop() {
                 let ratio = mass(lo) / mass(lo + (hi - lo) * (1.0 - 1e-9));
-                if depth < MAX_SPLIT_DEPTH
-                    && (hi - lo > MAX_PIECE_S || ratio > MAX_PIECE_MASS_RATIO)
-                {
+                let wanted = hi - lo > MAX_PIECE_S || ratio > MAX_PIECE_MASS_RATIO;
+                if wanted && depth < MAX_SPLIT_DEPTH && splits_left > 0 {
+                    splits_left -= 1;
                     let mid = 0.5 * (lo + hi);
                     stack.push((mid, hi, depth + 1));
                     stack.push((lo, mid, depth + 1));
                 } else {
+                    exhausted |= wanted;
+                    pieces += 1;
                     dv += gauss(lo, hi);
                 }
             }
         }
-        dv
+        (if exhausted { f64::NAN } else { dv }, pieces)
     }
 }
 
@@ -296,8 +315,14 @@ pub(crate) const MAX_PIECE_S: f64 = 10.0;
 /// whatever the stage's overall mass ratio.
 pub(crate) const MAX_PIECE_MASS_RATIO: f64 = 1.05;
 
-/// Safety bound on the bisection of a quadrature piece (2⁴⁰ pieces are never reached).
+/// Safety bound on the bisection of a quadrature piece.
 const MAX_SPLIT_DEPTH: u32 = 40;
+
+/// Most splits of quadrature pieces in one stage's ideal-Δv integral (each adds one piece of 8
+/// thrust and mass evaluations). A stage within the configuration layer's bounds (burn ≤
+/// 10,000 s, masses ≤ 1e7 kg) needs at most about 2,000 splits for the 10 s rule and 700 for
+/// each factor 10⁷ of mass ratio.
+pub(crate) const MAX_QUADRATURE_SPLITS: usize = 1 << 16;
 
 /// Gauss–Legendre nodes on [−1, 1] (Abramowitz & Stegun Table 25.4, n = 8).
 const GL8_NODES: [f64; 8] = [
@@ -322,3 +347,63 @@ const GL8_WEIGHTS: [f64; 8] = [
     0.222_381_034_453_374_5,
     0.101_228_536_290_376_3,
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::propulsion::{Engine, EngineParams};
+    use crate::vehicle::{Coast, EngineGroup, Stage};
+
+    fn liquid_stage(dry_kg: f64, propellant_kg: f64) -> Stage {
+        let engine = Engine::new(EngineParams {
+            vacuum_thrust_newton: 1.0e6,
+            vacuum_isp_s: 300.0,
+            nozzle_exit_area_m2: 0.0,
+            throttle_min: 1.0,
+            throttle_max: 1.0,
+            g0_m_s2: 9.80665,
+        })
+        .unwrap();
+        Stage::new(StageParams {
+            name: "test".to_owned(),
+            dry_mass_kg: dry_kg,
+            propellant_mass_kg: propellant_kg,
+            propellant_limit_enforced: true,
+            engines: vec![EngineGroup {
+                name: "e".to_owned(),
+                count: 1,
+                propulsion: Propulsion::Liquid(engine),
+            }],
+            boosters: vec![],
+            jettisons: vec![],
+            aero: None,
+            staging: StagingEvent::AtBurnout,
+            coast_after: Coast::None,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn ideal_delta_v_work_is_bounded_for_any_load() {
+        // 1e300 kg at 340 kg/s burns for 3e297 s: the 10 s rule alone would ask for 2^40
+        // pieces per window. The split budget stops it, and the result says it is not computed.
+        let huge = liquid_stage(1000.0, 1e300);
+        let (dv, pieces) =
+            huge.timeline().ideal_delta_v_counted(huge.params(), huge.loaded_mass_kg(), 0.0);
+        assert!(pieces <= 2 + MAX_QUADRATURE_SPLITS, "{pieces} pieces");
+        assert!(dv.is_nan(), "an integral cut short by the budget is not reported: {dv}");
+    }
+
+    #[test]
+    fn ideal_delta_v_within_the_budget_is_the_rocket_equation() {
+        // A 10,000 s burn with a mass ratio of 1e4 stays well inside the budget.
+        let mdot = 1.0e6 / (300.0 * 9.80665);
+        let prop = mdot * 10_000.0;
+        let st = liquid_stage(prop / 1e4, prop);
+        let (dv, pieces) =
+            st.timeline().ideal_delta_v_counted(st.params(), st.loaded_mass_kg(), 0.0);
+        assert!(pieces < MAX_QUADRATURE_SPLITS / 8, "{pieces} pieces");
+        let exact = 300.0 * 9.80665 * (st.loaded_mass_kg() / st.dry_mass_kg()).ln();
+        assert!((dv - exact).abs() < 1e-9 * exact, "{dv} vs {exact}");
+    }
+}

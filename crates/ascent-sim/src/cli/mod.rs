@@ -1,12 +1,13 @@
 //! # The `ascent` command line (clap derive)
 //!
-//! One subcommand per file: `check` ([`check`]) today; `plan` (open-loop solution), `fly`
-//! (closed-loop simulation) and `mc` (Monte Carlo) slot in as `cli/plan.rs`, `cli/fly.rs`,
-//! `cli/mc.rs`, each adding one variant to [`Command`] and one arm to [`run`]. All of them take
-//! mission files loaded by [`crate::config`].
+//! One subcommand per file: `check` ([`check`]), `plan` (open-loop solution, [`plan`]) and
+//! `fly` (closed-loop simulation, [`fly`]). A further command adds one variant to [`Command`]
+//! and one arm to [`run`]. `plan` and `fly` take mission files loaded by [`crate::config`].
 //!
-//! Exit codes: 0 success, 1 invalid input (every error printed), 2 usage error (bad arguments,
-//! missing paths; clap's own parse errors also exit 2).
+//! Exit codes ([`EXIT_CODES_HELP`], printed by `ascent --help`): 0 success, 1 invalid input
+//! (every error printed), 2 usage error (bad arguments, missing paths; clap's own parse errors
+//! also exit 2), 3 the run failed (`plan::EXIT_RUN_FAILED`), 4 the result is infeasible
+//! ([`EXIT_INFEASIBLE`]).
 
 pub mod check;
 pub mod fly;
@@ -31,9 +32,30 @@ pub const EXIT_USAGE: u8 = 2;
 /// guidance.)
 pub const EXIT_INFEASIBLE: u8 = 4;
 
+/// The exit codes, as `ascent --help` prints them.
+pub const EXIT_CODES_HELP: &str = "\
+Exit codes:
+  0  success
+  1  invalid input (a file is malformed or physically invalid; every error is printed)
+  2  usage error (bad arguments, a path that does not exist, an option that does nothing for
+     this mission, an --out directory that cannot be written)
+  3  the run could not finish (no converged solve, or the guidance lost the solution: more than
+     --max-failures consecutive failed cycles)
+  4  the mission cannot be flown as given (the target is proven out of reach before any solve,
+     or the result fails a physics check: final mass below the empty stack, negative
+     propellant margin, below the surface, target not reached, propellant out or ground impact
+     before insertion)";
+
 /// `ascent`: closed-loop optimal ascent guidance — mission files, planning, simulation.
 #[derive(Debug, Parser)]
-#[command(name = "ascent", version, about, long_about = None)]
+#[command(
+    name = "ascent",
+    version,
+    about = "Closed-loop optimal ascent guidance of launch vehicles: check configuration \
+             files, plan open-loop optimal ascents, fly them in closed loop",
+    long_about = None,
+    after_help = EXIT_CODES_HELP
+)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -45,11 +67,14 @@ pub struct Cli {
 pub enum Command {
     /// Validate mission, vehicle, launch-site, aero-table or wind-library files and print a
     /// summary of each (a directory checks every `.ron` file below it).
+    #[command(after_help = EXIT_CODES_HELP)]
     Check(check::CheckArgs),
     /// Solve the open-loop optimal trajectory of a mission (exo- or endo-atmospheric).
+    #[command(after_help = EXIT_CODES_HELP)]
     Plan(plan::PlanArgs),
     /// Fly a mission in closed loop (100 Hz simulation, 1 Hz guidance; endo missions through
     /// the atmosphere and winds).
+    #[command(after_help = EXIT_CODES_HELP)]
     Fly(fly::FlyArgs),
 }
 
@@ -65,4 +90,32 @@ pub fn run(cli: Cli) -> ExitCode {
 /// Parses `std::env::args` and runs (the whole of `main`).
 pub fn main() -> ExitCode {
     run(Cli::parse())
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    use super::*;
+
+    #[test]
+    fn help_lists_only_existing_commands_and_the_exit_codes() {
+        let mut cmd = Cli::command();
+        let help = cmd.render_long_help().to_string();
+        let names: Vec<&str> =
+            cmd.get_subcommands().map(|c| c.get_name()).filter(|n| *n != "help").collect();
+        assert_eq!(names, ["check", "plan", "fly"]);
+        assert!(!help.contains("Monte Carlo") && !help.contains(" mc "), "{help}");
+        for line in [
+            "Exit codes:",
+            "0  success",
+            "1  invalid input",
+            "2  usage error",
+            "3  the run failed",
+            "4  the result is infeasible",
+        ] {
+            assert!(help.contains(line), "help lacks {line:?}:\n{help}");
+        }
+        assert_eq!(EXIT_INFEASIBLE, 4);
+    }
 }

@@ -204,7 +204,7 @@ fn site_section(s: &SiteConfig) -> Section {
     sec.row("longitude", deg(s.site.longitude_rad()));
     sec.row("altitude", format!("{:.1} m above WGS-84", s.site.altitude_m()));
     sec.row("radius", format!("{:.1} m", s.site.radius_m()));
-    sec.row("latitude given as", format!("{:?}", s.latitude_kind));
+    sec.row("latitude given as", s.latitude_kind.to_string());
     sec
 }
 
@@ -218,7 +218,7 @@ fn aero_section(a: &AeroConfig) -> Section {
     if let (Some(lo), Some(hi)) = (a.alpha_rad.first(), a.alpha_rad.last()) {
         sec.row("alpha range", format!("{:.2} to {:.2} deg", lo.to_degrees(), hi.to_degrees()));
     }
-    sec.row("symmetry", format!("{:?}", a.symmetry));
+    sec.row("symmetry", a.symmetry.to_string());
     sec.row("provenance", a.provenance.clone());
     sec
 }
@@ -260,7 +260,7 @@ fn vehicle_sections(v: &VehicleConfig, model: &Vehicle) -> Vec<Section> {
     head.row("total ideal dv", format!("{:.1} m/s", sum.total_ideal_delta_v_m_s));
     let mut out = vec![head];
     for (k, (st, ss)) in model.stages().iter().zip(&sum.stages).enumerate() {
-        let mut sec = Section::new(format!("stage {k}: {}", ss.name));
+        let mut sec = Section::new(format!("stage {k} (stages[{k}]): {}", ss.name));
         sec.row("dry mass", kg(st.dry_mass_kg()));
         sec.row("propellant", kg(st.propellant_mass_kg()));
         sec.row("ignition mass", kg(ss.ignition_mass_kg));
@@ -416,7 +416,7 @@ fn mission_sections(m: &MissionConfig) -> Vec<Section> {
         }
         InitialState::Eci { .. } => init.row("form", "ECI position/velocity"),
         InitialState::Spherical { velocity, .. } => {
-            init.row("form", format!("spherical ({velocity:?} velocity, Earth-fixed longitude)"))
+            init.row("form", format!("spherical ({velocity} velocity, Earth-fixed longitude)"))
         }
     }
     match m.initial_eci_state() {
@@ -503,7 +503,10 @@ fn mission_sections(m: &MissionConfig) -> Vec<Section> {
         match m.phases.endo_exo_switch {
             SwitchDto::EndoOnly => "endo only".to_string(),
             SwitchDto::ExoOnly => "exo only".to_string(),
-            SwitchDto::AtStageBurnout { stage } => format!("at burnout of stage {stage}"),
+            SwitchDto::AtStageBurnout { stage } => format!(
+                "at burnout of stage {stage}{}",
+                m.model.stages().get(stage).map_or(String::new(), |s| format!(" ({})", s.name()))
+            ),
             SwitchDto::AtAltitude { altitude_m } => format!("at altitude {}", km(altitude_m)),
             SwitchDto::AtTime { time_since_launch_s } => format!("at t = {time_since_launch_s} s"),
         },
@@ -549,7 +552,7 @@ fn mission_sections(m: &MissionConfig) -> Vec<Section> {
                 DispersionScale::Relative => "relative",
                 DispersionScale::Absolute => "absolute",
             };
-            sec.row(format!("{:?}", d.parameter), format!("{:?} ({unit})", d.distribution));
+            sec.row(d.parameter.to_string(), format!("{} ({unit})", d.distribution));
         }
         out.push(sec);
     }

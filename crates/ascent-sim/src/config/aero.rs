@@ -9,6 +9,7 @@ use ascent_models::aero::{AeroData, AeroTable, Aerodynamics, AlphaSymmetry};
 use serde::Deserialize;
 
 use super::error::ConfigError;
+use super::limits::{MAX_AERO_BREAKPOINTS, MAX_AERO_COEFFICIENT, MAX_REFERENCE_AREA_M2};
 use super::source::Source;
 
 /// How the table extends to negative angles of attack.
@@ -25,11 +26,11 @@ pub enum Symmetry {
 ///
 /// ```text
 /// schema: 1
-/// reference_area_m2 > 0
-/// mach: strictly increasing, >= 0, at least 2 entries
-/// alpha_deg: strictly increasing, within -180 to 180, at least 2 entries
+/// 0 < reference_area_m2 <= 10000
+/// mach: strictly increasing, 0 to 100, 2 to 200 entries
+/// alpha_deg: strictly increasing, within -180 to 180, 2 to 200 entries
 ///            (>= 0 with symmetry MirrorAlpha)
-/// c_a, c_n: one row per Mach entry, one column per alpha entry, finite
+/// c_a, c_n: one row per Mach entry, one column per alpha entry, finite, |x| <= 1000
 /// ```
 #[derive(Debug, Clone, Deserialize)]
 #[serde(rename = "AeroTable", deny_unknown_fields)]
@@ -85,7 +86,12 @@ pub struct AeroConfig {
 /// Loads and validates an aerodynamic-table file.
 pub fn load_aero(src: &Source) -> Result<AeroConfig, ConfigError> {
     let dto: AeroTableDto = src.parse()?;
-    let s_ref = src.positive("reference_area_m2", dto.reference_area_m2)?;
+    let s_ref = src.positive_at_most(
+        "reference_area_m2",
+        dto.reference_area_m2,
+        MAX_REFERENCE_AREA_M2,
+        " m^2",
+    )?;
     axis(src, "mach", &dto.mach, 0.0, 100.0)?;
     let alpha_lo = if dto.symmetry == Symmetry::MirrorAlpha { 0.0 } else { -180.0 };
     axis(src, "alpha_deg", &dto.alpha_deg, alpha_lo, 180.0)?;
@@ -126,6 +132,7 @@ fn axis(src: &Source, field: &str, v: &[f64], lo: f64, hi: f64) -> Result<(), Co
     if v.len() < 2 {
         return Err(src.invalid(field, format!("{} entries", v.len()), "at least 2 entries"));
     }
+    src.at_most_entries(field, v.len(), MAX_AERO_BREAKPOINTS, "entries")?;
     for (i, &x) in v.iter().enumerate() {
         src.within(&format!("{field}[{i}]"), x, lo, hi, "")?;
         if i > 0 && x <= v[i - 1] {
@@ -139,7 +146,7 @@ fn axis(src: &Source, field: &str, v: &[f64], lo: f64, hi: f64) -> Result<(), Co
     Ok(())
 }
 
-/// A `rows × cols` grid of finite numbers.
+/// A `rows × cols` grid of finite numbers of magnitude at most [`MAX_AERO_COEFFICIENT`].
 fn grid(
     src: &Source,
     field: &str,
@@ -163,8 +170,23 @@ fn grid(
             ));
         }
         for (j, &x) in row.iter().enumerate() {
-            src.finite(&format!("{field}[{i}][{j}]"), x)?;
+            src.within(
+                &format!("{field}[{i}][{j}]"),
+                x,
+                -MAX_AERO_COEFFICIENT,
+                MAX_AERO_COEFFICIENT,
+                "",
+            )?;
         }
     }
     Ok(())
+}
+
+impl std::fmt::Display for Symmetry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Symmetry::MirrorAlpha => "mirrored in alpha (C_A even, C_N odd)",
+            Symmetry::Full => "full (used as written)",
+        })
+    }
 }

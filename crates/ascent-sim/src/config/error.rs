@@ -51,6 +51,44 @@ impl fmt::Display for Site {
     }
 }
 
+/// Why a file was refused before its text was parsed.
+#[derive(Debug, Clone, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Refusal {
+    /// The path names a directory, device, FIFO or socket (reading a device such as
+    /// `/dev/zero` would never end; opening a FIFO would wait for a writer).
+    NotRegular {
+        /// What it is instead, e.g. `"a character device"`.
+        what: &'static str,
+    },
+    /// The file is larger than [`super::limits::MAX_FILE_BYTES`].
+    TooLarge,
+    /// The file is not UTF-8 text.
+    NotUtf8 {
+        /// Byte offset of the first invalid byte.
+        offset: usize,
+    },
+}
+
+impl fmt::Display for Refusal {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Refusal::NotRegular { what } => write!(
+                f,
+                "is not a regular file (it is {what}); configuration files must be regular files"
+            ),
+            Refusal::TooLarge => write!(
+                f,
+                "is larger than the {} limit for configuration files",
+                super::limits::MAX_FILE_WORDS
+            ),
+            Refusal::NotUtf8 { offset } => {
+                write!(f, "is not UTF-8 text (invalid byte at offset {offset})")
+            }
+        }
+    }
+}
+
 /// Why a configuration file (site, vehicle, aero table or mission) was rejected.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -62,6 +100,27 @@ pub enum ConfigError {
         file: PathBuf,
         /// The operating-system error.
         source: std::io::Error,
+    },
+    /// The file was refused before parsing: not a regular file, too large, not UTF-8.
+    #[error("{}: the file {reason}", file.display())]
+    Refused {
+        /// The file.
+        file: PathBuf,
+        /// Why.
+        reason: Refusal,
+    },
+    /// A command that needs a mission was given another kind of file.
+    #[error(
+        "{}: this file is {}, not a mission; `ascent plan` and `ascent fly` need a mission file \
+         (`Mission(...)`)",
+        file.display(),
+        found.with_article()
+    )]
+    NotAMission {
+        /// The file.
+        file: PathBuf,
+        /// What it is.
+        found: super::FileKind,
     },
     /// The RON text does not parse into the expected structure (syntax error, wrong type,
     /// unknown or missing field).
@@ -134,6 +193,18 @@ pub enum ConfigError {
         /// The operating-system error.
         source: std::io::Error,
     },
+    /// A referenced file was refused before parsing (not a regular file, too large, not UTF-8).
+    #[error("{site}: {field}: referenced file {} {reason}", referenced.display())]
+    RefusedReference {
+        /// File and position of the reference.
+        site: Box<Site>,
+        /// Field holding the reference.
+        field: String,
+        /// The resolved path of the referenced file.
+        referenced: PathBuf,
+        /// Why it was refused.
+        reason: Refusal,
+    },
     /// A referenced file exists but is itself invalid.
     #[error("{site}: {field}: in referenced file:\n  {source}")]
     InReferenced {
@@ -161,7 +232,7 @@ pub enum ConfigError {
     /// The kind of file could not be recognised.
     #[error(
         "{}: cannot tell the kind of file: name the top-level struct (`Mission(`, `Vehicle(`, \
-         `LaunchSite(`, `AeroTable(`) or use a distinguishing field ({hint})",
+         `LaunchSite(`, `AeroTable(`, `WindLibrary(`) or use a distinguishing field ({hint})",
         file.display()
     )]
     UnknownKind {
@@ -177,6 +248,8 @@ impl ConfigError {
     pub fn file(&self) -> &std::path::Path {
         match self {
             ConfigError::Io { file, .. }
+            | ConfigError::Refused { file, .. }
+            | ConfigError::NotAMission { file, .. }
             | ConfigError::MissingSchema { file }
             | ConfigError::UnknownKind { file, .. } => file,
             ConfigError::Parse { site, .. }
@@ -185,6 +258,7 @@ impl ConfigError {
             | ConfigError::Model { site, .. }
             | ConfigError::Frame { site, .. }
             | ConfigError::MissingReference { site, .. }
+            | ConfigError::RefusedReference { site, .. }
             | ConfigError::InReferenced { site, .. }
             | ConfigError::WrongKind { site, .. } => &site.file,
         }

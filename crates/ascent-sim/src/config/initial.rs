@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 use serde::Deserialize;
 
 use super::error::ConfigError;
+use super::limits::MAX_TIME_SINCE_LAUNCH_S;
 use super::source::{Source, join};
 use super::target::R0_M;
 
@@ -35,7 +36,8 @@ pub enum InitialStateDto {
     /// Position and velocity in ECI (X through Greenwich at lift-off, Z north; §3.1).
     ///
     /// ```text
-    /// |r_eci_m| >= R0 - 1 km and <= 1e8 m; |v_eci_m_s| <= 20000 m/s; time_since_launch_s >= 0
+    /// |r_eci_m| >= R0 - 1 km and <= 1e8 m; |v_eci_m_s| <= 20000 m/s
+    /// time_since_launch_s 0 to 86400
     /// ```
     Eci {
         /// Position, m.
@@ -50,7 +52,7 @@ pub enum InitialStateDto {
     /// ```text
     /// altitude_m -1000 to 1e7; speed_m_s 0 to 20000; flight_path_angle_deg -90 to 90
     /// azimuth_deg -360 to 360 (from north, towards east); latitude_deg -90 < x < 90
-    /// longitude_deg -360 to 360; time_since_launch_s >= 0
+    /// longitude_deg -360 to 360; time_since_launch_s 0 to 86400
     /// ```
     Spherical {
         /// Altitude above R₀, m.
@@ -143,8 +145,11 @@ pub fn initial_state(src: &Source, dto: &InitialStateDto) -> Result<InitialState
             InitialState::Eci {
                 r_eci_m: r,
                 v_eci_m_s: v,
-                time_since_launch_s: src
-                    .non_negative(&f("time_since_launch_s"), time_since_launch_s)?,
+                time_since_launch_s: time_since_launch(
+                    src,
+                    &f("time_since_launch_s"),
+                    time_since_launch_s,
+                )?,
             }
         }
         InitialStateDto::Spherical {
@@ -171,9 +176,26 @@ pub fn initial_state(src: &Source, dto: &InitialStateDto) -> Result<InitialState
             longitude_rad: src
                 .within(&f("longitude_deg"), longitude_deg, -360.0, 360.0, " deg")?
                 .to_radians(),
-            time_since_launch_s: src
-                .non_negative(&f("time_since_launch_s"), time_since_launch_s)?,
+            time_since_launch_s: time_since_launch(
+                src,
+                &f("time_since_launch_s"),
+                time_since_launch_s,
+            )?,
             velocity,
         },
     })
+}
+
+/// A time since lift-off, 0 to [`MAX_TIME_SINCE_LAUNCH_S`].
+fn time_since_launch(src: &Source, field: &str, t: f64) -> Result<f64, ConfigError> {
+    src.within(field, t, 0.0, MAX_TIME_SINCE_LAUNCH_S, " s")
+}
+
+impl std::fmt::Display for VelocityFrame {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            VelocityFrame::Inertial => "inertial",
+            VelocityFrame::EarthRelative => "Earth-relative",
+        })
+    }
 }

@@ -9,6 +9,7 @@ use ascent_models::vehicle::{Stage, Vehicle, VehicleParams};
 
 use super::error::ConfigError;
 use super::initial::{InitialState, InitialStateDto, initial_state};
+use super::limits::MAX_MASS_KG;
 use super::monte_carlo::{MonteCarloDto, MonteCarloSettings, monte_carlo};
 use super::settings::{
     AtmosphereDto, AtmosphereSettings, ConstraintsDto, GuidanceDto, GuidanceSettings,
@@ -17,8 +18,9 @@ use super::settings::{
 };
 use super::site::{SiteConfig, load_site};
 use super::source::Source;
+use super::source::{limit_text, value_text};
 use super::target::{TargetDto, TargetSpec, target_from_dto};
-use super::vehicle::{VehicleConfig, load_vehicle, referenced};
+use super::vehicle::{VehicleConfig, check_burn_time, load_vehicle, referenced};
 
 /// Which branch of the launch-azimuth formula (§3.2 eq. (1)) a mission uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -169,13 +171,15 @@ pub fn load_mission(src: &Source) -> Result<MissionConfig, ConfigError> {
         }
         Some(m) => {
             let lo = stacked - last_prop;
-            if !(m.is_finite() && m > lo) {
+            if !(m.is_finite() && m > lo && m <= MAX_MASS_KG) {
                 return Err(src.invalid(
                     "initial_mass_kg",
-                    m,
+                    value_text(m),
                     format!(
                         "> {lo:.2} kg (the stack without last-stage propellant; the \
-                         difference from {stacked:.2} kg is taken from that propellant)"
+                         difference from {stacked:.2} kg is taken from that propellant) and \
+                         <= {} kg",
+                        limit_text(MAX_MASS_KG)
                     ),
                 ));
             }
@@ -202,6 +206,20 @@ pub fn load_mission(src: &Source) -> Result<MissionConfig, ConfigError> {
         true
     });
     let model = effective_vehicle(src, &vehicle.model, initial_mass_kg - stacked, enforce)?;
+    if let Some(last) = model.stages().last() {
+        check_burn_time(src, "initial_mass_kg", last).map_err(|e| match e {
+            ConfigError::Invalid { site, value, allowed, .. } => ConfigError::Invalid {
+                site,
+                field: "initial_mass_kg".into(),
+                value: format!(
+                    "{} (the last stage's load becomes {value})",
+                    value_text(initial_mass_kg)
+                ),
+                allowed,
+            },
+            other => other,
+        })?;
+    }
     Ok(MissionConfig {
         name: dto.name,
         description: dto.description,

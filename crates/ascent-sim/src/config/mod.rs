@@ -11,30 +11,38 @@
 //! `aero`) are relative to the directory of the file that names them.
 //!
 //! Every failure is a [`ConfigError`] naming file, line:column, field path, value and allowed
-//! range. Nothing here panics on any input. Full format: `docs/mission-format.md`.
+//! range. Nothing here panics on any input, and the work done is bounded on any input: files
+//! are read only when they are regular files of at most [`limits::MAX_FILE_BYTES`], and every
+//! mass, thrust, time, area and list length has an upper bound ([`limits`]). Full format:
+//! `docs/mission-format.md`.
 //!
 //! ## Kind detection
 //! [`detect_kind`] uses the top-level struct name when written (`Mission(`, `Vehicle(`,
-//! `LaunchSite(`, `AeroTable(`), otherwise a distinguishing top-level field: `target` →
-//! mission, `stages` → vehicle, `c_a` → aero table, `pairs` → wind library
-//! ([`crate::wind_library`]), `latitude_deg` → launch site.
+//! `LaunchSite(`, `AeroTable(`, `WindLibrary(`), otherwise a distinguishing top-level field:
+//! `target` / `initial_state` → mission, `stages` → vehicle, `c_a` / `mach` → aero table,
+//! `pairs` → wind library ([`crate::wind_library`]), `latitude_deg` → launch site.
 
 pub mod aero;
 pub mod error;
 pub mod initial;
+pub mod limits;
 pub mod locate;
 pub mod mission;
 pub mod monte_carlo;
+mod ron_message;
 pub mod settings;
 pub mod site;
 pub mod source;
 pub mod target;
 pub mod vehicle;
 
+#[cfg(test)]
+pub(crate) mod tests;
+
 use std::path::Path;
 
 pub use aero::{AeroConfig, load_aero};
-pub use error::{ConfigError, Location, Site};
+pub use error::{ConfigError, Location, Refusal, Site};
 pub use initial::{InitialState, VelocityFrame};
 pub use mission::{MissionConfig, load_mission};
 pub use monte_carlo::{Dispersion, DispersionParameter, DispersionScale, MonteCarloSettings};
@@ -46,7 +54,7 @@ pub use source::{SCHEMA_VERSION, Source};
 pub use target::{ElementTargets, TargetSpec, TargetSummary};
 pub use vehicle::{VehicleConfig, load_vehicle};
 
-/// The four configuration file kinds.
+/// The five configuration file kinds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FileKind {
     /// A mission (`Mission(`).
@@ -72,7 +80,27 @@ impl FileKind {
             FileKind::WindLibrary => "wind-library",
         }
     }
+
+    /// The kind in words with its article, for sentences: "an aero table", "a launch site".
+    pub fn with_article(&self) -> &'static str {
+        match self {
+            FileKind::Mission => "a mission",
+            FileKind::Vehicle => "a vehicle",
+            FileKind::Site => "a launch site",
+            FileKind::Aero => "an aero table",
+            FileKind::WindLibrary => "a wind library",
+        }
+    }
 }
+
+impl std::fmt::Display for FileKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// How many top-level field names an [`ConfigError::UnknownKind`] hint lists.
+const HINT_FIELDS: usize = 8;
 
 /// Tells the kind of a file from its top-level struct name or fields (module doc).
 pub fn detect_kind(src: &Source) -> Result<FileKind, ConfigError> {
@@ -101,7 +129,11 @@ pub fn detect_kind(src: &Source) -> Result<FileKind, ConfigError> {
             hint: match &src.map.struct_name {
                 Some(n) => format!("found struct name `{n}`"),
                 None if src.map.top_fields.is_empty() => "found no top-level fields".into(),
-                None => format!("found fields {}", src.map.top_fields.join(", ")),
+                None => {
+                    let shown = &src.map.top_fields[..src.map.top_fields.len().min(HINT_FIELDS)];
+                    let more = if src.map.top_fields.len() > HINT_FIELDS { ", …" } else { "" };
+                    format!("found fields {}{more}", shown.join(", "))
+                }
             },
         })
     }
@@ -131,13 +163,21 @@ pub fn load_any(path: &Path) -> Result<Loaded, ConfigError> {
         FileKind::Site => Loaded::Site(Box::new(load_site(&src)?)),
         FileKind::Aero => Loaded::Aero(Box::new(load_aero(&src)?)),
         FileKind::WindLibrary => {
-            Loaded::WindLibrary(Box::new(crate::wind_library::read_library(path)?))
+            Loaded::WindLibrary(Box::new(crate::wind_library::library_from_source(&src)?))
         }
     })
 }
 
-/// Loads a mission file (error [`ConfigError::UnknownKind`] is not raised: the file is parsed
-/// as a mission whatever it contains).
+/// Loads a mission file for the commands that need one (`plan`, `fly`).
+///
+/// A file recognisably of another kind (a vehicle, launch site, aero table or wind library,
+/// module doc "Kind detection") is refused with [`ConfigError::NotAMission`], which names
+/// what it is; a file of no recognisable kind is parsed as a mission, so that its errors are
+/// the mission parser's.
 pub fn load_mission_file(path: &Path) -> Result<MissionConfig, ConfigError> {
-    load_mission(&Source::read(path)?)
+    let src = Source::read(path)?;
+    match detect_kind(&src) {
+        Ok(FileKind::Mission) | Err(_) => load_mission(&src),
+        Ok(found) => Err(ConfigError::NotAMission { file: src.path.clone(), found }),
+    }
 }

@@ -7,6 +7,7 @@
 use serde::Deserialize;
 
 use super::error::ConfigError;
+use super::limits::{MAX_ABSOLUTE_DISPERSION, MAX_DISPERSIONS};
 use super::source::Source;
 
 /// A dispersed vehicle or model parameter. Stage indices count from 0 (first-burning stage).
@@ -69,7 +70,7 @@ pub enum DispersionScale {
 /// One dispersion as written.
 ///
 /// ```text
-/// sigma / half_width: > 0; < 1 when Relative
+/// sigma / half_width: > 0; < 1 when Relative, <= 1e10 when Absolute
 /// parameter stage index: < number of vehicle stages
 /// ```
 #[derive(Debug, Clone, Deserialize)]
@@ -86,7 +87,7 @@ pub struct DispersionDto {
 /// The Monte Carlo block as written.
 ///
 /// ```text
-/// runs: 1 to 100000; seed: any u64; dispersions: list (may be empty)
+/// runs: 1 to 100000; seed: any u64; dispersions: list of at most 1000 (may be empty)
 /// ```
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -131,6 +132,12 @@ pub fn monte_carlo(
     if !(1..=100_000).contains(&dto.runs) {
         return Err(src.invalid("monte_carlo.runs", dto.runs, "1 to 100000"));
     }
+    src.at_most_entries(
+        "monte_carlo.dispersions",
+        dto.dispersions.len(),
+        MAX_DISPERSIONS,
+        "dispersions",
+    )?;
     let mut out = Vec::with_capacity(dto.dispersions.len());
     for (k, d) in dto.dispersions.iter().enumerate() {
         let at = format!("monte_carlo.dispersions[{k}]");
@@ -139,7 +146,7 @@ pub fn monte_carlo(
         {
             return Err(src.invalid(
                 &format!("{at}.parameter"),
-                format!("{:?}", d.parameter),
+                d.parameter.to_string(),
                 format!("a stage index 0 to {}", n_stages.saturating_sub(1)),
             ));
         }
@@ -148,7 +155,7 @@ pub fn monte_carlo(
             DistributionDto::Uniform { half_width } => ("half_width", half_width),
         };
         let field = format!("{at}.distribution.{name}");
-        src.positive(&field, v)?;
+        src.positive_at_most(&field, v, MAX_ABSOLUTE_DISPERSION, "")?;
         if d.scale == DispersionScale::Relative && v >= 1.0 {
             return Err(src.invalid(&field, v, "< 1 (a fraction of the nominal value)"));
         }
@@ -159,4 +166,35 @@ pub fn monte_carlo(
         });
     }
     Ok(MonteCarloSettings { runs: dto.runs, seed: dto.seed, dispersions: out })
+}
+
+impl std::fmt::Display for DispersionParameter {
+    /// In words, stages numbered from 0 as in `stages[i]`: "vacuum thrust of stage 0".
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DispersionParameter::LiftoffMass => f.write_str("lift-off mass"),
+            DispersionParameter::BurnoutMass(s) => write!(f, "burnout mass of stage {s}"),
+            DispersionParameter::MassFlow(s) => write!(f, "mass flow of stage {s}"),
+            DispersionParameter::ThrustVac(s) => write!(f, "vacuum thrust of stage {s}"),
+            DispersionParameter::IspVac(s) => write!(f, "vacuum Isp of stage {s}"),
+            DispersionParameter::AxialForceCoefficient => {
+                f.write_str("axial-force coefficient C_A")
+            }
+            DispersionParameter::NormalForceCoefficient => {
+                f.write_str("normal-force coefficient C_N")
+            }
+        }
+    }
+}
+
+impl std::fmt::Display for DistributionDto {
+    /// In words: "Gaussian, sigma 0.003333", "uniform, half-width 0.01".
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DistributionDto::Gaussian { sigma } => write!(f, "Gaussian, sigma {sigma}"),
+            DistributionDto::Uniform { half_width } => {
+                write!(f, "uniform, half-width {half_width}")
+            }
+        }
+    }
 }

@@ -6,6 +6,7 @@
 use serde::Deserialize;
 
 use super::error::ConfigError;
+use super::limits::{MAX_Q_ALPHA_N_RAD_M2, MAX_Q_PA};
 use super::source::{Source, join};
 
 /// 1 psf·deg in N·rad/m²: 47.8803 Pa × 0.0174533 rad (report-notes.md, "psf-deg").
@@ -171,9 +172,10 @@ pub enum AccelerationDto {
 /// Path constraints as written. Omitted limits are not enforced.
 ///
 /// ```text
-/// q_alpha_max_n_rad_m2, q_alpha_max_with_winds_n_rad_m2: > 0 (N·rad/m²; 1 psf-deg = 0.835663)
+/// q_alpha_max_n_rad_m2, q_alpha_max_with_winds_n_rad_m2: > 0 and <= 1e6 (N·rad/m²;
+///     1 psf-deg = 0.835663)
 /// axial_acceleration_max: G0(x) with x 0.5 to 20, or MetersPerSecondSquared(a), a 4.9 to 196
-/// q_max_pa: > 0
+/// q_max_pa: > 0 and <= 1e6
 /// throttle_feedback_delta_s: 0.01 to 100, default 1 (δ of §4.7 eq. (51))
 /// ```
 #[derive(Debug, Clone, Deserialize)]
@@ -236,11 +238,25 @@ pub fn constraints(
     };
     let qa = d
         .q_alpha_max_n_rad_m2
-        .map(|v| src.positive(&join(at, "q_alpha_max_n_rad_m2"), v))
+        .map(|v| {
+            src.positive_at_most(
+                &join(at, "q_alpha_max_n_rad_m2"),
+                v,
+                MAX_Q_ALPHA_N_RAD_M2,
+                " N rad/m^2",
+            )
+        })
         .transpose()?;
     let qaw = d
         .q_alpha_max_with_winds_n_rad_m2
-        .map(|v| src.positive(&join(at, "q_alpha_max_with_winds_n_rad_m2"), v))
+        .map(|v| {
+            src.positive_at_most(
+                &join(at, "q_alpha_max_with_winds_n_rad_m2"),
+                v,
+                MAX_Q_ALPHA_N_RAD_M2,
+                " N rad/m^2",
+            )
+        })
         .transpose()?;
     let acc = match d.axial_acceleration_max {
         None => None,
@@ -251,7 +267,10 @@ pub fn constraints(
             Some(src.within(&join(at, "axial_acceleration_max"), a, 4.9, 196.0, " m/s^2")?)
         }
     };
-    let q = d.q_max_pa.map(|v| src.positive(&join(at, "q_max_pa"), v)).transpose()?;
+    let q = d
+        .q_max_pa
+        .map(|v| src.positive_at_most(&join(at, "q_max_pa"), v, MAX_Q_PA, " Pa"))
+        .transpose()?;
     let delta = match d.throttle_feedback_delta_s {
         Some(v) => src.within(&join(at, "throttle_feedback_delta_s"), v, 0.01, 100.0, " s")?,
         None => {
@@ -542,4 +561,22 @@ pub fn atmosphere(
         false
     });
     Ok(AtmosphereSettings { model, dispersions })
+}
+
+impl std::fmt::Display for SwitchDto {
+    /// In words; stages are numbered from 0 as in `stages[i]` and the `check` summary's
+    /// "stage i" sections: "at burnout of stage 0".
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SwitchDto::EndoOnly => f.write_str("endo only"),
+            SwitchDto::ExoOnly => f.write_str("exo only"),
+            SwitchDto::AtStageBurnout { stage } => write!(f, "at burnout of stage {stage}"),
+            SwitchDto::AtAltitude { altitude_m } => {
+                write!(f, "at altitude {:.3} km", altitude_m / 1000.0)
+            }
+            SwitchDto::AtTime { time_since_launch_s } => {
+                write!(f, "at t = {time_since_launch_s} s")
+            }
+        }
+    }
 }

@@ -104,3 +104,12 @@ fn site_from_dto(src: &Source, dto: SiteDto) -> Result<SiteConfig, ConfigError> 
         defaults,
     })
 }
+
+impl std::fmt::Display for LatitudeKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            LatitudeKind::Geodetic => "geodetic",
+            LatitudeKind::Geocentric => "geocentric",
+        })
+    }
+}

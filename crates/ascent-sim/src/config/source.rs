@@ -1,15 +1,21 @@
 //! One configuration file in memory: its path, text and [`FieldMap`]; RON deserialisation with
 //! the crate's options, the schema check, reference resolution and the range checks that turn a
 //! bad value into a [`ConfigError`] naming file, line, column, field, value and allowed range.
+//!
+//! Files are read only when they are regular files (not a directory, device, FIFO or socket)
+//! of at most [`MAX_FILE_BYTES`], through [`Read::take`] so that a file growing while it is
+//! read cannot exceed the limit either; a leading UTF-8 byte-order mark is dropped.
 
 use std::fmt::Display;
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use ascent_models::ModelError;
 use ron::extensions::Extensions;
 use serde::de::DeserializeOwned;
 
-use super::error::{ConfigError, Location, Site};
+use super::error::{ConfigError, Location, Refusal, Site};
+use super::limits::MAX_FILE_BYTES;
 use super::locate::FieldMap;
 
 /// The only `schema` version this build reads, for every file kind.
@@ -27,15 +33,27 @@ pub struct Source {
 }
 
 impl Source {
-    /// Reads `path`.
+    /// Reads `path` (module doc: regular files of at most [`MAX_FILE_BYTES`], UTF-8).
+    ///
+    /// # Errors
+    /// [`ConfigError::Io`] when the operating system cannot read it, [`ConfigError::Refused`]
+    /// when it is not a regular file, too large or not UTF-8.
     pub fn read(path: &Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| ConfigError::Io { file: path.to_path_buf(), source })?;
+        let text = read_text(path).map_err(|e| match e {
+            ReadFailure::Io(source) => ConfigError::Io { file: path.to_path_buf(), source },
+            ReadFailure::Refused(reason) => {
+                ConfigError::Refused { file: path.to_path_buf(), reason }
+            }
+        })?;
         Ok(Self::from_text(path, text))
     }
 
-    /// Wraps text already in memory (tests, `-` for standard input).
-    pub fn from_text(path: &Path, text: String) -> Self {
+    /// Wraps text already in memory (tests, `-` for standard input); a leading byte-order
+    /// mark is dropped.
+    pub fn from_text(path: &Path, mut text: String) -> Self {
+        if text.starts_with(BOM) {
+            text.drain(..BOM.len_utf8());
+        }
         let map = FieldMap::scan(&text);
         Self { path: path.to_path_buf(), text, map }
     }
@@ -82,7 +100,7 @@ impl Source {
             ConfigError::Parse {
                 site: Box::new(Site { file: self.path.clone(), location: Some(at) }),
                 field,
-                message: e.code.to_string(),
+                message: super::ron_message::describe(&e.code),
             }
         })
     }
@@ -120,17 +138,78 @@ impl Source {
 
     /// `v` finite and `> 0`.
     pub fn positive(&self, field: &str, v: f64) -> Result<f64, ConfigError> {
-        if v.is_finite() && v > 0.0 { Ok(v) } else { Err(self.invalid(field, v, "> 0")) }
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.invalid(field, value_text(v), "> 0"))
+        }
     }
 
     /// `v` finite and `≥ 0`.
     pub fn non_negative(&self, field: &str, v: f64) -> Result<f64, ConfigError> {
-        if v.is_finite() && v >= 0.0 { Ok(v) } else { Err(self.invalid(field, v, ">= 0")) }
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.invalid(field, value_text(v), ">= 0"))
+        }
+    }
+
+    /// `v` finite, `> 0` and `<= max` (an upper bound of [`super::limits`]).
+    pub fn positive_at_most(
+        &self,
+        field: &str,
+        v: f64,
+        max: f64,
+        unit: &str,
+    ) -> Result<f64, ConfigError> {
+        if v.is_finite() && v > 0.0 && v <= max {
+            Ok(v)
+        } else {
+            Err(self.invalid(field, value_text(v), format!("> 0 and <= {}{unit}", limit_text(max))))
+        }
+    }
+
+    /// `v` finite, `≥ 0` and `<= max` (an upper bound of [`super::limits`]).
+    pub fn non_negative_at_most(
+        &self,
+        field: &str,
+        v: f64,
+        max: f64,
+        unit: &str,
+    ) -> Result<f64, ConfigError> {
+        if v.is_finite() && (0.0..=max).contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.invalid(
+                field,
+                value_text(v),
+                format!(">= 0 and <= {}{unit}", limit_text(max)),
+            ))
+        }
+    }
+
+    /// A list of at most `max` entries (`what` names them: "stages", "points").
+    pub fn at_most_entries(
+        &self,
+        field: &str,
+        n: usize,
+        max: usize,
+        what: &str,
+    ) -> Result<(), ConfigError> {
+        if n <= max {
+            Ok(())
+        } else {
+            Err(self.invalid(field, format!("{n} {what}"), format!("at most {max} {what}")))
+        }
     }
 
     /// `v` finite.
     pub fn finite(&self, field: &str, v: f64) -> Result<f64, ConfigError> {
-        if v.is_finite() { Ok(v) } else { Err(self.invalid(field, v, "a finite number")) }
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.invalid(field, value_text(v), "a finite number"))
+        }
     }
 
     /// `lo ≤ v ≤ hi` (closed interval), with the unit for the message.
@@ -145,7 +224,7 @@ impl Source {
         if v.is_finite() && (lo..=hi).contains(&v) {
             Ok(v)
         } else {
-            Err(self.invalid(field, v, format!("{lo} to {hi}{unit}")))
+            Err(self.invalid(field, value_text(v), format!("{lo} to {hi}{unit}")))
         }
     }
 
@@ -161,9 +240,90 @@ impl Source {
         if v.is_finite() && v > lo && v < hi {
             Ok(v)
         } else {
-            Err(self.invalid(field, v, format!("strictly between {lo} and {hi}{unit}")))
+            Err(self.invalid(field, value_text(v), format!("strictly between {lo} and {hi}{unit}")))
         }
     }
+}
+
+/// The UTF-8 byte-order mark, dropped from the start of a file.
+const BOM: char = '\u{feff}';
+
+/// Why [`read_text`] failed.
+#[derive(Debug)]
+pub(crate) enum ReadFailure {
+    /// The operating system refused (no such file, permission, …).
+    Io(std::io::Error),
+    /// The file is not one this layer reads.
+    Refused(Refusal),
+}
+
+/// What a non-regular file is, in words.
+fn file_type_words(t: &std::fs::FileType) -> &'static str {
+    if t.is_dir() {
+        return "a directory";
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_char_device() {
+            return "a character device";
+        }
+        if t.is_block_device() {
+            return "a block device";
+        }
+        if t.is_fifo() {
+            return "a named pipe";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    "not a regular file"
+}
+
+/// Reads a regular file of at most [`MAX_FILE_BYTES`] as UTF-8 text (module doc).
+pub(crate) fn read_text(path: &Path) -> Result<String, ReadFailure> {
+    // Looked at before opening: opening a FIFO would block until a writer appears.
+    let meta = std::fs::metadata(path).map_err(ReadFailure::Io)?;
+    if !meta.is_file() {
+        return Err(ReadFailure::Refused(Refusal::NotRegular {
+            what: file_type_words(&meta.file_type()),
+        }));
+    }
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(ReadFailure::Refused(Refusal::TooLarge));
+    }
+    let file = std::fs::File::open(path).map_err(ReadFailure::Io)?;
+    // The path may name another file by now; the handle's own type is what is read.
+    let opened = file.metadata().map_err(ReadFailure::Io)?;
+    if !opened.is_file() {
+        return Err(ReadFailure::Refused(Refusal::NotRegular {
+            what: file_type_words(&opened.file_type()),
+        }));
+    }
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(ReadFailure::Io)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(ReadFailure::Refused(Refusal::TooLarge));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        ReadFailure::Refused(Refusal::NotUtf8 { offset: e.utf8_error().valid_up_to() })
+    })
+}
+
+/// A value for messages: as written for ordinary magnitudes, `1e300` rather than 301 digits
+/// for very large or very small ones.
+pub fn value_text(x: f64) -> String {
+    if x.is_finite() && x != 0.0 && (x.abs() >= 1e9 || x.abs() < 1e-4) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A limit for messages: `1e7` rather than `10000000` for large values.
+pub fn limit_text(x: f64) -> String {
+    if x.abs() >= 1e5 { format!("{x:e}") } else { format!("{x}") }
 }
 
 /// Joins a field path prefix and a field name: `join("stages[1]", "dry_mass_kg")`.

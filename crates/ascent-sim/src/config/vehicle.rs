@@ -5,6 +5,11 @@
 //! (dry mass dropped) at its burnout, as in the report's staged vehicles (§6.1 "staged launch
 //! vehicles", §11.1, §12). The mass flow of an engine is ṁ = T_vac / (g₀ I_sp,vac) with the
 //! vehicle's own g₀ (report-notes.md, "Two mass-flow conventions").
+//!
+//! Every mass, thrust, time, area and count is bounded above ([`super::limits`]): masses at
+//! most 1e7 kg (also the lift-off mass), one engine's thrust at most 1e8 N, a stage's nominal
+//! burn at most 10,000 s, so that every figure of the `check` summary is computed with a
+//! bounded amount of work.
 
 use ascent_models::propulsion::{
     CurveInterpolation, CurveMassFlow, Engine, EngineParams, Propulsion, ThrustCurve,
@@ -18,7 +23,12 @@ use serde::Deserialize;
 
 use super::aero::{AeroConfig, load_aero};
 use super::error::ConfigError;
-use super::source::{Source, join};
+use super::limits::{
+    MAX_BOOSTER_GROUPS, MAX_BURN_TIME_S, MAX_COAST_S, MAX_CURVE_POINTS, MAX_ENGINE_COUNT,
+    MAX_ENGINE_GROUPS, MAX_EXIT_AREA_M2, MAX_JETTISONS, MAX_MASS_KG, MAX_STAGES, MAX_THRUST_NEWTON,
+    MAX_VEHICLE_CURVE_POINTS,
+};
+use super::source::{Source, join, limit_text, value_text};
 
 /// Standard gravity g₀ = 9.80665 m/s², the default g₀ of the mass-flow equation.
 pub const G0_DEFAULT_M_S2: f64 = ascent_models::earth::G0_STANDARD_M_S2;
@@ -314,13 +324,31 @@ pub fn load_vehicle(src: &Source) -> Result<VehicleConfig, ConfigError> {
     if src.map.location_of("g0_m_s2").is_none() {
         defaults.push(format!("g0_m_s2 = {G0_DEFAULT_M_S2}"));
     }
-    let payload = src.non_negative("payload_mass_kg", dto.payload_mass_kg)?;
+    let payload =
+        src.non_negative_at_most("payload_mass_kg", dto.payload_mass_kg, MAX_MASS_KG, " kg")?;
     if src.map.location_of("payload_mass_kg").is_none() {
         defaults.push("payload_mass_kg = 0".into());
     }
     if dto.stages.is_empty() {
         return Err(src.invalid("stages", "[]", "at least 1 stage"));
     }
+    src.at_most_entries("stages", dto.stages.len(), MAX_STAGES, "stages")?;
+    let curve_points = |e: &EngineDto| match e {
+        EngineDto::Solid { thrust_curve, .. } => thrust_curve.time_s.len(),
+        EngineDto::Liquid { .. } => 0,
+    };
+    let n_points: usize = dto
+        .stages
+        .iter()
+        .flat_map(|s| s.engines.iter().chain(s.boosters.iter().map(|b| &b.engine)))
+        .map(curve_points)
+        .sum();
+    src.at_most_entries(
+        "stages",
+        n_points,
+        MAX_VEHICLE_CURVE_POINTS,
+        "thrust-curve points in all motors",
+    )?;
     let mut stages = Vec::with_capacity(dto.stages.len());
     let mut stage_aero = Vec::with_capacity(dto.stages.len());
     for (i, s) in dto.stages.into_iter().enumerate() {
@@ -332,6 +360,14 @@ pub fn load_vehicle(src: &Source) -> Result<VehicleConfig, ConfigError> {
         "stages",
         Vehicle::new(VehicleParams { name: dto.name.clone(), stages, payload_mass_kg: payload }),
     )?;
+    let liftoff = model.liftoff_mass_kg();
+    if liftoff > MAX_MASS_KG {
+        return Err(src.invalid(
+            "stages",
+            format!("a lift-off mass of {liftoff:.6e} kg"),
+            format!("a lift-off mass <= {} kg", limit_text(MAX_MASS_KG)),
+        ));
+    }
     Ok(VehicleConfig {
         name: dto.name,
         description: dto.description,
@@ -351,11 +387,24 @@ fn stage(
     g0: f64,
     defaults: &mut Vec<String>,
 ) -> Result<(Stage, Option<AeroConfig>), ConfigError> {
-    let dry = src.positive(&join(at, "dry_mass_kg"), s.dry_mass_kg)?;
-    let prop = src.positive(&join(at, "propellant_mass_kg"), s.propellant_mass_kg)?;
+    let dry = src.positive_at_most(&join(at, "dry_mass_kg"), s.dry_mass_kg, MAX_MASS_KG, " kg")?;
+    let prop = src.positive_at_most(
+        &join(at, "propellant_mass_kg"),
+        s.propellant_mass_kg,
+        MAX_MASS_KG,
+        " kg",
+    )?;
     if s.engines.is_empty() {
         return Err(src.invalid(&join(at, "engines"), "[]", "at least 1 engine"));
     }
+    src.at_most_entries(&join(at, "engines"), s.engines.len(), MAX_ENGINE_GROUPS, "engine groups")?;
+    src.at_most_entries(
+        &join(at, "boosters"),
+        s.boosters.len(),
+        MAX_BOOSTER_GROUPS,
+        "booster groups",
+    )?;
+    src.at_most_entries(&join(at, "jettisons"), s.jettisons.len(), MAX_JETTISONS, "jettisons")?;
     let n_groups = s.engines.len();
     let mut engines = Vec::with_capacity(n_groups);
     for (j, e) in s.engines.into_iter().enumerate() {
@@ -378,9 +427,11 @@ fn stage(
         }
         Some(StagingDto::AtBurnout) => StagingEvent::AtBurnout,
         Some(StagingDto::AtTime { time_since_stage_ignition_s }) => StagingEvent::AtTime {
-            time_since_stage_ignition_s: src.positive(
+            time_since_stage_ignition_s: src.positive_at_most(
                 &join(at, "staging.time_since_stage_ignition_s"),
                 time_since_stage_ignition_s,
+                MAX_BURN_TIME_S,
+                " s",
             )?,
         },
     };
@@ -391,19 +442,32 @@ fn stage(
         }
         Some(CoastDto::None) => Coast::None,
         Some(CoastDto::Fixed { duration_s }) => Coast::Fixed {
-            duration_s: src.positive(&join(at, "coast_after.duration_s"), duration_s)?,
+            duration_s: src.positive_at_most(
+                &join(at, "coast_after.duration_s"),
+                duration_s,
+                MAX_COAST_S,
+                " s",
+            )?,
         },
         Some(CoastDto::Free { min_duration_s, max_duration_s }) => {
-            let min = src.non_negative(&join(at, "coast_after.min_duration_s"), min_duration_s)?;
+            let min = src.non_negative_at_most(
+                &join(at, "coast_after.min_duration_s"),
+                min_duration_s,
+                MAX_COAST_S,
+                " s",
+            )?;
             let max = max_duration_s
                 .map(|m| {
-                    if m.is_finite() && m >= min {
+                    if m.is_finite() && m >= min && m <= MAX_COAST_S {
                         Ok(m)
                     } else {
                         Err(src.invalid(
                             &join(at, "coast_after.max_duration_s"),
                             m,
-                            format!(">= min_duration_s = {min}"),
+                            format!(
+                                ">= min_duration_s = {min} and <= {} s",
+                                limit_text(MAX_COAST_S)
+                            ),
                         ))
                     }
                 })
@@ -414,8 +478,18 @@ fn stage(
     let mut boosters = Vec::with_capacity(s.boosters.len());
     for (j, b) in s.boosters.into_iter().enumerate() {
         let ba = format!("{at}.boosters[{j}]");
-        let inert = src.non_negative(&join(&ba, "inert_mass_kg"), b.inert_mass_kg)?;
-        let b_prop = src.positive(&join(&ba, "propellant_mass_kg"), b.propellant_mass_kg)?;
+        let inert = src.non_negative_at_most(
+            &join(&ba, "inert_mass_kg"),
+            b.inert_mass_kg,
+            MAX_MASS_KG,
+            " kg",
+        )?;
+        let b_prop = src.positive_at_most(
+            &join(&ba, "propellant_mass_kg"),
+            b.propellant_mass_kg,
+            MAX_MASS_KG,
+            " kg",
+        )?;
         let group = engine(src, &join(&ba, "engine"), b.engine, b_prop, g0, defaults)?;
         let drop = match b.drop {
             None => {
@@ -424,9 +498,11 @@ fn stage(
             }
             Some(BoosterDropDto::AtBurnout) => BoosterDrop::AtBurnout,
             Some(BoosterDropDto::AtTime { time_since_stage_ignition_s }) => BoosterDrop::AtTime {
-                time_since_stage_ignition_s: src.positive(
+                time_since_stage_ignition_s: src.positive_at_most(
                     &join(&ba, "drop.time_since_stage_ignition_s"),
                     time_since_stage_ignition_s,
+                    MAX_BURN_TIME_S,
+                    " s",
                 )?,
             },
         };
@@ -444,10 +520,12 @@ fn stage(
         let ja = format!("{at}.jettisons[{j}]");
         jettisons.push(Jettison {
             name: x.name,
-            mass_kg: src.positive(&join(&ja, "mass_kg"), x.mass_kg)?,
-            time_since_stage_ignition_s: src.positive(
+            mass_kg: src.positive_at_most(&join(&ja, "mass_kg"), x.mass_kg, MAX_MASS_KG, " kg")?,
+            time_since_stage_ignition_s: src.positive_at_most(
                 &join(&ja, "time_since_stage_ignition_s"),
                 x.time_since_stage_ignition_s,
+                MAX_BURN_TIME_S,
+                " s",
             )?,
         });
     }
@@ -467,10 +545,30 @@ fn stage(
             coast_after,
         }),
     )?;
+    check_burn_time(src, at, &st)?;
     Ok((st, aero))
 }
 
-/// Loads a file referenced from `src` at `field`, wrapping its errors.
+/// A stage's nominal burn and staging time are at most [`MAX_BURN_TIME_S`]; the error names
+/// the propellant load (the burn of a liquid stage is its load over its mass flow).
+pub(crate) fn check_burn_time(src: &Source, at: &str, st: &Stage) -> Result<(), ConfigError> {
+    let t = st.burn_time_s().max(st.staging_time_s());
+    if t.is_finite() && t <= MAX_BURN_TIME_S {
+        return Ok(());
+    }
+    let field = join(at, "propellant_mass_kg");
+    Err(src.invalid(
+        &field,
+        format!(
+            "{} (a burn of {t:.6e} s at the nominal mass flow)",
+            value_text(st.propellant_mass_kg())
+        ),
+        format!("a load that burns in at most {} s", limit_text(MAX_BURN_TIME_S)),
+    ))
+}
+
+/// Loads a file referenced from `src` at `field`, wrapping its errors (a file refused before
+/// parsing gives [`ConfigError::RefusedReference`], which says why on the first line).
 pub(crate) fn referenced<T>(
     src: &Source,
     field: &str,
@@ -484,6 +582,12 @@ pub(crate) fn referenced<T>(
             field: field.to_string(),
             referenced: path.clone(),
             source,
+        },
+        ConfigError::Refused { reason, .. } => ConfigError::RefusedReference {
+            site: src.site(field),
+            field: field.to_string(),
+            referenced: path.clone(),
+            reason,
         },
         other => other,
     })?;
@@ -536,12 +640,15 @@ fn engine(
             throttle_min,
             throttle_max,
         } => {
-            if count == 0 {
-                return Err(src.invalid(&join(at, "count"), 0, ">= 1"));
-            }
-            let t = src.positive(&join(at, "thrust_vac_newton"), thrust_vac_newton)?;
+            engine_count(src, at, count)?;
+            let t = src.positive_at_most(
+                &join(at, "thrust_vac_newton"),
+                thrust_vac_newton,
+                MAX_THRUST_NEWTON,
+                " N",
+            )?;
             let isp = src.within(&join(at, "isp_vac_s"), isp_vac_s, 1.0, 2000.0, " s")?;
-            let ae = src.non_negative(&join(at, "exit_area_m2"), exit_area_m2)?;
+            let ae = exit_area(src, at, exit_area_m2)?;
             let tmax = src.within(&join(at, "throttle_max"), throttle_max, 0.0, 2.0, "")?;
             let tmin = src.within(&join(at, "throttle_min"), throttle_min, 0.0, tmax, "")?;
             if tmin <= 0.0 || tmax <= 0.0 {
@@ -575,11 +682,9 @@ fn engine(
             Ok(EngineGroup { name, count, propulsion: Propulsion::Liquid(engine) })
         }
         EngineDto::Solid { name, count, isp_vac_s, exit_area_m2, thrust_curve } => {
-            if count == 0 {
-                return Err(src.invalid(&join(at, "count"), 0, ">= 1"));
-            }
+            engine_count(src, at, count)?;
             let isp = src.within(&join(at, "isp_vac_s"), isp_vac_s, 1.0, 2000.0, " s")?;
-            let ae = src.non_negative(&join(at, "exit_area_m2"), exit_area_m2)?;
+            let ae = exit_area(src, at, exit_area_m2)?;
             let ca = join(at, "thrust_curve");
             let (time_s, f) = (&thrust_curve.time_s, &thrust_curve.thrust_vac_newton);
             if time_s.len() < 2 {
@@ -589,6 +694,7 @@ fn engine(
                     "at least 2 points",
                 ));
             }
+            src.at_most_entries(&join(&ca, "time_s"), time_s.len(), MAX_CURVE_POINTS, "points")?;
             if f.len() != time_s.len() {
                 return Err(src.invalid(
                     &join(&ca, "thrust_vac_newton"),
@@ -601,7 +707,7 @@ fn engine(
             }
             for i in 1..time_s.len() {
                 let field = format!("{ca}.time_s[{i}]");
-                src.finite(&field, time_s[i])?;
+                src.within(&field, time_s[i], 0.0, MAX_BURN_TIME_S, " s")?;
                 if time_s[i] <= time_s[i - 1] {
                     return Err(src.invalid(
                         &field,
@@ -611,7 +717,12 @@ fn engine(
                 }
             }
             for (i, &x) in f.iter().enumerate() {
-                src.non_negative(&format!("{ca}.thrust_vac_newton[{i}]"), x)?;
+                src.non_negative_at_most(
+                    &format!("{ca}.thrust_vac_newton[{i}]"),
+                    x,
+                    MAX_THRUST_NEWTON,
+                    " N",
+                )?;
             }
             let interpolation = match thrust_curve.interpolation {
                 None => {
@@ -635,7 +746,19 @@ fn engine(
             let curve = match thrust_curve.scaling {
                 Some(CurveScaling::ToStageImpulse) => {
                     let target = stage_propellant_kg / f64::from(count) * isp * g0;
-                    src.model(&ca, curve.rescaled_to_impulse(target))?
+                    let scaled = src.model(&ca, curve.rescaled_to_impulse(target))?;
+                    let peak = scaled.peak_vacuum_thrust_newton();
+                    if !(peak.is_finite() && peak <= MAX_THRUST_NEWTON) {
+                        return Err(src.invalid(
+                            &join(&ca, "scaling"),
+                            format!("ToStageImpulse (a scaled peak thrust of {peak:.6e} N)"),
+                            format!(
+                                "a scaling whose peak thrust is <= {} N",
+                                limit_text(MAX_THRUST_NEWTON)
+                            ),
+                        ));
+                    }
+                    scaled
                 }
                 Some(CurveScaling::None) => curve,
                 None => {
@@ -646,4 +769,18 @@ fn engine(
             Ok(EngineGroup { name, count, propulsion: Propulsion::Solid(curve) })
         }
     }
+}
+
+/// An engine-group count, 1 to [`MAX_ENGINE_COUNT`].
+fn engine_count(src: &Source, at: &str, count: u32) -> Result<(), ConfigError> {
+    if (1..=MAX_ENGINE_COUNT).contains(&count) {
+        Ok(())
+    } else {
+        Err(src.invalid(&join(at, "count"), count, format!("1 to {MAX_ENGINE_COUNT}")))
+    }
+}
+
+/// A nozzle exit area of one engine, 0 to [`MAX_EXIT_AREA_M2`].
+fn exit_area(src: &Source, at: &str, a: f64) -> Result<f64, ConfigError> {
+    src.non_negative_at_most(&join(at, "exit_area_m2"), a, MAX_EXIT_AREA_M2, " m^2")
 }

@@ -87,8 +87,7 @@ fn small_hand_written_library_loads() {
 
 #[test]
 fn errors_name_line_and_field() {
-    // Wrong length of one component: names the file, a line (the config locator currently
-    // resolves list items of structs only to the enclosing list, see the report), and the field.
+    // Wrong length of one component: names the file, the line of the field, and the field.
     let bad = SMALL.replace("actual: (east_m_s: [1.0, 2.0, 3.0]", "actual: (east_m_s: [1.0, 2.0]");
     let err = parse_text(&bad).unwrap_err();
     let e = err.to_string();
@@ -98,13 +97,19 @@ fn errors_name_line_and_field() {
     let bad = SMALL.replace("name: \"x\",", "name: \"x\", colour: 3,");
     let e = parse_text(&bad).unwrap_err().to_string();
     assert!(e.contains("bad.ron:3:") && e.contains("colour"), "{e}");
-    // A NaN-free but non-finite value is rejected by the profile (names the profile).
-    let bad = SMALL.replace(
-        "north_m_s: [0.0, 0.0, 0.0]),\n     actual",
-        "north_m_s: [0.0, inf, 0.0]),\n     actual",
-    );
-    let e = parse_text(&bad).unwrap_err().to_string();
-    assert!(e.contains("pairs[0].guidance") && e.contains("not a finite number"), "{e}");
+    // A non-finite value, and one past the physical bound, name the value's own path.
+    for v in ["inf", "NaN", "1000.0"] {
+        let bad = SMALL.replace(
+            "north_m_s: [0.0, 0.0, 0.0]),\n     actual",
+            &format!("north_m_s: [0.0, {v}, 0.0]),\n     actual"),
+        );
+        let e = parse_text(&bad).unwrap_err().to_string();
+        assert!(
+            e.contains("pairs[0].guidance.north_m_s[1] = ")
+                && e.contains("is out of range (allowed: -300 to 300 m/s)"),
+            "{e}"
+        );
+    }
     // Non-increasing grid.
     let bad = SMALL.replace("[0.0, 100.0, 200.0]", "[0.0, 100.0, 100.0]");
     let e = parse_text(&bad).unwrap_err().to_string();
