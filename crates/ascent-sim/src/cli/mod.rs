@@ -6,8 +6,8 @@
 //!
 //! Exit codes ([`EXIT_CODES_HELP`], printed by `ascent --help`): 0 success, 1 invalid input
 //! (every error printed), 2 usage error (bad arguments, missing paths; clap's own parse errors
-//! also exit 2), 3 the run failed (`plan::EXIT_RUN_FAILED`), 4 the result is infeasible
-//! ([`EXIT_INFEASIBLE`]).
+//! also exit 2), 3 the run could not finish (`plan::EXIT_RUN_FAILED`), 4 the mission cannot be
+//! flown as given ([`EXIT_INFEASIBLE`]).
 
 pub mod check;
 pub mod fly;
@@ -111,8 +111,8 @@ mod tests {
             "0  success",
             "1  invalid input",
             "2  usage error",
-            "3  the run failed",
-            "4  the result is infeasible",
+            "3  the run could not finish",
+            "4  the mission cannot be flown as given",
         ] {
             assert!(help.contains(line), "help lacks {line:?}:\n{help}");
         }
