@@ -28,6 +28,11 @@ pub struct CheckArgs {
     /// Print only errors and the final count.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Do not solve the open-loop optimum of exo- and endo-atmospheric missions (by default
+    /// `check` solves it, a few milliseconds to a second per mission, and reports a plan that
+    /// fails a physics check as a target that cannot be reached).
+    #[arg(long)]
+    pub no_solve: bool,
 }
 
 /// The outcome of checking one file.
@@ -132,15 +137,61 @@ pub fn collect_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
     collect(paths).map(|c| c.files)
 }
 
-/// Checks every file (never panics; each error becomes a message).
+/// Checks every file (never panics; each error becomes a message), solving the open-loop
+/// optimum of the missions that pass the pre-flight bounds ([`check_files_with`]).
 pub fn check_files(files: &[PathBuf]) -> Vec<FileOutcome> {
+    check_files_with(files, true)
+}
+
+/// [`check_files`], with the open-loop solve of each mission on or off.
+pub fn check_files_with(files: &[PathBuf], solve: bool) -> Vec<FileOutcome> {
     files
         .iter()
         .map(|f| FileOutcome {
             file: f.clone(),
-            result: load_any(f).map(|l| report_for(f, &l)).map_err(|e| e.to_string()),
+            result: load_any(f)
+                .map(|l| {
+                    let mut r = report_for(f, &l);
+                    if solve && let crate::config::Loaded::Mission(m) = &l {
+                        plan_verdict(&mut r, m);
+                    }
+                    r
+                })
+                .map_err(|e| e.to_string()),
         })
         .collect()
+}
+
+/// Solves the open-loop optimum of an exo- or endo-atmospheric mission whose pre-flight bounds
+/// pass, and records its physics verdict: a plan below the empty stack, below the surface or
+/// off the target proves the target out of reach for this vehicle in the guidance model (the
+/// optimum is the best the vehicle can do). Linked missions are not solved yet.
+fn plan_verdict(r: &mut super::report::Report, m: &crate::config::MissionConfig) {
+    use crate::config::settings::SwitchDto;
+    let kind = m.phases.endo_exo_switch;
+    if !r.unreachable.is_empty() || !matches!(kind, SwitchDto::EndoOnly | SwitchDto::ExoOnly) {
+        return;
+    }
+    let verdict = if crate::setup::is_endo_mission(m) {
+        crate::run::plan_endo(m, &crate::run::FlyOptions::standard()).map(|p| p.verdict)
+    } else {
+        crate::run::plan(m).map(|p| p.verdict)
+    };
+    let row = match verdict {
+        Ok(v) if v.feasible() => format!(
+            "the open-loop optimum passes the physics checks (propellant margin {:.1} kg)",
+            v.propellant_margin_kg
+        ),
+        Ok(v) => {
+            let reason = v.reason().unwrap_or_default();
+            r.unreachable.push(format!("the open-loop optimum fails a physics check: {reason}"));
+            format!("fails: {reason}")
+        }
+        Err(e) => format!("the open-loop solve did not converge ({e}); `ascent plan` says more"),
+    };
+    if let Some(sec) = r.sections.iter_mut().find(|s| s.title.starts_with("feasibility")) {
+        sec.rows.push(("open-loop optimum".into(), row));
+    }
 }
 
 /// Runs `ascent check`; returns the exit code.
@@ -152,7 +203,7 @@ pub fn run(args: &CheckArgs) -> u8 {
             return EXIT_USAGE;
         }
     };
-    let outcomes = check_files(&collected.files);
+    let outcomes = check_files_with(&collected.files, !args.no_solve);
     let n_skipped = collected.skipped.len();
     let n_bad = outcomes.iter().filter(|o| o.result.is_err()).count();
     let n_unreachable = outcomes
@@ -187,8 +238,14 @@ pub fn run(args: &CheckArgs) -> u8 {
     } else {
         for o in &outcomes {
             match &o.result {
-                Ok(r) if !args.quiet => print!("{}", r.to_text()),
-                Ok(_) => {}
+                Ok(r) => {
+                    if !args.quiet {
+                        print!("{}", r.to_text());
+                    }
+                    for u in &r.unreachable {
+                        eprintln!("error: {}: cannot reach the target: {u}", o.file.display());
+                    }
+                }
                 Err(e) => eprintln!("error: {e}\n"),
             }
         }

@@ -159,7 +159,7 @@ pub fn report_for(file: &Path, loaded: &Loaded) -> Report {
 
 /// The pre-flight diagnosis as a section: the Δv bounds and the verdict.
 fn feasibility_section(d: &crate::feasibility::Diagnosis) -> Section {
-    let mut sec = Section::new("feasibility (necessary conditions, crate::feasibility)");
+    let mut sec = Section::new("feasibility");
     if let Some(b) = d.budget {
         sec.row(
             "dv needed",

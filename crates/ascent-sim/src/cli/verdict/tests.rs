@@ -172,3 +172,25 @@ fn a_good_plan_is_verified_in_the_full_dynamics() {
     assert!(v["flown"]["insertion_error"]["da_m"].as_f64().unwrap().abs() < 1.0, "{v}");
     assert_eq!(v["mission"], "exo-case-09");
 }
+
+#[test]
+fn check_proves_an_infeasible_optimum_out_of_reach() {
+    let d = temp_dir("check-x33-80t");
+    let vehicle = mutated(
+        &d,
+        "vehicles/x33-surrogate.ron",
+        &[("propellant_mass_kg: 108926.0", "propellant_mass_kg: 80000.0")],
+    );
+    let m = mutated(
+        &d,
+        "missions/endo/x33-i51.6.ron",
+        &[("\"../../vehicles/x33-surrogate.ron\"", &format!("\"{}\"", vehicle.display()))],
+    );
+    let out = crate::cli::check::check_files_with(std::slice::from_ref(&m), true);
+    let r = out[0].result.as_ref().expect("valid file");
+    assert_eq!(r.unreachable.len(), 1, "{r:?}");
+    assert!(r.unreachable[0].contains("not enough propellant"), "{:?}", r.unreachable);
+    // Without the solve, the bounds alone cannot tell.
+    let out = crate::cli::check::check_files_with(&[m], false);
+    assert!(out[0].result.as_ref().unwrap().unreachable.is_empty());
+}
