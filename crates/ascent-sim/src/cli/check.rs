@@ -182,6 +182,22 @@ fn plan_verdict(r: &mut super::report::Report, m: &crate::config::MissionConfig)
             "the open-loop optimum passes the physics checks (propellant margin {:.1} kg)",
             v.propellant_margin_kg
         ),
+        Ok(v)
+            if !m.enforce_last_stage_propellant
+                && v.violations
+                    .iter()
+                    .all(|x| matches!(x, crate::feasibility::Violation::BelowEmptyMass { .. })) =>
+        {
+            // The mission opts out of the last stage's propellant bound (the report's exo V&V
+            // cases): the shortfall is reported, and `plan`/`fly` call the result infeasible.
+            let reason = v.reason().unwrap_or_default();
+            let warning = format!(
+                "{reason}; the mission does not enforce the last stage's propellant (an algorithm \
+                 V&V case, not a flyable vehicle): `ascent plan` and `ascent fly` report it infeasible"
+            );
+            r.warnings.push(warning.clone());
+            format!("WARNING: {warning}")
+        }
         Ok(v) => {
             let reason = v.reason().unwrap_or_default();
             r.unreachable.push(format!("the open-loop optimum fails a physics check: {reason}"));
@@ -244,6 +260,9 @@ pub fn run(args: &CheckArgs) -> u8 {
                     }
                     for u in &r.unreachable {
                         eprintln!("error: {}: cannot reach the target: {u}", o.file.display());
+                    }
+                    for w in &r.warnings {
+                        eprintln!("warning: {}: {w}", o.file.display());
                     }
                 }
                 Err(e) => eprintln!("error: {e}\n"),

@@ -50,6 +50,8 @@ pub struct Report {
     /// For a mission: every proven reason it cannot reach its target
     /// ([`crate::feasibility::diagnose`]); empty otherwise.
     pub unreachable: Vec<String>,
+    /// Findings that do not make the file or the mission invalid (printed on stderr).
+    pub warnings: Vec<String>,
 }
 
 impl Report {
@@ -93,6 +95,7 @@ impl Report {
             "valid": true,
             "reachable": self.unreachable.is_empty(),
             "unreachable": self.unreachable,
+            "warnings": self.warnings,
             "sections": sections,
         })
     }
@@ -112,6 +115,7 @@ pub fn report_for(file: &Path, loaded: &Loaded) -> Report {
                 name: m.name.clone(),
                 sections,
                 unreachable: d.unreachable.iter().map(ToString::to_string).collect(),
+                warnings: Vec::new(),
             }
         }
         Loaded::Vehicle(v) => Report {
@@ -119,6 +123,7 @@ pub fn report_for(file: &Path, loaded: &Loaded) -> Report {
             kind: "vehicle",
             name: v.name.clone(),
             unreachable: Vec::new(),
+            warnings: Vec::new(),
             sections: {
                 let mut s = vehicle_sections(v, &v.model);
                 s.push(defaults_section(&v.defaults));
@@ -131,6 +136,7 @@ pub fn report_for(file: &Path, loaded: &Loaded) -> Report {
             name: s.name.clone(),
             sections: vec![site_section(s), defaults_section(&s.defaults)],
             unreachable: Vec::new(),
+            warnings: Vec::new(),
         },
         Loaded::Aero(a) => Report {
             file,
@@ -138,6 +144,7 @@ pub fn report_for(file: &Path, loaded: &Loaded) -> Report {
             name: a.name.clone(),
             sections: vec![aero_section(a)],
             unreachable: Vec::new(),
+            warnings: Vec::new(),
         },
         Loaded::WindLibrary(w) => {
             let mut sec = Section::new("wind library");
@@ -152,6 +159,7 @@ pub fn report_for(file: &Path, loaded: &Loaded) -> Report {
                 name: w.name.clone(),
                 sections: vec![sec],
                 unreachable: Vec::new(),
+                warnings: Vec::new(),
             }
         }
     }
