@@ -31,7 +31,10 @@ mod tests;
 
 use std::path::PathBuf;
 
-pub use fly::{DEFAULT_MAX_CONSECUTIVE_FAILURES, FlownArc, FlyOptions, FlyReport, PathLimits, fly};
+pub use fly::{
+    DEFAULT_CLI_MAX_WALL_S, DEFAULT_MAX_CONSECUTIVE_FAILURES, FlownArc, FlyOptions, FlyReport,
+    PathLimits, fly,
+};
 pub use fly_endo::{fly_endo, fly_endo_with_wind, resolve_wind};
 pub use insertion::{Insertion, InsertionErrors, insertion_errors};
 pub use output::{

@@ -63,6 +63,10 @@ pub struct FlyArgs {
     /// mission kind).
     #[arg(long, value_name = "N")]
     pub max_failures: Option<u32>,
+    /// Stop a flight that takes more than S seconds of wall-clock time (default 25; it then has
+    /// no result, exit 3).
+    #[arg(long, value_name = "S")]
+    pub max_wall_s: Option<f64>,
 }
 
 /// The endo attitude laws of `--attitude` ([`crate::guidance::AttitudeLaw`]).
@@ -260,6 +264,7 @@ pub fn execute(args: &FlyArgs) -> CliOutput {
         endo_wind_estimate: !args.no_wind_estimate,
         max_consecutive_failures: args.max_failures.or(standard.max_consecutive_failures),
         progress: true,
+        max_wall_s: Some(args.max_wall_s.unwrap_or(crate::run::DEFAULT_CLI_MAX_WALL_S)),
         ..standard
     };
     let report = match fly(&mission, &options) {

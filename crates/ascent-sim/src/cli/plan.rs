@@ -298,6 +298,7 @@ fn verification_flight(
         wind_library: args.wind_library.clone(),
         perfect_wind_knowledge: true,
         progress: true,
+        max_wall_s: Some(crate::run::DEFAULT_CLI_MAX_WALL_S),
         ..FlyOptions::standard()
     };
     match fly(mission, &options) {

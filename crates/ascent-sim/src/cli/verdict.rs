@@ -86,7 +86,12 @@ pub(crate) fn run_failure(mission: &MissionConfig, e: &RunError, d: &Diagnosis) 
 /// Whether a flight that did not insert failed for lack of a solution (the run failed) rather
 /// than for physics (the mission cannot be flown).
 pub(crate) fn run_failed(r: &FlyReport) -> bool {
-    matches!(r.outcome, FlightOutcome::GuidanceLost { .. } | FlightOutcome::TimeLimit)
+    matches!(
+        r.outcome,
+        FlightOutcome::GuidanceLost { .. }
+            | FlightOutcome::TimeLimit
+            | FlightOutcome::WallClockLimit { .. }
+    )
 }
 
 /// Records a verdict in the summary; `converged` becomes false when it fails.

@@ -169,6 +169,14 @@ pub struct SimOptions {
     /// finite, >= 0
     /// ```
     pub min_airspeed_m_s: f64,
+    /// Stop the flight (outcome `WallClockLimit`) once it has taken this much wall-clock time,
+    /// checked at every guidance cycle (`None`: never). A safety bound on the work of one run for
+    /// hostile or mistaken inputs, not part of the physics: a flight that reaches it has no
+    /// result, so no result ever depends on the machine's speed.
+    /// ```text
+    /// finite, > 0 if given
+    /// ```
+    pub wall_limit_s: Option<f64>,
 }
 
 impl SimOptions {
@@ -183,6 +191,7 @@ impl SimOptions {
             impact_altitude_m: 0.0,
             max_consecutive_failures: None,
             min_airspeed_m_s: 0.1,
+            wall_limit_s: None,
         }
     }
 

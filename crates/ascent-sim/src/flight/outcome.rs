@@ -10,7 +10,7 @@ use ascent_frames::OrbitalElements;
 use nalgebra::Vector3;
 
 /// Why the flight ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FlightOutcome {
     /// The guidance cut off the last stage (orbit insertion).
     Inserted,
@@ -24,6 +24,11 @@ pub enum FlightOutcome {
     GroundImpact,
     /// [`super::SimOptions::time_limit`] was reached.
     TimeLimit,
+    /// The run took more than [`super::SimOptions::wall_limit_s`] of wall-clock time.
+    WallClockLimit {
+        /// The limit, s.
+        limit_s: f64,
+    },
     /// More than [`super::SimOptions::max_consecutive_failures`] consecutive guidance failures.
     GuidanceLost {
         /// Consecutive failed cycles at the end.
@@ -49,6 +54,11 @@ impl std::fmt::Display for FlightOutcome {
             }),
             Self::GroundImpact => f.write_str("the vehicle hit the ground"),
             Self::TimeLimit => f.write_str("the flight-time limit was reached before insertion"),
+            Self::WallClockLimit { limit_s } => write!(
+                f,
+                "the run was stopped after {limit_s} s of wall-clock time, before insertion (the \
+                 work limit of one run)"
+            ),
             Self::GuidanceLost { consecutive_failures } => write!(
                 f,
                 "the guidance lost the solution ({consecutive_failures} consecutive guidance cycles \

@@ -98,6 +98,7 @@ struct Sim<'a> {
     trajectory: Trajectory,
     consecutive_failures: u32,
     outcome: Option<FlightOutcome>,
+    wall_start: std::time::Instant,
 }
 
 impl<'a> Sim<'a> {
@@ -146,6 +147,7 @@ impl<'a> Sim<'a> {
             trajectory: Trajectory::default(),
             consecutive_failures: 0,
             outcome: None,
+            wall_start: std::time::Instant::now(),
         })
     }
 
@@ -757,6 +759,13 @@ impl<'a> Sim<'a> {
                 self.next_guidance = self.t.next_multiple_after(self.t0, opts.guidance_period);
                 self.process_events();
                 self.notify(guidance);
+                if let Some(limit_s) = opts.wall_limit_s
+                    && self.outcome.is_none()
+                    && self.wall_start.elapsed().as_secs_f64() > limit_s
+                {
+                    self.outcome = Some(FlightOutcome::WallClockLimit { limit_s });
+                    self.phase = Phase::Finished;
+                }
             }
             if self.outcome.is_none() && self.t >= opts.time_limit {
                 self.outcome = Some(FlightOutcome::TimeLimit);

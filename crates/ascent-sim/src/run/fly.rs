@@ -25,6 +25,10 @@ use crate::setup::{CoastAfter, exo_setup};
 /// flying the last good command.
 pub const DEFAULT_MAX_CONSECUTIVE_FAILURES: u32 = 10;
 
+/// Wall-clock limit of one flight in the `ascent` CLI, s: about ten times the slowest shipped
+/// mission's flight (0.1–2 s), so that no input keeps the tool busy for minutes.
+pub const DEFAULT_CLI_MAX_WALL_S: f64 = 25.0;
+
 /// Options of [`fly`] beyond the mission file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlyOptions {
@@ -66,6 +70,12 @@ pub struct FlyOptions {
     /// Print a progress line on stderr for a flight that runs longer than
     /// 2 s of wall time, then every 2 s (the CLI; off for library callers).
     pub progress: bool,
+    /// Stop a flight that takes more than this wall-clock time, s (`None`: never; the CLI's
+    /// default is [`DEFAULT_CLI_MAX_WALL_S`]). The stopped flight has no result.
+    /// ```text
+    /// finite, > 0 if given
+    /// ```
+    pub max_wall_s: Option<f64>,
     /// Trajectory sample period, s (events are sampled too).
     /// ```text
     /// finite, > 0
@@ -93,6 +103,7 @@ impl FlyOptions {
             endo_wind_estimate: true,
             max_consecutive_failures: Some(DEFAULT_MAX_CONSECUTIVE_FAILURES),
             progress: false,
+            max_wall_s: None,
             endo_nodes: None,
             sample_period_s: 1.0,
             max_flight_s: 3600.0,
@@ -114,6 +125,11 @@ impl FlyOptions {
         }
         if !(self.sample_period_s.is_finite() && self.sample_period_s > 0.0) {
             return bad("sample_period_s", self.sample_period_s, "finite, > 0");
+        }
+        if let Some(w) = self.max_wall_s
+            && !(w.is_finite() && w > 0.0)
+        {
+            return bad("max_wall_s", w, "finite, > 0");
         }
         if !(self.max_flight_s.is_finite() && self.max_flight_s > 0.0) {
             return bad("max_flight_s", self.max_flight_s, "finite, > 0");
@@ -351,6 +367,7 @@ pub(super) fn sim_options(
         impact_altitude_m: 0.0,
         max_consecutive_failures: options.max_consecutive_failures,
         min_airspeed_m_s: 0.1,
+        wall_limit_s: options.max_wall_s,
     };
     Ok((sim, period_s))
 }

@@ -293,6 +293,7 @@ fn outcome_words(r: &FlyReport) -> String {
         O::LastStageBurnout { .. } => r.outcome.to_string(),
         O::GroundImpact => "impact".into(),
         O::TimeLimit => "time limit".into(),
+        O::WallClockLimit { .. } => r.outcome.to_string(),
         O::GuidanceLost { consecutive_failures } => {
             format!("guidance lost after {consecutive_failures} failed cycles")
         }
@@ -500,6 +501,9 @@ fn not_inserted_cause(outcome: FlightOutcome) -> String {
         },
         FlightOutcome::GroundImpact => "ground impact".into(),
         FlightOutcome::TimeLimit => "time limit reached".into(),
+        FlightOutcome::WallClockLimit { limit_s } => {
+            format!("stopped after {limit_s} s of wall time")
+        }
         FlightOutcome::GuidanceLost { consecutive_failures } => {
             format!("guidance lost after {consecutive_failures} consecutive failed cycles")
         }

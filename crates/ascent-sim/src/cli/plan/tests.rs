@@ -85,6 +85,7 @@ fn fly_json_has_the_required_keys_and_out_writes_files() {
         attitude: None,
         no_wind_estimate: false,
         max_failures: None,
+        max_wall_s: None,
     };
     let out = fly_execute(&args);
     assert_eq!(out.code, EXIT_OK, "{out:?}");
@@ -122,6 +123,7 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         attitude: None,
         no_wind_estimate: false,
         max_failures: None,
+        max_wall_s: None,
     });
     assert_eq!(endo.code, EXIT_INVALID, "{endo:?}");
     assert!(
@@ -141,6 +143,7 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         attitude: None,
         no_wind_estimate: false,
         max_failures: None,
+        max_wall_s: None,
     });
     assert_eq!(bad_hold.code, EXIT_INVALID, "{bad_hold:?}");
 }
@@ -160,6 +163,7 @@ fn fly_library_pair_0(perfect_wind: bool) -> serde_json::Value {
         attitude: None,
         no_wind_estimate: false,
         max_failures: None,
+        max_wall_s: None,
     });
     assert_eq!(out.code, EXIT_OK, "{out:?}");
     json_of(&out)

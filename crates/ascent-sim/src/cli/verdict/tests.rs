@@ -59,6 +59,7 @@ fn fly_args(mission: PathBuf) -> FlyArgs {
         attitude: None,
         no_wind_estimate: false,
         max_failures: None,
+        max_wall_s: None,
     }
 }
 
