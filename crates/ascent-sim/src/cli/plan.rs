@@ -289,16 +289,18 @@ pub fn endo_plan_text(r: &EndoPlanReport, files: &[String]) -> String {
 
 /// The verification flight of a plan: the mission flown in closed loop through the full
 /// dynamics with the plan's environment (calm, or the wind pair's told profile flown as told).
+/// It gets what is left of the CLI's wall-clock limit after the solve (at least 2 s).
 fn verification_flight(
     args: &PlanArgs,
     mission: &MissionConfig,
+    solve_wall_s: f64,
 ) -> (Option<crate::run::FlyReport>, Verdict) {
     let options = FlyOptions {
         wind_pair: args.wind_pair,
         wind_library: args.wind_library.clone(),
         perfect_wind_knowledge: true,
         progress: true,
-        max_wall_s: Some(crate::run::DEFAULT_CLI_MAX_WALL_S),
+        max_wall_s: Some((crate::run::DEFAULT_CLI_MAX_WALL_S - solve_wall_s).max(2.0)),
         ..FlyOptions::standard()
     };
     match fly(mission, &options) {
@@ -361,8 +363,9 @@ struct Checked {
 }
 
 impl Checked {
-    fn new(args: &PlanArgs, mission: &MissionConfig, model: Verdict) -> Self {
-        let flown = (!args.no_fly && model.feasible()).then(|| verification_flight(args, mission));
+    fn new(args: &PlanArgs, mission: &MissionConfig, model: Verdict, solve_wall_s: f64) -> Self {
+        let flown = (!args.no_fly && model.feasible())
+            .then(|| verification_flight(args, mission, solve_wall_s));
         Self { model, flown }
     }
 
@@ -424,7 +427,7 @@ fn execute_endo(args: &PlanArgs, mission: &MissionConfig, diag: &Diagnosis) -> C
     };
     let table = report.table();
     let model = report.verdict.clone();
-    let checked = Checked::new(args, mission, model);
+    let checked = Checked::new(args, mission, model, report.wall_time_s);
     let mut summary = report.summary();
     summary.mission = Some(mission.name.clone());
     summary.target = Some(mission.target.mode_name().into());
@@ -494,7 +497,7 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
         Err(e) => return verdict::run_failure(&mission, &e, &diag),
     };
     let model = report.verdict.clone();
-    let checked = Checked::new(args, &mission, model);
+    let checked = Checked::new(args, &mission, model, report.wall_time_s);
     let mut summary = report.summary();
     summary.mission = Some(mission.name.clone());
     summary.target = Some(mission.target.mode_name().into());
