@@ -236,10 +236,14 @@ impl FlyReport {
         };
         let mut v = check_result(mission, &facts, &InsertionTolerance::standard());
         if !self.inserted {
-            v.violations.insert(
-                0,
-                Violation::NotInserted { why: self.outcome.to_string(), t_s: self.final_state.t_s },
-            );
+            let mut why = self.outcome.to_string();
+            if let Some(dv) = self.insertion_error.dv_m_s.filter(|dv| *dv < 0.0) {
+                why = format!(
+                    "{why}, {:.0} m/s short of the target speed (V = {:.0} m/s)",
+                    -dv, self.insertion.speed_m_s
+                );
+            }
+            v.violations.insert(0, Violation::NotInserted { why, t_s: self.final_state.t_s });
         }
         self.converged &= v.feasible();
         self.verdict = v;
