@@ -26,6 +26,20 @@
 //! Both stop on the same conditions (‖E‖₂ ≤ Newton tolerance, |J − J*| ≤ energy tolerance) on
 //! the same equations, so they return the same extremal to those tolerances.
 //!
+//! # Mesh sequencing
+//! A cold start on a fine mesh (more than [`COLD_COARSE_INTERVALS`] intervals by default,
+//! [`FinalTimeOptions::cold_coarse_intervals`]) runs its continuation and secant on the coarse
+//! mesh, then carries the coarse extremal onto the fine mesh: re-meshed at its t_f
+//! (interpolation of the nodes, [`Solution::remesh`]) and refined by one bordered warm Newton
+//! run on (Y, t_f) ([`refine_mesh`]). The coarse extremal differs from the fine one by the
+//! §5.1 scheme's O(h²) error only (≈ 3 kg in m_f and 0.02 s in t_f from 100 to 800 intervals),
+//! well inside the bordered run's region of convergence, so the fine mesh sees a few Newton
+//! steps instead of the whole continuation (≈ 150 iterations, most of them with fresh
+//! Jacobians and line-search halvings at 800 intervals: `docs/benchmarks.md`, "Cold solve at
+//! scale"). It converges to the same discrete extremal as the plain cold start, to the solver's
+//! tolerances. Cold starts on up to [`COLD_COARSE_INTERVALS`] intervals (the closed loop's 30,
+//! the missions' default 100) are not affected.
+//!
 //! Multi-stage vehicles: all phases but the last have known burn times (they are on mesh
 //! nodes); only the last burn changes with t_f. Every t_f after the first is warm-started from
 //! the previous solution re-meshed onto the new interval (ε = 1), with the LU factors of the
@@ -82,12 +96,18 @@ pub struct FinalTimeOptions {
     /// Node density of every mesh of the search (cold start and warm re-meshes; `None`:
     /// uniform per phase piece, [`Mesh::new`]).
     pub mesh_grading: Option<MeshGrading>,
+    /// Mesh sequencing of a cold start ("Mesh sequencing" in the module doc): with
+    /// `Some(m_c)` and m_c < [`Self::n_intervals`], the continuation and the secant run on
+    /// m_c intervals and their extremal is carried onto the requested mesh by one bordered
+    /// warm run ([`refine_mesh`]). `None`, or m_c ≥ M: the cold start runs on M intervals.
+    pub cold_coarse_intervals: Option<usize>,
 }
 
 impl FinalTimeOptions {
     /// Tolerance 1e-9, 20 iterations, `n_intervals` intervals, steps ≤ 20 % of the time to go,
     /// [`FinalTimeMethod::Bordered`] for warm starts and [`FinalTimeMethod::Secant`] for cold
-    /// starts (module doc).
+    /// starts (module doc), cold starts on more than [`COLD_COARSE_INTERVALS`] intervals
+    /// sequenced through that mesh.
     pub fn auto(n_intervals: usize) -> Self {
         Self {
             energy_tolerance_nd: 1e-9,
@@ -98,9 +118,14 @@ impl FinalTimeOptions {
             warm_method: FinalTimeMethod::Bordered,
             cold_method: FinalTimeMethod::Secant,
             mesh_grading: None,
+            cold_coarse_intervals: Some(COLD_COARSE_INTERVALS),
         }
     }
 }
+
+/// The coarse mesh of a sequenced cold start ([`FinalTimeOptions::cold_coarse_intervals`],
+/// module doc "Mesh sequencing").
+pub const COLD_COARSE_INTERVALS: usize = 100;
 
 /// How the first fixed-t_f problem is started.
 #[derive(Debug, Clone, Copy)]
@@ -179,6 +204,23 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         owned = c;
         &owned
     };
+    if let (Start::Cold(_), Some(m_c)) = (start, opts.cold_coarse_intervals)
+        && m_c >= 1
+        && m_c < opts.n_intervals
+    {
+        let coarse_opts =
+            FinalTimeOptions { n_intervals: m_c, cold_coarse_intervals: None, ..*opts };
+        let coarse = solve_free_final_time(
+            model,
+            initial,
+            terminal,
+            target_energy_nd,
+            t_f_guess_s,
+            start,
+            &coarse_opts,
+        )?;
+        return refine_mesh(model, initial, terminal, target_energy_nd, &coarse, opts);
+    }
     let problem = Problem { model, initial, terminal, target_energy_nd };
     let nopts = &opts.continuation.newton;
     // LU factors kept across the solves (chord steps, `crate::newton`), starting from those of
@@ -233,6 +275,41 @@ pub fn solve_free_final_time<TC: TerminalConditions + ?Sized>(
         state = NewtonState::new(nopts.linear);
     }
     secant(&problem, t_f_guess_s, start, first, opts, state, total)
+}
+
+/// The extremal of `from` (a converged solution on any mesh of the same problem) carried onto
+/// the mesh of `opts` ([`FinalTimeOptions::n_intervals`], [`FinalTimeOptions::mesh_grading`]):
+/// `from` re-meshed at its t_f and one warm run of [`FinalTimeOptions::warm_method`] (bordered
+/// by default, the secant if it fails) without `from`'s LU factors, which belong to its own
+/// mesh. The counters are `from`'s plus the warm run's (module doc "Mesh sequencing").
+///
+/// # Errors
+/// The warm solve's error.
+pub fn refine_mesh<TC: TerminalConditions + ?Sized>(
+    model: &EndoModel,
+    initial: &InitialState,
+    terminal: &TC,
+    target_energy_nd: f64,
+    from: &Solution,
+    opts: &FinalTimeOptions,
+) -> Result<Solution, EndoError> {
+    let mut start = from.clone();
+    start.factors = None;
+    let mut s = solve_free_final_time(
+        model,
+        initial,
+        terminal,
+        target_energy_nd,
+        from.final_time_s(),
+        Start::Warm(&start),
+        opts,
+    )?;
+    let warm = s.counters;
+    s.counters = from.counters;
+    add_counters(&mut s.counters, &warm);
+    s.counters.final_time_iterations += warm.final_time_iterations;
+    s.counters.final_time_fallbacks += warm.final_time_fallbacks;
+    Ok(s)
 }
 
 /// A cold start always has its continuation solution; this error keeps the matches on

@@ -123,6 +123,7 @@
 
 extern crate self as ascent_endo;
 
+pub mod accuracy;
 pub mod bordered;
 pub mod continuation;
 pub mod control;
@@ -138,6 +139,7 @@ pub mod rise;
 pub mod solution;
 pub mod transcription;
 
+pub use accuracy::{Extrapolated, richardson, solve_extrapolated};
 pub use continuation::{
     ContinuationOptions, InitialState, VacuumGuess, linear_guess, solve_warm,
     solve_warm_with_state, solve_with_continuation,
@@ -148,7 +150,7 @@ pub use dynamics::{
 };
 pub use error::EndoError;
 pub use final_time::{
-    FinalTimeMethod, FinalTimeOptions, Start, solve_free_final_time, target_energy_nd,
+    FinalTimeMethod, FinalTimeOptions, Start, refine_mesh, solve_free_final_time, target_energy_nd,
 };
 pub use linear::{BandedSolver, BlockSolver, LinearError, LinearSolverKind, SparseLuSolver};
 pub use newton::{NewtonOptions, NewtonReport, NewtonState, Termination};

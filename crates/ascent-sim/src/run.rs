@@ -39,7 +39,9 @@ pub use output::{
 };
 pub(crate) use plan::launch_frames;
 pub use plan::{PLAN_SAMPLE_PERIOD_S, PlanArc, PlanReport, PlanSample, plan};
-pub use plan_endo::{EndoPlanReport, plan_endo};
+pub use plan_endo::{
+    EndoPlanOptions, EndoPlanReport, MAX_PLAN_NODES, final_mass_text, plan_endo, plan_endo_with,
+};
 
 use crate::flight::FlightError;
 

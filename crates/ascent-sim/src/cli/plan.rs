@@ -20,7 +20,7 @@ use crate::feasibility::{Diagnosis, Verdict, Violation};
 use crate::output::{FlownSummary, RunSummary, to_json_string};
 use crate::run::{
     EndoPlanReport, FlyOptions, Insertion, InsertionErrors, PlanReport, RunError, RunFigures, fly,
-    plan, plan_endo, write_outputs,
+    plan, write_outputs,
 };
 
 /// Exit code when the mission is valid but the solve (plan) or the flight (fly) failed.
@@ -47,6 +47,13 @@ pub struct PlanArgs {
     /// report the guidance-model optimum alone, labelled "not verified".
     #[arg(long)]
     pub no_fly: bool,
+    /// Endo missions: mesh intervals of the plan (default: the mission's `plan_nodes`).
+    #[arg(long, value_name = "N")]
+    pub nodes: Option<usize>,
+    /// Endo missions: solve also on 2N and 4N intervals and print the Richardson-extrapolated
+    /// final mass and time with their error estimates.
+    #[arg(long)]
+    pub accurate: bool,
 }
 
 /// What a command prints and its exit code (the commands run in-process, so tests can read
@@ -268,6 +275,9 @@ pub fn endo_plan_text(r: &EndoPlanReport, files: &[String]) -> String {
         "  insertion at t_f = {:.3} s, final mass {:.2} kg (open loop)",
         r.insertion_time_s, r.final_mass_kg
     );
+    if r.extrapolated.is_some() {
+        let _ = writeln!(out, "  accurate:  {}", crate::run::final_mass_text(r));
+    }
     let _ = writeln!(
         out,
         "  peaks at the nodes: q {:.1} Pa, |qα| {:.2} Pa·rad ({} nodes on the limit{}), thrust {:.3} g",
@@ -417,7 +427,8 @@ fn execute_endo(args: &PlanArgs, mission: &MissionConfig, diag: &Diagnosis) -> C
         wind_library: args.wind_library.clone(),
         ..FlyOptions::standard()
     };
-    let report = match plan_endo(mission, &options) {
+    let mesh = crate::run::EndoPlanOptions { nodes: args.nodes, accurate: args.accurate };
+    let report = match crate::run::plan_endo_with(mission, &options, &mesh) {
         Ok(r) => r,
         Err(e) => return verdict::run_failure(mission, &e, diag),
     };
@@ -459,6 +470,12 @@ fn refuse_unused_options(args: &PlanArgs, endo: bool) -> Result<(), CliOutput> {
                  this is an exo-atmospheric mission (no atmosphere, no wind)",
                 args.mission.display()
             ),
+            super::EXIT_USAGE,
+        ));
+    }
+    if !endo && (args.nodes.is_some() || args.accurate) {
+        return Err(CliOutput::error(
+            "--nodes and --accurate apply to missions with an atmospheric phase (the endo FD mesh)",
             super::EXIT_USAGE,
         ));
     }

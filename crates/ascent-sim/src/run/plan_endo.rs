@@ -1,7 +1,11 @@
 //! [`plan_endo`]: the open-loop optimal ascent of an endo-atmospheric mission (report §6.2,
 //! Table 1): the simulator flies the vertical rise from the pad (the vehicle's own physics,
 //! [`crate::guidance::VerticalRise`]), then one cold `ascent-endo` solve (§5.4 guess, density
-//! continuation, §6.1 secant on t_f) at the mission's `plan_nodes` from that state. The report
+//! continuation, §6.1 secant on t_f) at the mission's `plan_nodes` (or
+//! [`EndoPlanOptions::nodes`]) from that state; on more than 100 intervals the cold start is
+//! mesh-sequenced (`ascent_endo::final_time`, "Mesh sequencing"). With
+//! [`EndoPlanOptions::accurate`] the plan is refined onto 2M and 4M intervals and m_f, t_f are
+//! Richardson-extrapolated with an error estimate ([`ascent_endo::accuracy`]). The report
 //! ([`EndoPlanReport`]) has t_f, m_f, the solution's insertion state and its errors (≈ the
 //! solver's tolerance), the peak q, |qα| and thrust acceleration at the nodes, the solver
 //! counters, and the nodes as a table with the Figs. 7–13 columns.
@@ -9,7 +13,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use ascent_endo::{AlphaStatus, Solution, SolveCounters};
+use ascent_endo::{AlphaStatus, Extrapolated, Solution, SolveCounters};
 
 use super::RunError;
 use super::fly::{FlyOptions, PathLimits, sim_options};
@@ -71,6 +75,43 @@ pub struct EndoPlanReport {
     pub wall_time_s: f64,
     /// The physics checks of the solution in the guidance model ([`crate::feasibility`]).
     pub verdict: crate::feasibility::Verdict,
+    /// The mesh-extrapolated m_f and t_f ([`EndoPlanOptions::accurate`]); the solution, t_f
+    /// and m_f above are then those of the finest mesh.
+    pub extrapolated: Option<Extrapolated>,
+}
+
+/// The mesh of an endo plan.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct EndoPlanOptions {
+    /// Mesh intervals M (`None`: the mission's `plan_nodes`); 5 to [`MAX_PLAN_NODES`].
+    pub nodes: Option<usize>,
+    /// Solve also on 2M and 4M intervals and Richardson-extrapolate m_f and t_f
+    /// ([`ascent_endo::accuracy`]).
+    pub accurate: bool,
+}
+
+/// The largest [`EndoPlanOptions::nodes`] (4M with [`EndoPlanOptions::accurate`]).
+pub const MAX_PLAN_NODES: usize = 4000;
+
+/// The final mass as printed: `34,184.40 kg`, or `34,184.40 ± 0.02 kg (Richardson …)` when
+/// extrapolated.
+pub fn final_mass_text(r: &EndoPlanReport) -> String {
+    match &r.extrapolated {
+        None => format!("{:.2} kg", r.final_mass_kg),
+        Some(x) => format!(
+            "m_f = {:.2} ± {:.2} kg, t_f = {:.3} ± {:.3} s (Richardson from {} / {} / {} intervals: {:.2} / {:.2} / {:.2} kg)",
+            x.final_mass_kg,
+            x.final_mass_error_kg,
+            x.final_time_s,
+            x.final_time_error_s,
+            x.n_intervals[0],
+            x.n_intervals[1],
+            x.n_intervals[2],
+            x.final_masses_kg[0],
+            x.final_masses_kg[1],
+            x.final_masses_kg[2],
+        ),
+    }
 }
 
 /// The open-loop optimal ascent of an endo mission (module doc). `options.wind_pair` (or the
@@ -82,6 +123,18 @@ pub struct EndoPlanReport {
 pub fn plan_endo(
     mission: &MissionConfig,
     options: &FlyOptions,
+) -> Result<EndoPlanReport, RunError> {
+    plan_endo_with(mission, options, &EndoPlanOptions::default())
+}
+
+/// [`plan_endo`] on the mesh of `plan` (nodes, Richardson extrapolation).
+///
+/// # Errors
+/// As [`plan_endo`]; [`RunError::InvalidOption`] for nodes outside 5 to [`MAX_PLAN_NODES`].
+pub fn plan_endo_with(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    plan: &EndoPlanOptions,
 ) -> Result<EndoPlanReport, RunError> {
     options.validate()?;
     let wind = resolve_wind(mission, options)?;
@@ -102,8 +155,20 @@ pub fn plan_endo(
         .stages()
         .first()
         .map_or(0.0, |s| s.propellant_mass_kg() - (setup.mass_kg - fs.mass_kg));
+    let n = plan.nodes.unwrap_or(setup.plan_nodes);
+    let largest = if plan.accurate { 4 * n } else { n };
+    if n < 5 || largest > MAX_PLAN_NODES {
+        return Err(RunError::InvalidOption {
+            quantity: if plan.accurate {
+                "plan nodes (× 4 with --accurate)"
+            } else {
+                "plan nodes"
+            },
+            value: largest as f64,
+            allowed: "5 to 4000",
+        });
+    }
     let start = Instant::now();
-    let n = setup.plan_nodes;
     let solution = setup
         .solve_cold(
             fs.t_s,
@@ -115,6 +180,25 @@ pub fn plan_endo(
             None,
         )
         .map_err(|source| RunError::EndoSolve { file: file.clone(), source })?;
+    let (solution, extrapolated) = if plan.accurate {
+        let model = setup
+            .model(fs.t_s, fs.mass_kg)
+            .map_err(|source| RunError::EndoSolve { file: file.clone(), source })?;
+        let init = setup.initial_state(fs.t_s, &fs.r_eci_m, &fs.v_eci_m_s);
+        let (fine, x) = ascent_endo::solve_extrapolated(
+            &model,
+            &init,
+            &*setup.terminal,
+            setup.target_energy_nd,
+            &solution,
+            &setup.final_time_options(n),
+        )
+        .map_err(|source| RunError::EndoSolve { file: file.clone(), source })?;
+        (fine, Some(x))
+    } else {
+        (solution, None)
+    };
+    let n = solution.nodes.len().saturating_sub(1);
     let wall_time_s = start.elapsed().as_secs_f64();
     let dcm_eci_p = setup.dcm_p_eci.transpose();
     let last = solution.nodes.last().copied().unwrap_or(solution.nodes[0]);
@@ -157,6 +241,7 @@ pub fn plan_endo(
         frames: setup.frames,
         wall_time_s,
         verdict: crate::feasibility::Verdict::unchecked(),
+        extrapolated,
     }
     .with_verdict(mission))
 }

@@ -44,6 +44,8 @@ fn plan_json_and_out_files() {
         wind_pair: None,
         wind_library: None,
         no_fly: false,
+        nodes: None,
+        accurate: false,
     };
     let out = execute(&args);
     assert_eq!(out.code, EXIT_OK, "{out:?}");
@@ -106,6 +108,8 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         wind_pair: None,
         wind_library: None,
         no_fly: false,
+        nodes: None,
+        accurate: false,
     });
     assert_eq!(missing.code, EXIT_INVALID, "{missing:?}");
     assert!(missing.stdout.is_empty());

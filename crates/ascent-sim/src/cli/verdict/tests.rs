@@ -43,6 +43,8 @@ fn plan(mission: PathBuf, json: bool) -> CliOutput {
         wind_pair: None,
         wind_library: None,
         no_fly: false,
+        nodes: None,
+        accurate: false,
     })
 }
 
