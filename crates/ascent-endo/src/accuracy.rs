@@ -11,10 +11,15 @@
 //!
 //! and the same for t_f. [`solve_extrapolated`] solves on M, 2M and 4M intervals (the
 //! finer two warm from the coarser, [`crate::final_time::refine_mesh`]: a few bordered Newton
-//! steps each), returns R(2M, 4M) and, as its error estimate, |R(2M, 4M) − R(M, 2M)|: the
-//! change of the extrapolation when the meshes are halved, dominated by the error of the
-//! coarser pair, so an upper bound of the finer pair's error whenever the extrapolated values
-//! converge (they are observed to, at third order or faster, on the three X-33 missions).
+//! steps each), returns R(2M, 4M) and, as its error estimate, the larger of
+//! - |m_4M − m_2M|/3, the usual estimate of the error of m_4M itself, which bounds that of the
+//!   extrapolation whenever the extrapolation improves on the finest mesh, and
+//! - |R(2M, 4M) − R(M, 2M)|, the change of the extrapolation when the meshes are halved.
+//!
+//! The second alone can vanish by accident (x33-i51.6-raan-104 from 100 / 200 / 400: 0.004 kg
+//! while R(2M, 4M) is 0.06 kg from the 800 / 1600 extrapolation), hence the first. On the three
+//! X-33 missions the estimate is 0.15–0.25 kg from M = 100 and bounds the measured error
+//! (0.01–0.06 kg) in every case (`docs/benchmarks.md`, "Cold solve at scale").
 //!
 //! The nodes are those of the finest solve; the extrapolation concerns the two scalars only.
 //! The knots of the aero tables (C¹ PCHIP) make the error expansion irregular at the
@@ -38,7 +43,7 @@ pub fn richardson(coarse: f64, fine: f64) -> f64 {
 pub struct Extrapolated {
     /// R(2M, 4M) of the final mass, kg.
     pub final_mass_kg: f64,
-    /// Its error estimate |R(2M, 4M) − R(M, 2M)|, kg.
+    /// Its error estimate max(|m_4M − m_2M|/3, |R(2M, 4M) − R(M, 2M)|), kg (module doc).
     pub final_mass_error_kg: f64,
     /// R(2M, 4M) of t_f, s.
     pub final_time_s: f64,
@@ -77,9 +82,9 @@ pub fn solve_extrapolated<TC: TerminalConditions + ?Sized>(
     let (t1, t2) = (richardson(times[0], times[1]), richardson(times[1], times[2]));
     let x = Extrapolated {
         final_mass_kg: m2,
-        final_mass_error_kg: (m2 - m1).abs(),
+        final_mass_error_kg: ((masses[2] - masses[1]).abs() / 3.0).max((m2 - m1).abs()),
         final_time_s: t2,
-        final_time_error_s: (t2 - t1).abs(),
+        final_time_error_s: ((times[2] - times[1]).abs() / 3.0).max((t2 - t1).abs()),
         n_intervals: [m, 2 * m, 4 * m],
         final_masses_kg: masses,
         final_times_s: times,

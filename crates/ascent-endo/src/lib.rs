@@ -30,6 +30,8 @@
 //! | density continuation, vacuum guess | §5.4 (19) | [`continuation`] |
 //! | four/five-constraint terminal sets (from `ascent-modes`), secant on t_f | §6.1 (1)–(15) | [`final_time`] |
 //! | t_f as a Newton unknown: J = J* bordered onto the band, block elimination | §6.1 (1), §5.2 | [`bordered`] |
+//! | mesh sequencing of fine-mesh cold starts (ours): continuation on 100 intervals, one bordered run on M | §5.4, §6.1 | [`final_time`] |
+//! | Richardson extrapolation of m_f, t_f from M / 2M / 4M (second order of §5.1) | §5.1 | [`accuracy`] |
 //! | the 5 s vertical rise from the pad before guidance | §6.2 | [`rise`] |
 //! | the X-33 surrogate of the §6.2 missions as a ready model (benches, tests, users) | §6.2 | [`example`] |
 //!
@@ -69,6 +71,15 @@
 //!   the 2-core dev machine, against the 1 ms target (before the one-pass hyper-dual
 //!   Jacobian and LTO, same host: 1.13 ms for the graded first cycle; the secant's 3 solves:
 //!   10.9–21.7 M; first version 72–100 M instructions, 17.5–25 ms; `docs/benchmarks.md`).
+//! - Cold solves at scale (`docs/benchmarks.md`, "Cold solve at scale"): the plain cold start
+//!   spends ≈ 150–220 Newton iterations (11 ε steps, the secant) on whatever mesh it is given,
+//!   so its cost is (iterations × M) and grows faster where fine meshes add ε halvings and
+//!   line-search halvings (X-33, plain: 0.11 / 0.22 / 0.51 / 1.4 / 3.0 s at M = 50 / 100 / 200 /
+//!   400 / 1000 under load). Mesh sequencing ([`final_time`]) runs that on 100 intervals and
+//!   carries the extremal onto M by one bordered run of 4–7 iterations with one Jacobian: the
+//!   M = 800 plan costs 1.1–1.3× the M = 100 one, same extremal (|Δm_f| ≤ 1e-3 kg against the
+//!   plain solve). [`accuracy`]: M = 100 / 200 / 400 extrapolated is within 0.06 kg (2e-6) of
+//!   the 800 / 1600-interval extrapolation on the three X-33 missions.
 //! - AD Jacobian blocks ([`transcription`]): one pass of f in `HyperDualSVec64<9, 6>`, 161 k
 //!   instructions per 12×12 block (nested duals: 273 k), one Newton iteration 203 k
 //!   instructions per interval, linear in M.

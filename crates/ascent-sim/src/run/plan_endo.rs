@@ -93,7 +93,7 @@ pub struct EndoPlanOptions {
 /// The largest [`EndoPlanOptions::nodes`] (4M with [`EndoPlanOptions::accurate`]).
 pub const MAX_PLAN_NODES: usize = 4000;
 
-/// The final mass as printed: `34,184.40 kg`, or `34,184.40 ± 0.02 kg (Richardson …)` when
+/// The final mass as printed: `34184.40 kg`, or `m_f = 34184.40 ± 0.25 kg, t_f = … (Richardson …)` when
 /// extrapolated.
 pub fn final_mass_text(r: &EndoPlanReport) -> String {
     match &r.extrapolated {
