@@ -1,7 +1,7 @@
 //! The whole cold solve (§5.4 guess, density continuation, §6.1 t_f search) of the X-33 §6.2
 //! mission (i = 51.6°) against the number of intervals M, mesh-sequenced (the default:
-//! continuation and secant on 100 intervals, one bordered warm run on M, `ascent_endo::
-//! final_time` "Mesh sequencing") and plain (the whole cold start on M). Tolerances of
+//! continuation and secant on 100 intervals, one bordered warm run on M; the module doc of
+//! `ascent_endo::final_time`, "Mesh sequencing") and plain (the whole cold start on M). Tolerances of
 //! `ascent plan` (‖E‖ ≤ 1e-10, stalls accepted at 1e-7, |J − J*| ≤ 1e-7). Issue #14's target:
 //! the sequenced M = 800-class solve ≤ 10× the M = 100 one (`docs/benchmarks.md`, "Cold solve
 //! at scale"). M = 800 itself is left out: on this surrogate's mesh of exactly 800 intervals

@@ -96,6 +96,41 @@ pub fn solve_extrapolated<TC: TerminalConditions + ?Sized>(
 mod tests {
     use super::*;
 
+    use crate::example::target_energy_nd as j_star;
+    use crate::example::{X33Mission, x33_cold_solution, x33_problem};
+
+    /// A sequenced cold start (30 → 60 intervals) reaches the plain 60-interval extremal, with
+    /// a few bordered iterations on top of the coarse solve; the extrapolation from 30 / 60 /
+    /// 120 lies beyond the finest mesh, by about a third of the last mesh change.
+    #[test]
+    fn sequenced_cold_start_and_extrapolation_on_the_x33_case() {
+        let (model, tc, init) = x33_problem(X33Mission::I51_6).unwrap();
+        let opts = |m: usize, coarse: Option<usize>| {
+            let mut o = FinalTimeOptions::auto(m);
+            o.cold_coarse_intervals = coarse;
+            o
+        };
+        let coarse = x33_cold_solution(&model, &init, tc.as_ref(), &opts(30, None)).unwrap();
+        let plain = x33_cold_solution(&model, &init, tc.as_ref(), &opts(60, None)).unwrap();
+        let seq = x33_cold_solution(&model, &init, tc.as_ref(), &opts(60, Some(30))).unwrap();
+        assert!((seq.final_mass_kg() - plain.final_mass_kg()).abs() < 1e-3);
+        assert!((seq.final_time_s() - plain.final_time_s()).abs() < 1e-4);
+        let extra = seq.counters.newton_iterations - coarse.counters.newton_iterations;
+        assert!(extra <= 10, "{:?} vs {:?}", seq.counters, coarse.counters);
+        assert_eq!(seq.counters.epsilon_steps, coarse.counters.epsilon_steps);
+        let (fine, x) =
+            solve_extrapolated(&model, &init, tc.as_ref(), j_star(), &coarse, &opts(0, None))
+                .unwrap();
+        assert_eq!(x.n_intervals, [30, 60, 120]);
+        assert_eq!(fine.nodes.len(), 121);
+        let [m1, m2, m4] = x.final_masses_kg;
+        assert!((m2 - plain.final_mass_kg()).abs() < 1e-3);
+        // The masses fall towards m* (second order), the extrapolation continues the fall.
+        assert!(m1 > m2 && m2 > m4 && x.final_mass_kg < m4, "{x:?}");
+        assert!((m4 - x.final_mass_kg - (m2 - m4) / 3.0).abs() < 1e-9);
+        assert!(x.final_mass_error_kg >= (m2 - m4) / 3.0 && x.final_time_error_s >= 0.0);
+    }
+
     /// R eliminates an exact M⁻² term.
     #[test]
     fn richardson_removes_the_second_order_term() {

@@ -187,3 +187,27 @@ fn fly_wind_pair_told_not_flown_flies_to_orbit() {
     assert_eq!(v["converged"], true);
     assert_eq!(v["failed_cycles"], 0);
 }
+
+/// `--nodes N --accurate` on an endo mission prints the extrapolated final mass with its error
+/// estimate from N / 2N / 4N intervals; on an exo mission both options are refused.
+#[test]
+fn endo_plan_nodes_and_accurate() {
+    let args = |mission: &str, nodes, accurate| PlanArgs {
+        mission: mission_path(mission),
+        json: false,
+        out: None,
+        wind_pair: None,
+        wind_library: None,
+        no_fly: true,
+        nodes,
+        accurate,
+    };
+    let out = execute(&args("endo/x33-i51.6.ron", Some(20), true));
+    assert!(out.stdout.contains("80 intervals"), "{out:?}");
+    assert!(out.stdout.contains("accurate:  m_f = ") && out.stdout.contains(" ± "), "{out:?}");
+    assert!(out.stdout.contains("20 / 40 / 80 intervals"), "{out:?}");
+    let bad = execute(&args("endo/x33-i51.6.ron", Some(2000), true));
+    assert_ne!(bad.code, EXIT_OK, "{bad:?}");
+    let exo = execute(&args("exo/case-17.ron", Some(50), false));
+    assert_eq!(exo.code, crate::cli::EXIT_USAGE, "{exo:?}");
+}
