@@ -33,10 +33,10 @@
 //! (interpolation of the nodes, [`Solution::remesh`]) and refined by one bordered warm Newton
 //! run on (Y, t_f) ([`refine_mesh`]). The coarse extremal differs from the fine one by the
 //! §5.1 scheme's O(h²) error only (≈ 3 kg in m_f and 0.02 s in t_f from 100 to 800 intervals),
-//! well inside the bordered run's region of convergence, so the fine mesh sees a few Newton
-//! steps instead of the whole continuation (≈ 150 iterations, most of them with fresh
-//! Jacobians and line-search halvings at 800 intervals: `docs/benchmarks.md`, "Cold solve at
-//! scale"). It converges to the same discrete extremal as the plain cold start, to the solver's
+//! well inside the bordered run's region of convergence, so the fine mesh sees 4–7 Newton
+//! steps with one Jacobian instead of the whole continuation and secant (≈ 150–220 iterations
+//! and 11–15 Jacobians, plus ε and line-search halvings on fine meshes: `docs/benchmarks.md`,
+//! "Cold solve at scale"). It converges to the same discrete extremal as the plain cold start, to the solver's
 //! tolerances. Cold starts on up to [`COLD_COARSE_INTERVALS`] intervals (the closed loop's 30,
 //! the missions' default 100) are not affected.
 //!

@@ -77,7 +77,7 @@
 //!   line-search halvings (X-33, plain: 0.11 / 0.22 / 0.51 / 1.4 / 3.0 s at M = 50 / 100 / 200 /
 //!   400 / 1000 under load). Mesh sequencing ([`final_time`]) runs that on 100 intervals and
 //!   carries the extremal onto M by one bordered run of 4–7 iterations with one Jacobian: the
-//!   M = 800 plan costs 1.1–1.3× the M = 100 one, same extremal (|Δm_f| ≤ 1e-3 kg against the
+//!   M = 800 plan costs 1.0–1.7× the M = 100 one, same extremal (|Δm_f| ≤ 1e-3 kg against the
 //!   plain solve). [`accuracy`]: M = 100 / 200 / 400 extrapolated is within 0.06 kg (2e-6) of
 //!   the 800 / 1600-interval extrapolation on the three X-33 missions.
 //! - AD Jacobian blocks ([`transcription`]): one pass of f in `HyperDualSVec64<9, 6>`, 161 k
