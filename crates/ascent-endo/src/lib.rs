@@ -134,6 +134,7 @@ pub mod example;
 pub mod final_time;
 pub mod linear;
 pub mod newton;
+pub mod presets;
 pub mod rise;
 pub mod solution;
 pub mod transcription;

@@ -144,6 +144,7 @@ mod guess;
 pub mod kepler;
 mod node;
 mod optimality;
+pub mod presets;
 mod problem;
 mod safeguard;
 mod shooting;

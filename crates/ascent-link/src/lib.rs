@@ -47,16 +47,26 @@
 
 #![forbid(unsafe_code)]
 
+pub mod air_relative;
 pub mod arcs;
+pub mod closed_loop;
+pub mod command;
 pub mod error;
 pub mod example;
 pub mod fixed_point;
 pub mod junction;
+pub mod throttle;
 
+pub use air_relative::{AirData, AirRelativeAttitude, AlphaBlend};
 pub use arcs::exo_arcs_after;
+pub use closed_loop::{
+    ClosedLoop, CycleKind, CyclePolicy, CycleRecord, GuidanceStats, PhaseSolver, SolveCounters,
+};
+pub use command::{Command, CommandError, DirectionLaw, GuidanceFailure, MIN_DIRECTION_NORM};
 pub use error::LinkError;
 pub use fixed_point::{LinkIterate, LinkOptions, LinkStart, LinkTermination, LinkedSolution, link};
 pub use junction::JunctionCostate;
+pub use throttle::{QFeedback, ThrottleInputs, ThrottleLaw};
 
 #[cfg(test)]
 mod tests;

@@ -78,8 +78,6 @@
 //!   (staging, SRB thrust curves, wind pairs, dispersions).
 //! - Basilisk (`sec2nano`) and hifitime for integer simulation time (style.md L7).
 
-mod air_relative;
-mod command;
 mod dynamics;
 mod events;
 mod guidance;
@@ -89,14 +87,15 @@ mod outcome;
 mod recorder;
 pub mod simulator;
 mod stage_run;
-mod throttle;
 mod time;
 
 #[cfg(test)]
 mod tests;
 
-pub use air_relative::{AirData, AirRelativeAttitude, AlphaBlend};
-pub use command::{Command, CommandError, DirectionLaw, GuidanceFailure, MIN_DIRECTION_NORM};
+pub use ascent_link::{
+    AirData, AirRelativeAttitude, AlphaBlend, Command, CommandError, DirectionLaw, GuidanceFailure,
+    MIN_DIRECTION_NORM, QFeedback, ThrottleLaw,
+};
 pub use events::{CutoffCause, EventKind, FlightEvent};
 pub use guidance::{
     ActuatorModel, BoosterStatus, FlightPhase, Guidance, IdealActuator, NavState, VehicleStatus,
@@ -108,5 +107,4 @@ pub use outcome::{
 };
 pub use recorder::{CSV_COLUMNS, Trajectory, TrajectorySample};
 pub use simulator::{simulate, simulate_with_actuator};
-pub use throttle::{QFeedback, ThrottleLaw};
 pub use time::{SimTime, TICKS_PER_SECOND};

@@ -1,7 +1,11 @@
 //! # Closed-loop exo-atmospheric guidance: [`ExoGuidance`]
 //!
-//! (The endo-atmospheric guidance is [`endo::EndoGuidance`]; it shares the cycle records and
-//! counters defined here, [`CycleRecord`] and [`GuidanceStats`].)
+//! (The endo-atmospheric guidance is [`endo::EndoGuidance`].) Both are phases flown by the one
+//! closed-loop state machine of the library, [`ascent_link::ClosedLoop`]: this module owns the
+//! exo phase ([`ExoPhase`], the [`ascent_link::PhaseSolver`] seam: problem from the vehicle's
+//! discrete state, warm and cold solves, the command of a solution, time to go); the cycle
+//! policy (terminal hold, early hold, last good solution, failure counting, cycle records and
+//! [`GuidanceStats`]) is the library's.
 //!
 //! The report's exo guidance in the loop (§7–8, §11): at every guidance cycle (1 Hz) the whole
 //! remaining burn/coast sequence is re-solved by `ascent-exo` from the navigation state, warm
@@ -58,11 +62,12 @@
 //! previous command (the last good solution's law, cut-off and ignition times) and counts it;
 //! the guidance counts it too ([`GuidanceStats`]) and the next cycle tries again.
 
-use std::time::Instant;
-
-use ascent_exo::{ArcKind, ExoError, ExoSolution, SolverOptions, solve, solve_warm};
+use ascent_exo::{ArcKind, ExoError, ExoProblem, ExoSolution, SolverOptions, solve, solve_warm};
 use ascent_frames::Scales;
+use ascent_link::{ClosedLoop, CyclePolicy, PhaseSolver, SolveCounters};
 use nalgebra::Vector3;
+
+pub use ascent_link::{CycleKind, CycleRecord, GuidanceStats};
 
 use crate::flight::{
     Command, DirectionLaw, FlightPhase, Guidance, GuidanceFailure, NavState, VehicleStatus,
@@ -70,12 +75,12 @@ use crate::flight::{
 use crate::setup::{CoastAfter, ExoVehicle, SequencePoint, Terminal};
 
 /// Default terminal hold: stop re-solving when less final burn than this remains, s (module
-/// doc).
-pub const DEFAULT_TERMINAL_HOLD_S: f64 = 10.0;
+/// doc; the `ascent-exo` preset [`ascent_exo::presets::CLOSED_LOOP_TERMINAL_HOLD_S`]).
+pub const DEFAULT_TERMINAL_HOLD_S: f64 = ascent_exo::presets::CLOSED_LOOP_TERMINAL_HOLD_S;
 
 /// Default terminal window: a failed final-burn solve with less than this to go starts the
-/// terminal phase, s (module doc).
-pub const DEFAULT_TERMINAL_WINDOW_S: f64 = 30.0;
+/// terminal phase, s (module doc; the `ascent-exo` preset).
+pub const DEFAULT_TERMINAL_WINDOW_S: f64 = ascent_exo::presets::CLOSED_LOOP_TERMINAL_WINDOW_S;
 
 /// Sample spacing of a polyline direction law over a cycle that spans a staging, s.
 pub const POLYLINE_STEP_S: f64 = 0.05;
@@ -107,107 +112,50 @@ pub struct ExoGuidanceOptions {
 }
 
 impl ExoGuidanceOptions {
-    /// [`SolverOptions::standard`], [`DEFAULT_TERMINAL_HOLD_S`], 1 s cycles (§11).
+    /// The `ascent-exo` closed-loop presets ([`ascent_exo::presets::closed_loop_solver`],
+    /// [`DEFAULT_TERMINAL_HOLD_S`], [`DEFAULT_TERMINAL_WINDOW_S`]), 1 s cycles (§11).
     pub fn standard() -> Self {
         Self {
-            solver: SolverOptions::standard(),
+            solver: ascent_exo::presets::closed_loop_solver(),
             terminal_hold_s: DEFAULT_TERMINAL_HOLD_S,
             terminal_window_s: DEFAULT_TERMINAL_WINDOW_S,
             period_s: 1.0,
         }
     }
-}
 
-/// What a guidance cycle did.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CycleKind {
-    /// Solved warm from the previous solution.
-    Warm,
-    /// Solved cold.
-    Cold,
-    /// Terminal phase: the last solution was held.
-    Hold,
-    /// The solve failed less than [`ExoGuidanceOptions::terminal_window_s`] before cut-off:
-    /// the terminal phase starts early and the last solution is held.
-    EarlyHold,
-    /// The solve failed; the previous command is flown.
-    Failed,
-}
-
-/// One guidance cycle.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CycleRecord {
-    /// Cycle instant, s since lift-off.
-    pub t_s: f64,
-    /// What happened.
-    pub kind: CycleKind,
-    /// Solver iterations (0 for a hold).
-    pub n_iterations: usize,
-    /// Final residual norm of the solve (non-dimensional), NaN for a hold or a failure.
-    pub residual_norm: f64,
-    /// Predicted insertion (cut-off) time after the cycle, s since lift-off.
-    pub cutoff_s: f64,
-    /// Wall-clock time of the cycle, s.
-    pub wall_s: f64,
-}
-
-/// Counters of an [`ExoGuidance`] or an [`EndoGuidance`] (deterministic except the wall-clock
-/// fields).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct GuidanceStats {
-    /// Cycles called.
-    pub n_cycles: usize,
-    /// Cycles solved warm.
-    pub n_warm: usize,
-    /// Cycles solved cold (including warm starts that fell back to cold).
-    pub n_cold: usize,
-    /// Terminal-phase cycles (no solve, or a failed solve that started the phase).
-    pub n_hold: usize,
-    /// Of those, the cycles whose failed solve started the terminal phase early (0 or 1).
-    pub n_early_hold: usize,
-    /// Failed cycles.
-    pub n_failures: usize,
-    /// Solver iterations over all cycles.
-    pub n_iterations: usize,
-    /// Largest iteration count of one cycle.
-    pub max_iterations: usize,
-    /// Total wall-clock time spent in the guidance, s.
-    pub wall_total_s: f64,
-    /// Longest cycle, wall-clock s.
-    pub wall_max_s: f64,
-}
-
-impl GuidanceStats {
-    /// Adds one cycle's record to the counters (exo and endo guidances alike).
-    pub fn count(&mut self, rec: &CycleRecord) {
-        self.n_cycles += 1;
-        match rec.kind {
-            CycleKind::Warm => self.n_warm += 1,
-            CycleKind::Cold => self.n_cold += 1,
-            CycleKind::Hold => self.n_hold += 1,
-            CycleKind::EarlyHold => {
-                self.n_hold += 1;
-                self.n_early_hold += 1;
-            }
-            CycleKind::Failed => self.n_failures += 1,
+    /// The cycle policy: the terminal hold and window; after a failed cycle the next one starts
+    /// cold.
+    pub fn policy(&self) -> CyclePolicy {
+        CyclePolicy {
+            terminal_hold_s: self.terminal_hold_s,
+            terminal_window_s: self.terminal_window_s,
+            warm_after_failure: false,
         }
-        self.n_iterations += rec.n_iterations;
-        self.max_iterations = self.max_iterations.max(rec.n_iterations);
-        self.wall_total_s += rec.wall_s;
-        self.wall_max_s = self.wall_max_s.max(rec.wall_s);
     }
+}
+
+/// What one guidance cycle hands a phase in the simulator: the navigation state and the
+/// vehicle's discrete state.
+#[derive(Debug, Clone, Copy)]
+pub struct CycleInput<'a> {
+    /// Navigation state (perfect navigation).
+    pub nav: &'a NavState,
+    /// Discrete flight state.
+    pub status: &'a VehicleStatus,
 }
 
 /// A solution and the instant its time 0 refers to.
 #[derive(Debug, Clone)]
-struct Anchored {
-    solution: ExoSolution,
+pub struct Anchored {
+    /// The solution.
+    pub solution: ExoSolution,
     /// Absolute time of the solution's t = 0, s since lift-off.
-    t0_s: f64,
+    pub t0_s: f64,
 }
 
 impl Anchored {
-    fn cutoff_s(&self) -> f64 {
+    /// The solution's cut-off, s since lift-off.
+    pub fn cutoff_s(&self) -> f64 {
         self.t0_s + self.solution.final_time_s()
     }
 
@@ -218,25 +166,33 @@ impl Anchored {
     }
 }
 
-/// The closed-loop exo guidance (module doc).
-pub struct ExoGuidance {
+/// The exo phase: the [`PhaseSolver`] of `ascent-exo` for the closed loop (module doc).
+pub struct ExoPhase {
     vehicle: ExoVehicle,
     terminal: Terminal,
     options: ExoGuidanceOptions,
     scales: Scales,
-    last: Option<Anchored>,
-    last_failed: bool,
-    in_terminal_phase: bool,
-    stats: GuidanceStats,
-    cycles: Vec<CycleRecord>,
+}
+
+impl std::fmt::Debug for ExoPhase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ExoPhase")
+            .field("vehicle", &self.vehicle)
+            .field("options", &self.options)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The closed-loop exo guidance: [`ExoPhase`] flown by [`ClosedLoop`] (module doc).
+pub struct ExoGuidance {
+    inner: ClosedLoop<ExoPhase>,
 }
 
 impl std::fmt::Debug for ExoGuidance {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("ExoGuidance")
-            .field("vehicle", &self.vehicle)
-            .field("options", &self.options)
-            .field("stats", &self.stats)
+            .field("phase", self.inner.phase())
+            .field("stats", self.inner.stats())
             .finish()
     }
 }
@@ -244,39 +200,41 @@ impl std::fmt::Debug for ExoGuidance {
 impl ExoGuidance {
     /// A guidance for `vehicle` and `terminal` (from [`crate::setup::exo_setup`]).
     pub fn new(vehicle: ExoVehicle, terminal: Terminal, options: ExoGuidanceOptions) -> Self {
-        Self {
-            vehicle,
-            terminal,
-            options,
-            scales: Scales::earth(),
-            last: None,
-            last_failed: false,
-            in_terminal_phase: false,
-            stats: GuidanceStats::default(),
-            cycles: Vec::new(),
-        }
+        let policy = options.policy();
+        Self { inner: ClosedLoop::new(ExoPhase::new(vehicle, terminal, options), policy) }
     }
 
     /// Seeds the warm start with a solution whose time 0 is `t0_s` (s since lift-off), e.g. the
     /// open-loop plan from the same initial state.
-    pub fn with_initial_solution(mut self, solution: ExoSolution, t0_s: f64) -> Self {
-        self.last = Some(Anchored { solution, t0_s });
-        self
+    pub fn with_initial_solution(self, solution: ExoSolution, t0_s: f64) -> Self {
+        Self { inner: self.inner.with_last_solution(Anchored { solution, t0_s }) }
     }
 
     /// Counters so far.
     pub fn stats(&self) -> &GuidanceStats {
-        &self.stats
+        self.inner.stats()
     }
 
     /// Every cycle so far.
     pub fn cycles(&self) -> &[CycleRecord] {
-        &self.cycles
+        self.inner.cycles()
     }
 
     /// The last good solution and the absolute time (s since lift-off) of its t = 0.
     pub fn last_solution(&self) -> Option<(&ExoSolution, f64)> {
-        self.last.as_ref().map(|a| (&a.solution, a.t0_s))
+        self.inner.last_solution().map(|a| (&a.solution, a.t0_s))
+    }
+
+    /// The phase the closed loop flies.
+    pub fn phase(&self) -> &ExoPhase {
+        self.inner.phase()
+    }
+}
+
+impl ExoPhase {
+    /// The exo phase for `vehicle` and `terminal`.
+    pub fn new(vehicle: ExoVehicle, terminal: Terminal, options: ExoGuidanceOptions) -> Self {
+        Self { vehicle, terminal, options, scales: Scales::earth() }
     }
 
     /// Where the vehicle is in its sequence, from the simulator's discrete state.
@@ -339,41 +297,8 @@ impl ExoGuidance {
         }
     }
 
-    /// Solves the remaining problem at `t_s` (warm, then cold), or fails.
-    fn solve_at(
-        &mut self,
-        t_s: f64,
-        nav: &NavState,
-        status: &VehicleStatus,
-    ) -> Result<(Anchored, CycleKind), GuidanceFailure> {
-        let point = self.point(t_s, status)?;
-        let problem = self
-            .vehicle
-            .problem_from(nav.r_eci_m, nav.v_eci_m_s, nav.mass_kg, point)
-            .map_err(exo_failure)?;
-        let opts = &self.options.solver;
-        let warm = match (&self.last, self.last_failed) {
-            (Some(prev), false) => {
-                solve_warm(&problem, &*self.terminal, &prev.solution, t_s - prev.t0_s, opts).ok()
-            }
-            _ => None,
-        };
-        let (solution, kind) = match warm {
-            Some(s) => (s, CycleKind::Warm),
-            None => (solve(&problem, &*self.terminal, opts).map_err(exo_failure)?, CycleKind::Cold),
-        };
-        let d = solution.final_burn_duration_s();
-        if !(d.is_finite() && d > 0.0) {
-            return Err(GuidanceFailure::UnsupportedState {
-                quantity: "final burn duration (s)",
-                value: d,
-            });
-        }
-        Ok((Anchored { solution, t0_s: t_s }, kind))
-    }
-
     /// The command that flies `a` from `t_s` for one cycle (module doc).
-    fn command(&self, a: &Anchored, t_s: f64) -> Result<Command, GuidanceFailure> {
+    pub fn command(&self, a: &Anchored, t_s: f64) -> Result<Command, GuidanceFailure> {
         let sol = &a.solution;
         let arcs = sol.arcs();
         let tau = (t_s - a.t0_s).max(0.0);
@@ -460,37 +385,6 @@ impl ExoGuidance {
         law.validate().map_err(GuidanceFailure::from)?;
         Ok(law)
     }
-
-    /// A terminal-phase cycle: the last solution's law to its cut-off, no solve.
-    fn hold(
-        &mut self,
-        t_s: f64,
-        kind: CycleKind,
-        n_iterations: usize,
-        start: Instant,
-    ) -> Result<Command, GuidanceFailure> {
-        let Some(prev) = self.last.clone() else {
-            return Err(GuidanceFailure::UnsupportedState {
-                quantity: "terminal hold without a solution at t_s",
-                value: t_s,
-            });
-        };
-        let cmd = self.command(&prev, t_s);
-        self.record(CycleRecord {
-            t_s,
-            kind,
-            n_iterations,
-            residual_norm: f64::NAN,
-            cutoff_s: prev.cutoff_s(),
-            wall_s: start.elapsed().as_secs_f64(),
-        });
-        cmd
-    }
-
-    fn record(&mut self, rec: CycleRecord) {
-        self.stats.count(&rec);
-        self.cycles.push(rec);
-    }
 }
 
 /// The exo solver's error as a guidance failure.
@@ -503,6 +397,75 @@ fn exo_failure(e: ExoError) -> GuidanceFailure {
     }
 }
 
+impl PhaseSolver for ExoPhase {
+    type Input<'a> = CycleInput<'a>;
+    type Problem = ExoProblem;
+    type Solution = Anchored;
+
+    fn problem(&mut self, t_s: f64, input: &CycleInput<'_>) -> Result<ExoProblem, GuidanceFailure> {
+        let point = self.point(t_s, input.status)?;
+        let nav = input.nav;
+        self.vehicle
+            .problem_from(nav.r_eci_m, nav.v_eci_m_s, nav.mass_kg, point)
+            .map_err(exo_failure)
+    }
+
+    fn solve_warm(
+        &mut self,
+        t_s: f64,
+        _input: &CycleInput<'_>,
+        problem: &ExoProblem,
+        last: &Anchored,
+    ) -> Result<Anchored, GuidanceFailure> {
+        let opts = &self.options.solver;
+        solve_warm(problem, &*self.terminal, &last.solution, t_s - last.t0_s, opts)
+            .map(|solution| Anchored { solution, t0_s: t_s })
+            .map_err(exo_failure)
+    }
+
+    fn solve_cold(
+        &mut self,
+        t_s: f64,
+        _input: &CycleInput<'_>,
+        problem: &ExoProblem,
+        _last: Option<&Anchored>,
+    ) -> Result<Anchored, GuidanceFailure> {
+        solve(problem, &*self.terminal, &self.options.solver)
+            .map(|solution| Anchored { solution, t0_s: t_s })
+            .map_err(exo_failure)
+    }
+
+    fn accept(&self, a: &Anchored) -> Result<(), GuidanceFailure> {
+        let d = a.solution.final_burn_duration_s();
+        if !(d.is_finite() && d > 0.0) {
+            return Err(GuidanceFailure::UnsupportedState {
+                quantity: "final burn duration (s)",
+                value: d,
+            });
+        }
+        Ok(())
+    }
+
+    fn command(&self, a: &Anchored, t_s: f64, _hold: bool) -> Result<Command, GuidanceFailure> {
+        ExoPhase::command(self, a, t_s)
+    }
+
+    fn cutoff_s(&self, a: &Anchored) -> f64 {
+        a.cutoff_s()
+    }
+
+    /// The terminal phase applies in the final burn of the last stage.
+    fn time_to_go_s(&self, a: &Anchored, t_s: f64, input: &CycleInput<'_>) -> Option<f64> {
+        let final_stage = input.status.is_last_stage && input.status.phase == FlightPhase::Burning;
+        (final_stage && a.in_final_arc(t_s)).then(|| a.cutoff_s() - t_s)
+    }
+
+    fn counters(&self, a: &Anchored) -> SolveCounters {
+        let stats = a.solution.stats();
+        SolveCounters { n_iterations: stats.n_iterations, residual_norm: stats.residual_norm }
+    }
+}
+
 impl Guidance for ExoGuidance {
     fn update(
         &mut self,
@@ -510,59 +473,7 @@ impl Guidance for ExoGuidance {
         nav: &NavState,
         status: &VehicleStatus,
     ) -> Result<Command, GuidanceFailure> {
-        let start = Instant::now();
-        // Terminal phase: the final burn is under way and close to its cut-off.
-        let final_stage = status.is_last_stage && status.phase == FlightPhase::Burning;
-        let t_go = self
-            .last
-            .as_ref()
-            .filter(|p| final_stage && p.in_final_arc(t_s))
-            .map(|p| p.cutoff_s() - t_s);
-        if let Some(t_go) = t_go
-            && (self.in_terminal_phase || t_go < self.options.terminal_hold_s)
-        {
-            self.in_terminal_phase = true;
-            return self.hold(t_s, CycleKind::Hold, 0, start);
-        }
-        match self
-            .solve_at(t_s, nav, status)
-            .and_then(|(a, kind)| self.command(&a, t_s).map(|c| (a, kind, c)))
-        {
-            Ok((a, kind, cmd)) => {
-                let stats = *a.solution.stats();
-                self.record(CycleRecord {
-                    t_s,
-                    kind,
-                    n_iterations: stats.n_iterations,
-                    residual_norm: stats.residual_norm,
-                    cutoff_s: a.cutoff_s(),
-                    wall_s: start.elapsed().as_secs_f64(),
-                });
-                self.last = Some(a);
-                self.last_failed = false;
-                Ok(cmd)
-            }
-            Err(failure) => {
-                let n_iterations = failure.n_iterations();
-                if let Some(t_go) = t_go
-                    && t_go < self.options.terminal_window_s
-                {
-                    // Lost convergence late in the final burn: the terminal phase starts now.
-                    self.in_terminal_phase = true;
-                    return self.hold(t_s, CycleKind::EarlyHold, n_iterations, start);
-                }
-                self.record(CycleRecord {
-                    t_s,
-                    kind: CycleKind::Failed,
-                    n_iterations,
-                    residual_norm: f64::NAN,
-                    cutoff_s: self.last.as_ref().map_or(f64::NAN, Anchored::cutoff_s),
-                    wall_s: start.elapsed().as_secs_f64(),
-                });
-                self.last_failed = true;
-                Err(failure)
-            }
-        }
+        self.inner.update(t_s, &CycleInput { nav, status })
     }
 }
 

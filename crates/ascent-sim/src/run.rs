@@ -31,17 +31,110 @@ mod tests;
 
 use std::path::PathBuf;
 
-pub use fly::{DEFAULT_MAX_CONSECUTIVE_FAILURES, FlownArc, FlyOptions, FlyReport, PathLimits, fly};
-pub use fly_endo::{fly_endo, fly_endo_with_wind, resolve_wind};
+pub use fly::{DEFAULT_MAX_CONSECUTIVE_FAILURES, FlownArc, FlyOptions, FlyReport, PathLimits};
+pub use fly_endo::resolve_wind;
 pub use insertion::{Insertion, InsertionErrors, insertion_errors};
 pub use output::{
     FIGURE_FILE, FigureSet, GEODETIC_ALT_M, RunFigures, TRAJECTORY_FILE, write_outputs,
 };
 pub(crate) use plan::launch_frames;
-pub use plan::{PLAN_SAMPLE_PERIOD_S, PlanArc, PlanReport, PlanSample, plan};
-pub use plan_endo::{EndoPlanReport, plan_endo};
+pub use plan::{PLAN_SAMPLE_PERIOD_S, PlanArc, PlanReport, PlanSample};
+pub use plan_endo::EndoPlanReport;
 
+use crate::config::MissionConfig;
 use crate::flight::FlightError;
+use crate::setup::{FlownWind, MissionKind, mission_kind};
+
+/// The open-loop plan of a mission, by its kind ([`plan`]).
+#[derive(Debug)]
+pub enum MissionPlan {
+    /// An exo-atmospheric mission: one cold `ascent-exo` solve from the initial state.
+    Exo(Box<PlanReport>),
+    /// An endo-atmospheric mission: the vertical rise, then one cold `ascent-endo` solve.
+    Endo(Box<EndoPlanReport>),
+}
+
+impl MissionPlan {
+    /// The exo plan (`None` for another mission kind).
+    pub fn exo(self) -> Option<PlanReport> {
+        match self {
+            Self::Exo(r) => Some(*r),
+            Self::Endo(_) => None,
+        }
+    }
+
+    /// The endo plan (`None` for another mission kind).
+    pub fn endo(self) -> Option<EndoPlanReport> {
+        match self {
+            Self::Endo(r) => Some(*r),
+            Self::Exo(_) => None,
+        }
+    }
+}
+
+/// The open-loop optimal trajectory of any mission: the exo plan of an exo-atmospheric
+/// mission, the endo plan of an endo-atmospheric one (`options.wind_pair` or the mission's
+/// `LibraryPair` selects the wind the endo planner is told; an exo plan uses no option); a
+/// linked mission returns the setup's [`SetupError::NeedsEndoGuidance`].
+///
+/// # Errors
+/// [`RunError::Setup`] for a mission the guidance cannot fly, [`RunError::Solve`] /
+/// [`RunError::EndoSolve`] when the solver fails, [`RunError::Flight`] if the vertical rise
+/// cannot be flown, [`RunError::InvalidOption`] / [`RunError::Wind`] for bad endo options.
+pub fn plan(mission: &MissionConfig, options: &FlyOptions) -> Result<MissionPlan, RunError> {
+    match mission_kind(mission) {
+        MissionKind::EndoOnly => {
+            plan_endo::plan_endo(mission, options).map(|r| MissionPlan::Endo(Box::new(r)))
+        }
+        MissionKind::ExoOnly | MissionKind::Linked => {
+            plan::plan_exo(mission).map(|r| MissionPlan::Exo(Box::new(r)))
+        }
+    }
+}
+
+/// The closed-loop flight of any mission (module doc): the wind pair of an endo mission is
+/// resolved from `options` (or the mission's `LibraryPair`), then [`fly_with_wind`].
+///
+/// # Errors
+/// [`RunError::Setup`] for a mission the guidance cannot fly (a linked mission:
+/// [`SetupError::NeedsEndoGuidance`]), [`RunError::Flight`] when the simulation cannot start
+/// (including a failed first guidance cycle) or diverges, [`RunError::InvalidOption`] for bad
+/// options, [`RunError::Wind`] for a wind pair that cannot be resolved.
+pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, RunError> {
+    options.validate()?;
+    let wind = match mission_kind(mission) {
+        MissionKind::EndoOnly => fly_endo::resolve_wind(mission, options)?,
+        MissionKind::ExoOnly | MissionKind::Linked => None,
+    };
+    fly_with_wind(mission, options, wind)
+}
+
+/// [`fly`] with the wind pair given directly (`None`: calm), e.g. a pair whose guidance and
+/// actual profiles are the same (perfect wind knowledge, §6.3); `options.wind_pair` and
+/// `options.wind_library` are ignored. An exo-atmospheric mission flies in vacuum and refuses
+/// a wind.
+///
+/// # Errors
+/// As [`fly`].
+pub fn fly_with_wind(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    wind: Option<FlownWind>,
+) -> Result<FlyReport, RunError> {
+    match mission_kind(mission) {
+        MissionKind::EndoOnly => fly_endo::fly_endo(mission, options, wind),
+        MissionKind::ExoOnly | MissionKind::Linked => {
+            if wind.is_some() {
+                return Err(RunError::InvalidOption {
+                    quantity: "wind pair of an exo-atmospheric mission (it flies in vacuum)",
+                    value: 1.0,
+                    allowed: "none",
+                });
+            }
+            fly::fly_exo(mission, options)
+        }
+    }
+}
 
 /// Lowest point (geodetic altitude, time) of a trajectory table with ECI positions
 /// ([`crate::feasibility::lowest_altitude`]).

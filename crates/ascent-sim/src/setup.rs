@@ -535,7 +535,10 @@ fn element_targets(t: &ElementTargets, l: f64, s: f64) -> Vec<ElementTarget> {
 pub mod endo;
 pub mod sensed_wind;
 
-pub use endo::{EndoSetup, EndoTerminal, FlownWind, MeshSpec, endo_setup, is_endo_mission};
+pub use endo::{
+    EndoSetup, EndoTerminal, FlownWind, MeshSpec, MissionKind, endo_setup, is_endo_mission,
+    mission_kind,
+};
 
 #[cfg(test)]
 mod tests;

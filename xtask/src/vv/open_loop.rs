@@ -14,7 +14,13 @@ pub fn plan(root: &Path, case: &Case) -> (OpenLoopRecord, Option<ExoSolution>) {
     let clock = std::time::Instant::now();
     let result = load_mission_file(&root.join(case.mission_path()))
         .map_err(anyhow::Error::from)
-        .and_then(|m| Ok(ascent_sim::run::plan(&m)?.solution));
+        .and_then(|m| {
+            let options = ascent_sim::run::FlyOptions::standard();
+            let plan = ascent_sim::run::plan(&m, &options)?;
+            plan.exo()
+                .map(|r| r.solution)
+                .ok_or_else(|| anyhow::anyhow!("{}: not an exo-atmospheric mission", case.id))
+        });
     let solve_ms = clock.elapsed().as_secs_f64() * 1e3;
     match result {
         Ok(sol) => {

@@ -19,8 +19,8 @@ use crate::config::{MissionConfig, load_mission_file};
 use crate::feasibility::{Diagnosis, Verdict, Violation};
 use crate::output::{FlownSummary, RunSummary, to_json_string};
 use crate::run::{
-    EndoPlanReport, FlyOptions, Insertion, InsertionErrors, PlanReport, RunError, RunFigures, fly,
-    plan, plan_endo, write_outputs,
+    EndoPlanReport, FlyOptions, Insertion, InsertionErrors, MissionPlan, PlanReport, RunError,
+    RunFigures, fly, plan, write_outputs,
 };
 
 /// Exit code when the mission is valid but the solve (plan) or the flight (fly) failed.
@@ -411,16 +411,12 @@ impl Checked {
     }
 }
 
-fn execute_endo(args: &PlanArgs, mission: &MissionConfig, diag: &Diagnosis) -> CliOutput {
-    let options = FlyOptions {
-        wind_pair: args.wind_pair,
-        wind_library: args.wind_library.clone(),
-        ..FlyOptions::standard()
-    };
-    let report = match plan_endo(mission, &options) {
-        Ok(r) => r,
-        Err(e) => return verdict::run_failure(mission, &e, diag),
-    };
+fn execute_endo(
+    args: &PlanArgs,
+    mission: &MissionConfig,
+    diag: &Diagnosis,
+    report: EndoPlanReport,
+) -> CliOutput {
     let table = report.table();
     let model = report.verdict.clone();
     let checked = Checked::new(args, mission, model);
@@ -485,11 +481,15 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
         Ok(d) => d,
         Err(out) => return out,
     };
-    if endo {
-        return execute_endo(args, &mission, &diag);
-    }
-    let report = match plan(&mission) {
-        Ok(r) => r,
+    // Only an endo mission uses the options (an exo one refused them above).
+    let options = FlyOptions {
+        wind_pair: args.wind_pair,
+        wind_library: args.wind_library.clone(),
+        ..FlyOptions::standard()
+    };
+    let report = match plan(&mission, &options) {
+        Ok(MissionPlan::Endo(r)) => return execute_endo(args, &mission, &diag, *r),
+        Ok(MissionPlan::Exo(r)) => *r,
         Err(e) => return verdict::run_failure(&mission, &e, &diag),
     };
     let model = report.verdict.clone();

@@ -15,14 +15,14 @@
 //! coefficients are evaluated at the total angle of attack |α| and the normal force points away
 //! from the cross-flow, whatever the sign convention of α.
 
-use super::air_relative::{AirData, AirRelativeAttitude};
-use super::command::DirectionLaw;
 use super::guidance::ActuatorModel;
 use super::options::{AltitudeModel, Environment};
 use super::stage_run::Burners;
 use ascent_frames::geodesy::{earth_rotation_eci_rad_s, eci_to_ecef, geodetic_altitude_m};
 use ascent_frames::wgs84::EQUATORIAL_RADIUS_M;
 use ascent_frames::{ZeroSideslipFrame, heads_up_y_axis};
+use ascent_link::air_relative::{AirData, AirRelativeAttitude};
+use ascent_link::command::DirectionLaw;
 use ascent_models::aero::AeroData;
 use ascent_models::gravity::Gravity;
 use nalgebra::Vector3;

@@ -2,9 +2,9 @@
 //! sees ([`NavState`], perfect navigation, and [`VehicleStatus`], the discrete flight state), and
 //! the optional [`ActuatorModel`] hook between the commanded and the flown body axis.
 
-use super::command::{Command, GuidanceFailure};
 use super::events::FlightEvent;
 use super::time::SimTime;
+use ascent_link::command::{Command, GuidanceFailure};
 use nalgebra::Vector3;
 
 /// Navigation state handed to the guidance: the true simulated state (perfect navigation).

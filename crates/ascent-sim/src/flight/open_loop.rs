@@ -2,10 +2,10 @@
 //! ([`FixedDirection`]) and a plumbline pitch program ([`PitchProgram`]: vertical rise, pitch-over,
 //! hold). They are the reference laws of the tests and a baseline for the closed-loop ones.
 
-use super::command::{Command, CommandError, DirectionLaw, GuidanceFailure};
 use super::guidance::{Guidance, NavState, VehicleStatus};
 use super::options::LaunchFrames;
 use ascent_frames::{Dcm, Eci, Plumbline};
+use ascent_link::command::{Command, CommandError, DirectionLaw, GuidanceFailure};
 use nalgebra::Vector3;
 
 /// Burns along a fixed ECI direction at a fixed throttle, with an optional scheduled cut-off.

@@ -2,10 +2,10 @@
 //! optional atmosphere, winds and aero dispersion), the [`InitialState`], the integration and
 //! recording [`SimOptions`], and the [`LaunchFrames`] the recorder uses for Euler angles.
 
-use super::command::Command;
 use super::outcome::FlightError;
 use super::time::SimTime;
 use ascent_frames::{Dcm, Eci, LaunchSite, Ned, Plumbline};
+use ascent_link::command::Command;
 use ascent_models::aero::AeroDispersion;
 use ascent_models::atmosphere::Atmosphere;
 use ascent_models::gravity::{GravityModel, InverseSquare};

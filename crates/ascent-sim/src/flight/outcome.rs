@@ -2,11 +2,11 @@
 //! elements, deterministic counters ([`FlightCounters`]), peak loads, the event list and the
 //! recorded trajectory; and the setup errors ([`FlightError`]).
 
-use super::command::{CommandError, GuidanceFailure};
 use super::events::FlightEvent;
 use super::recorder::Trajectory;
 use super::time::SimTime;
 use ascent_frames::OrbitalElements;
+use ascent_link::command::{CommandError, GuidanceFailure};
 use nalgebra::Vector3;
 
 /// Why the flight ended.

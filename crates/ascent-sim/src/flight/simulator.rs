@@ -17,8 +17,6 @@
 //! A command's throttle law ([`super::ThrottleLaw`]) is evaluated at the start of every
 //! integration step, from the state at that instant, and held over the step.
 
-use super::command::Command;
-use super::command::DirectionLaw;
 use super::dynamics::{Kinematics, PointEval, Segment, altitude_m, rk4_step};
 use super::events::{CutoffCause, EventKind, FlightEvent};
 use super::guidance::{
@@ -31,10 +29,12 @@ use super::outcome::{
 };
 use super::recorder::{Trajectory, TrajectorySample, sample};
 use super::stage_run::StageRun;
-use super::throttle::ThrottleInputs;
 use super::time::SimTime;
 use ascent_frames::OrbitalElements;
 use ascent_frames::geodesy::earth_rotation_eci_rad_s;
+use ascent_link::command::Command;
+use ascent_link::command::DirectionLaw;
+use ascent_link::throttle::ThrottleInputs;
 use ascent_models::propulsion::Propulsion;
 use ascent_models::vehicle::{BoosterDrop, Coast};
 use nalgebra::Vector3;
@@ -613,7 +613,7 @@ impl<'a> Sim<'a> {
                     a0 -= iw.d_v_w_d_r_1_s * v;
                 }
                 let h_dot = r.normalize().dot(&v);
-                Some(ascent_endo::q_rate(
+                Some(ascent_link::throttle::q_rate(
                     s.density_kg_m3,
                     s.d_density_d_alt_kg_m4,
                     &e.v_rel_m_s,

@@ -195,12 +195,11 @@
 //! but the Newton runs still stall at the arc's entry). The trap itself stays possible with any
 //! law: the plan does not model the max-q throttle (a predicted throttle schedule, or the
 //! feedback law in the dynamics with the mass as a state, would remove it).
-use std::time::Instant;
-
 use ascent_endo::{EndoError, Solution, WindField};
+use ascent_link::{ClosedLoop, CyclePolicy, PhaseSolver, SolveCounters};
 use nalgebra::Vector3;
 
-use super::{CycleKind, CycleRecord, GuidanceStats};
+use super::{CycleInput, CycleKind, CycleRecord, GuidanceStats};
 use crate::flight::{
     AirRelativeAttitude, AlphaBlend, Command, DirectionLaw, FlightPhase, Guidance, GuidanceFailure,
     NavState, ThrottleLaw, VehicleStatus,
@@ -210,14 +209,16 @@ use crate::setup::sensed_wind::{BandedDifferenceModel, WindEstimator};
 
 mod diag;
 
-/// Default terminal hold of the endo guidance, s (module doc; measured in the crate docs).
-pub const DEFAULT_ENDO_TERMINAL_HOLD_S: f64 = 10.0;
+/// Default terminal hold of the endo guidance, s (module doc; the `ascent-endo` preset
+/// [`ascent_endo::presets::CLOSED_LOOP_TERMINAL_HOLD_S`]).
+pub const DEFAULT_ENDO_TERMINAL_HOLD_S: f64 = ascent_endo::presets::CLOSED_LOOP_TERMINAL_HOLD_S;
 
-/// Default terminal window of the endo guidance, s.
-pub const DEFAULT_ENDO_TERMINAL_WINDOW_S: f64 = 30.0;
+/// Default terminal window of the endo guidance, s (the `ascent-endo` preset).
+pub const DEFAULT_ENDO_TERMINAL_WINDOW_S: f64 = ascent_endo::presets::CLOSED_LOOP_TERMINAL_WINDOW_S;
 
-/// Default warm retries on a shifted mesh ([`EndoGuidanceOptions::mesh_retries`]).
-pub const DEFAULT_MESH_RETRIES: usize = 2;
+/// Default warm retries on a shifted mesh ([`EndoGuidanceOptions::mesh_retries`], the
+/// `ascent-endo` preset).
+pub const DEFAULT_MESH_RETRIES: usize = ascent_endo::presets::CLOSED_LOOP_MESH_RETRIES;
 
 /// The default attitude law of the endo guidance (module doc "Winds": with the wind estimate,
 /// the one that flies all the told ≠ flown wind pairs).
@@ -287,6 +288,16 @@ impl EndoGuidanceOptions {
             wind_estimate: true,
         }
     }
+
+    /// The cycle policy: the terminal hold and window; a cycle after a failed one starts warm
+    /// from the last good solution.
+    pub fn policy(&self) -> CyclePolicy {
+        CyclePolicy {
+            terminal_hold_s: self.terminal_hold_s,
+            terminal_window_s: self.terminal_window_s,
+            warm_after_failure: true,
+        }
+    }
 }
 
 /// The vertical-rise command: thrust along the local (geocentric) vertical of the current
@@ -314,8 +325,8 @@ impl Guidance for VerticalRise {
     }
 }
 
-/// The closed-loop endo guidance (module doc).
-pub struct EndoGuidance {
+/// The endo phase: the [`PhaseSolver`] of `ascent-endo` for the closed loop (module doc).
+pub struct EndoPhase {
     setup: EndoSetup,
     /// The wind the guidance is told before any sensed update.
     told_wind: std::sync::Arc<dyn ascent_endo::WindField>,
@@ -323,20 +334,29 @@ pub struct EndoGuidance {
     /// told difference (`None`: calm or no estimate).
     sensing: Option<(ascent_endo::ProfileWind, WindEstimator)>,
     options: EndoGuidanceOptions,
-    last: Option<Solution>,
-    in_terminal_phase: bool,
-    stats: GuidanceStats,
-    cycles: Vec<CycleRecord>,
     /// Secant iterations of the solved cycles (parallel to their records).
     secant_iterations: Vec<usize>,
+}
+
+impl std::fmt::Debug for EndoPhase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("EndoPhase")
+            .field("setup", &self.setup)
+            .field("options", &self.options)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The closed-loop endo guidance: [`EndoPhase`] flown by [`ClosedLoop`] (module doc).
+pub struct EndoGuidance {
+    inner: ClosedLoop<EndoPhase>,
 }
 
 impl std::fmt::Debug for EndoGuidance {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("EndoGuidance")
-            .field("setup", &self.setup)
-            .field("options", &self.options)
-            .field("stats", &self.stats)
+            .field("phase", self.inner.phase())
+            .field("stats", self.inner.stats())
             .finish_non_exhaustive()
     }
 }
@@ -353,6 +373,44 @@ fn endo_failure(e: EndoError) -> GuidanceFailure {
 impl EndoGuidance {
     /// A guidance for the mission set up in `setup` ([`crate::setup::endo_setup`]).
     pub fn new(setup: EndoSetup, options: EndoGuidanceOptions) -> Self {
+        let policy = options.policy();
+        Self { inner: ClosedLoop::new(EndoPhase::new(setup, options), policy) }
+    }
+
+    /// Counters so far (vertical-rise cycles are not guidance cycles and are not counted).
+    pub fn stats(&self) -> &GuidanceStats {
+        self.inner.stats()
+    }
+
+    /// Every guidance cycle after the vertical rise.
+    pub fn cycles(&self) -> &[CycleRecord] {
+        self.inner.cycles()
+    }
+
+    /// Final-time secant iterations of each solved (warm or cold) cycle, in order.
+    pub fn secant_iterations(&self) -> &[usize] {
+        &self.inner.phase().secant_iterations
+    }
+
+    /// The last good solution.
+    pub fn last_solution(&self) -> Option<&Solution> {
+        self.inner.last_solution()
+    }
+
+    /// The setup.
+    pub fn setup(&self) -> &EndoSetup {
+        &self.inner.phase().setup
+    }
+
+    /// The phase the closed loop flies.
+    pub fn phase(&self) -> &EndoPhase {
+        self.inner.phase()
+    }
+}
+
+impl EndoPhase {
+    /// The endo phase for the mission set up in `setup`.
+    pub fn new(setup: EndoSetup, options: EndoGuidanceOptions) -> Self {
         let told_wind = setup.guidance_wind.clone();
         let sensing = setup.wind.as_ref().filter(|_| options.wind_estimate).map(|w| {
             let sensed = ascent_endo::ProfileWind {
@@ -362,37 +420,7 @@ impl EndoGuidance {
             };
             (sensed, WindEstimator::new(BandedDifferenceModel::ksc_february()))
         });
-        Self {
-            told_wind,
-            sensing,
-            setup,
-            options,
-            last: None,
-            in_terminal_phase: false,
-            stats: GuidanceStats::default(),
-            cycles: Vec::new(),
-            secant_iterations: Vec::new(),
-        }
-    }
-
-    /// Counters so far (vertical-rise cycles are not guidance cycles and are not counted).
-    pub fn stats(&self) -> &GuidanceStats {
-        &self.stats
-    }
-
-    /// Every guidance cycle after the vertical rise.
-    pub fn cycles(&self) -> &[CycleRecord] {
-        &self.cycles
-    }
-
-    /// Final-time secant iterations of each solved (warm or cold) cycle, in order.
-    pub fn secant_iterations(&self) -> &[usize] {
-        &self.secant_iterations
-    }
-
-    /// The last good solution.
-    pub fn last_solution(&self) -> Option<&Solution> {
-        self.last.as_ref()
+        Self { told_wind, sensing, setup, options, secant_iterations: Vec::new() }
     }
 
     /// The setup.
@@ -419,46 +447,6 @@ impl EndoGuidance {
         est.observe(r_p.norm() - self.setup.surface_radius_m, &d);
         self.setup.guidance_wind =
             est.corrected(self.told_wind.clone(), self.setup.surface_radius_m);
-    }
-
-    fn solve(
-        &self,
-        t_s: f64,
-        nav: &NavState,
-        status: &VehicleStatus,
-    ) -> Result<(Solution, CycleKind), GuidanceFailure> {
-        let n = self.n_intervals();
-        let (r, v, m) = (&nav.r_eci_m, &nav.v_eci_m_s, nav.mass_kg);
-        if let Some(prev) = &self.last
-            && prev.final_time_s() > t_s
-        {
-            for k in 0..=self.options.mesh_retries {
-                match self.setup.solve_warm(prev, t_s, r, v, m, self.setup.closed_loop_mesh(n + k))
-                {
-                    Ok(s) => return Ok((s, CycleKind::Warm)),
-                    Err(e) => {
-                        if std::env::var_os("ASCENT_ENDO_TRACE").is_some() {
-                            eprintln!("TRACE t {t_s:.0} warm (n = {}) failed: {e}", n + k);
-                        }
-                    }
-                }
-            }
-        }
-        // A cold retry mid-flight starts the t_f search at the last good solution's t_f.
-        let hint = self.last.as_ref().map(Solution::final_time_s).filter(|&tf| tf > t_s);
-        let s = self
-            .setup
-            .solve_cold(
-                t_s,
-                r,
-                v,
-                m,
-                status.core_propellant_kg,
-                self.setup.closed_loop_mesh(n),
-                hint,
-            )
-            .map_err(endo_failure)?;
-        Ok((s, CycleKind::Cold))
     }
 
     /// The command that flies `sol` from `t_s` (module doc).
@@ -515,37 +503,135 @@ impl EndoGuidance {
         let w = self.setup.guidance_wind.wind(&n.position_m).velocity_m_s;
         n.velocity_m_s - self.setup.earth_rotation_p_rad_s.cross(&n.position_m) - w
     }
+}
 
-    fn hold(
+impl PhaseSolver for EndoPhase {
+    type Input<'a> = CycleInput<'a>;
+    type Problem = ();
+    type Solution = Solution;
+
+    /// The sensed wind is observed at every call; the vertical rise and a core that does not
+    /// burn are answered without the cycle policy.
+    fn before_cycle(
         &mut self,
         t_s: f64,
-        kind: CycleKind,
-        n_it: usize,
-        start: Instant,
-    ) -> Result<Command, GuidanceFailure> {
-        let Some(prev) = self.last.take() else {
-            return Err(GuidanceFailure::UnsupportedState {
-                quantity: "terminal hold without a solution at t_s",
+        input: &CycleInput<'_>,
+    ) -> Option<Result<Command, GuidanceFailure>> {
+        // The air data are sensed from lift-off, the vertical rise included.
+        self.update_told_wind(input.nav);
+        if t_s < self.setup.vertical_rise_s - 1e-9 {
+            return Some(Ok(self.vertical(input.nav)));
+        }
+        if input.status.phase != FlightPhase::Burning {
+            return Some(Err(GuidanceFailure::UnsupportedState {
+                quantity: "engine not burning at t_s",
                 value: t_s,
-            });
-        };
-        let cmd = self.command(&prev, t_s, true);
-        let cutoff_s = prev.final_time_s();
-        self.last = Some(prev);
-        self.record(CycleRecord {
-            t_s,
-            kind,
-            n_iterations: n_it,
-            residual_norm: f64::NAN,
-            cutoff_s,
-            wall_s: start.elapsed().as_secs_f64(),
-        });
-        cmd
+            }));
+        }
+        None
     }
 
-    fn record(&mut self, rec: CycleRecord) {
-        self.stats.count(&rec);
-        self.cycles.push(rec);
+    fn problem(&mut self, _t_s: f64, _input: &CycleInput<'_>) -> Result<(), GuidanceFailure> {
+        Ok(())
+    }
+
+    /// The previous solution re-meshed onto [t, t_f], retried on meshes with more intervals
+    /// ([`EndoGuidanceOptions::mesh_retries`]).
+    fn solve_warm(
+        &mut self,
+        t_s: f64,
+        input: &CycleInput<'_>,
+        _problem: &(),
+        prev: &Solution,
+    ) -> Result<Solution, GuidanceFailure> {
+        let n = self.n_intervals();
+        let nav = input.nav;
+        let (r, v, m) = (&nav.r_eci_m, &nav.v_eci_m_s, nav.mass_kg);
+        if prev.final_time_s() <= t_s {
+            return Err(GuidanceFailure::UnsupportedState {
+                quantity: "last solution's final time before t_s",
+                value: prev.final_time_s(),
+            });
+        }
+        let mut last_error = None;
+        for k in 0..=self.options.mesh_retries {
+            match self.setup.solve_warm(prev, t_s, r, v, m, self.setup.closed_loop_mesh(n + k)) {
+                Ok(s) => return Ok(s),
+                Err(e) => {
+                    if std::env::var_os("ASCENT_ENDO_TRACE").is_some() {
+                        eprintln!("TRACE t {t_s:.0} warm (n = {}) failed: {e}", n + k);
+                    }
+                    last_error = Some(e);
+                }
+            }
+        }
+        Err(last_error.map_or(
+            GuidanceFailure::UnsupportedState { quantity: "mesh retries", value: 0.0 },
+            endo_failure,
+        ))
+    }
+
+    /// A cold retry mid-flight starts the t_f search at the last good solution's t_f.
+    fn solve_cold(
+        &mut self,
+        t_s: f64,
+        input: &CycleInput<'_>,
+        _problem: &(),
+        last: Option<&Solution>,
+    ) -> Result<Solution, GuidanceFailure> {
+        let n = self.n_intervals();
+        let nav = input.nav;
+        let hint = last.map(Solution::final_time_s).filter(|&tf| tf > t_s);
+        self.setup
+            .solve_cold(
+                t_s,
+                &nav.r_eci_m,
+                &nav.v_eci_m_s,
+                nav.mass_kg,
+                input.status.core_propellant_kg,
+                self.setup.closed_loop_mesh(n),
+                hint,
+            )
+            .map_err(endo_failure)
+    }
+
+    fn command(&self, sol: &Solution, t_s: f64, hold: bool) -> Result<Command, GuidanceFailure> {
+        EndoPhase::command(self, sol, t_s, hold)
+    }
+
+    fn cutoff_s(&self, sol: &Solution) -> f64 {
+        sol.final_time_s()
+    }
+
+    fn time_to_go_s(&self, sol: &Solution, t_s: f64, _input: &CycleInput<'_>) -> Option<f64> {
+        Some(sol.final_time_s() - t_s)
+    }
+
+    fn counters(&self, sol: &Solution) -> SolveCounters {
+        SolveCounters {
+            n_iterations: sol.counters.newton_iterations,
+            residual_norm: sol.newton.residual_norm,
+        }
+    }
+
+    fn on_solved(
+        &mut self,
+        t_s: f64,
+        input: &CycleInput<'_>,
+        sol: &Solution,
+        kind: CycleKind,
+        last: Option<&Solution>,
+    ) {
+        if std::env::var_os("ASCENT_ENDO_TRACE").is_some() {
+            self.trace(t_s, input.nav, input.status, sol, kind, last);
+        }
+        self.secant_iterations.push(sol.counters.final_time_iterations);
+    }
+
+    fn on_failed(&mut self, t_s: f64, failure: &GuidanceFailure) {
+        if std::env::var_os("ASCENT_ENDO_TRACE").is_some() {
+            eprintln!("TRACE t {t_s:.0} FAILED {failure:?}");
+        }
     }
 }
 
@@ -556,66 +642,6 @@ impl Guidance for EndoGuidance {
         nav: &NavState,
         status: &VehicleStatus,
     ) -> Result<Command, GuidanceFailure> {
-        // The air data are sensed from lift-off, the vertical rise included.
-        self.update_told_wind(nav);
-        if t_s < self.setup.vertical_rise_s - 1e-9 {
-            return Ok(self.vertical(nav));
-        }
-        if status.phase != FlightPhase::Burning {
-            return Err(GuidanceFailure::UnsupportedState {
-                quantity: "engine not burning at t_s",
-                value: t_s,
-            });
-        }
-        let start = Instant::now();
-        let t_go = self.last.as_ref().map(|p| p.final_time_s() - t_s);
-        if let Some(t_go) = t_go
-            && (self.in_terminal_phase || t_go < self.options.terminal_hold_s)
-        {
-            self.in_terminal_phase = true;
-            return self.hold(t_s, CycleKind::Hold, 0, start);
-        }
-        match self.solve(t_s, nav, status).and_then(|(s, k)| {
-            let c = self.command(&s, t_s, false)?;
-            Ok((s, k, c))
-        }) {
-            Ok((sol, kind, cmd)) => {
-                if std::env::var_os("ASCENT_ENDO_TRACE").is_some() {
-                    self.trace(t_s, nav, status, &sol, kind);
-                }
-                self.record(CycleRecord {
-                    t_s,
-                    kind,
-                    n_iterations: sol.counters.newton_iterations,
-                    residual_norm: sol.newton.residual_norm,
-                    cutoff_s: sol.final_time_s(),
-                    wall_s: start.elapsed().as_secs_f64(),
-                });
-                self.secant_iterations.push(sol.counters.final_time_iterations);
-                self.last = Some(sol);
-                Ok(cmd)
-            }
-            Err(failure) => {
-                if std::env::var_os("ASCENT_ENDO_TRACE").is_some() {
-                    eprintln!("TRACE t {t_s:.0} FAILED {failure:?}");
-                }
-                let n_it = failure.n_iterations();
-                if let Some(t_go) = t_go
-                    && t_go < self.options.terminal_window_s
-                {
-                    self.in_terminal_phase = true;
-                    return self.hold(t_s, CycleKind::EarlyHold, n_it, start);
-                }
-                self.record(CycleRecord {
-                    t_s,
-                    kind: CycleKind::Failed,
-                    n_iterations: n_it,
-                    residual_norm: f64::NAN,
-                    cutoff_s: self.last.as_ref().map_or(f64::NAN, Solution::final_time_s),
-                    wall_s: start.elapsed().as_secs_f64(),
-                });
-                Err(failure)
-            }
-        }
+        self.inner.update(t_s, &CycleInput { nav, status })
     }
 }

@@ -25,7 +25,7 @@ fn commands_follow_the_solution_law_and_schedule_events() {
     let a = Anchored { solution: sol.clone(), t0_s: t0 };
     // In burn 1: harmonic law equal to the solution's direction over the cycle; the ignition of
     // burn 2 is scheduled at the end of the coast; no cut-off yet.
-    let cmd = g.command(&a, t0 + 5.0).unwrap();
+    let cmd = g.phase().command(&a, t0 + 5.0).unwrap();
     assert!(cmd.engine_on);
     assert!(matches!(cmd.direction, DirectionLaw::Harmonic { .. }));
     for dt in [0.0, 0.3, 0.7, 1.0] {
@@ -39,7 +39,7 @@ fn commands_follow_the_solution_law_and_schedule_events() {
     assert_eq!(cmd.cutoff_at_s, None);
     // Final burn: cut-off at the solution's final time.
     let t = arcs[2].start_time_s + 100.0;
-    let cmd = g.command(&a, t0 + t).unwrap();
+    let cmd = g.phase().command(&a, t0 + t).unwrap();
     assert!(cmd.engine_on);
     assert_eq!(cmd.cutoff_at_s, Some(t0 + sol.final_time_s()));
     let got = cmd.direction.direction_at(t0 + t + 0.5).unwrap();
@@ -48,7 +48,7 @@ fn commands_follow_the_solution_law_and_schedule_events() {
     // In the coast (if there is one longer than a cycle): engine off, law of burn 2.
     if arcs[1].duration_s > 2.0 {
         let t = arcs[1].start_time_s + 0.5;
-        let cmd = g.command(&a, t0 + t).unwrap();
+        let cmd = g.phase().command(&a, t0 + t).unwrap();
         assert!(!cmd.engine_on);
         assert_eq!(cmd.ignition_at_s, Some(ign));
         let got = cmd.direction.direction_at(ign).unwrap();

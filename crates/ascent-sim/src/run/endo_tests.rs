@@ -154,8 +154,7 @@ fn library_pair(index: usize) -> ascent_models::wind::WindPair {
 fn fly_x33_i51_6_wind_pair_perfect_knowledge_inserts_on_target() {
     let pair = ascent_models::wind::WindPair::same(library_pair(0).guidance);
     let wind = Some(crate::setup::FlownWind { index: 0, pair });
-    let r =
-        fly_endo_with_wind(&mission("endo/x33-i51.6.ron"), &FlyOptions::standard(), wind).unwrap();
+    let r = fly_with_wind(&mission("endo/x33-i51.6.ron"), &FlyOptions::standard(), wind).unwrap();
     assert_eq!(r.wind_pair, Some(0));
     assert_eq!(r.limits.q_alpha_max_pa_rad, Some(1671.32));
     check(&r);
@@ -169,7 +168,7 @@ fn fly_x33_i51_6_wind_pair_perfect_knowledge_report_law_inserts() {
     let wind = Some(crate::setup::FlownWind { index: 0, pair });
     let opts =
         FlyOptions { endo_attitude: crate::guidance::AttitudeLaw::Nodes, ..FlyOptions::standard() };
-    let r = fly_endo_with_wind(&mission("endo/x33-i51.6.ron"), &opts, wind).unwrap();
+    let r = fly_with_wind(&mission("endo/x33-i51.6.ron"), &opts, wind).unwrap();
     check_with(&r, Q_ALPHA_NODES_SLACK);
     assert!(r.peaks.max_q_alpha_pa_rad > 1671.32 * (1.0 + LIMIT_SLACK));
 }
@@ -260,7 +259,7 @@ fn diag_wind_flight() {
         Ok("limited") => crate::guidance::AttitudeLaw::NodesLimited,
         _ => crate::guidance::DEFAULT_ENDO_ATTITUDE,
     };
-    let r = fly_endo_with_wind(
+    let r = fly_with_wind(
         &mission(&m),
         &FlyOptions {
             endo_attitude: attitude,

@@ -1,5 +1,5 @@
-//! [`fly`]: the closed-loop flight of a mission ([`FlyReport`]): exo-atmospheric (report §11)
-//! here, endo-atmospheric (§6.3) in [`super::fly_endo`].
+//! The closed-loop flight of an exo-atmospheric mission ([`FlyReport`], report §11), the exo
+//! branch of [`super::fly`]; the report, options and flown arcs every mission kind shares.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -237,11 +237,11 @@ impl FlyReport {
 /// [`RunError::Setup`] for a mission the exo guidance cannot fly, [`RunError::Flight`] when the
 /// simulation cannot start (including a failed first guidance cycle) or diverges,
 /// [`RunError::InvalidOption`] for bad options.
-pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, RunError> {
+pub(super) fn fly_exo(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+) -> Result<FlyReport, RunError> {
     options.validate()?;
-    if crate::setup::is_endo_mission(mission) {
-        return super::fly_endo::fly_endo(mission, options);
-    }
     let wall = Instant::now();
     let setup = exo_setup(mission)?;
     let file = mission.file.clone();

@@ -83,22 +83,12 @@ fn load_pairs(mission: &MissionConfig, library: &Path) -> Result<Vec<WindPair>, 
         .map_err(|e| RunError::Wind { file: mission.file.clone(), message: e.to_string() })
 }
 
-/// The closed-loop flight of an endo-atmospheric mission (module doc).
+/// The closed-loop flight of an endo-atmospheric mission with the wind pair given directly
+/// (`None`: calm), the endo branch of [`super::fly_with_wind`] (module doc).
 ///
 /// # Errors
-/// As [`super::fly`]; [`RunError::Wind`] for a wind pair that cannot be resolved.
-pub fn fly_endo(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, RunError> {
-    let wind = resolve_wind(mission, options)?;
-    fly_endo_with_wind(mission, options, wind)
-}
-
-/// [`fly_endo`] with the wind pair given directly (`None`: calm), e.g. a pair whose guidance
-/// and actual profiles are the same (perfect wind knowledge, §6.3); `options.wind_pair` and
-/// `options.wind_library` are ignored.
-///
-/// # Errors
-/// As [`fly_endo`].
-pub fn fly_endo_with_wind(
+/// As [`super::fly`].
+pub(super) fn fly_endo(
     mission: &MissionConfig,
     options: &FlyOptions,
     wind: Option<FlownWind>,

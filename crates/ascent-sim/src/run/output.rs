@@ -774,7 +774,8 @@ mod tests {
     #[test]
     fn endo_plan_figures_mark_q_closed_loop_only() {
         let m = mission("endo/x33-i51.6.ron");
-        let r = super::super::plan_endo(&m, &super::super::FlyOptions::standard()).unwrap();
+        let r =
+            super::super::plan(&m, &super::super::FlyOptions::standard()).unwrap().endo().unwrap();
         let f = r.figures();
         let FigureSet::Atmospheric(columns) = &f.set else { panic!("atmospheric set") };
         assert_eq!(columns.accel, AccelQuantity::Thrust);

@@ -136,7 +136,7 @@ pub(crate) fn pitch_yaw_rad(dcm: Option<&Dcm<Plumbline, Eci>>, u_eci: &Vector3<f
 /// # Errors
 /// [`RunError::Setup`] for a mission the exo guidance cannot fly, [`RunError::Solve`] when the
 /// solver fails.
-pub fn plan(mission: &MissionConfig) -> Result<PlanReport, RunError> {
+pub(super) fn plan_exo(mission: &MissionConfig) -> Result<PlanReport, RunError> {
     let setup = exo_setup(mission)?;
     let start = Instant::now();
     let solution = solve(&setup.problem, &*setup.terminal, &SolverOptions::standard())

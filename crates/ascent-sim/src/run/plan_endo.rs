@@ -79,7 +79,7 @@ pub struct EndoPlanReport {
 /// # Errors
 /// [`RunError::Setup`] for an unsupported mission, [`RunError::Flight`] if the vertical rise
 /// cannot be flown, [`RunError::EndoSolve`] when the solver fails.
-pub fn plan_endo(
+pub(super) fn plan_endo(
     mission: &MissionConfig,
     options: &FlyOptions,
 ) -> Result<EndoPlanReport, RunError> {

@@ -25,7 +25,7 @@ const VS_AMS_TOL_S: f64 = 0.05;
 
 #[test]
 fn plan_case9_matches_the_exo_solver() {
-    let r = plan(&mission("exo/case-09.ron")).unwrap();
+    let r = plan(&mission("exo/case-09.ron"), &FlyOptions::standard()).unwrap().exo().unwrap();
     assert_eq!(r.arcs.len(), 3);
     let burn2 = r.arcs[2].duration_s;
     assert!((burn2 - CASE9_BURN2_S).abs() < SAME_SOLVE_TOL_S, "burn 2 = {burn2}");
@@ -111,7 +111,10 @@ fn fly_rejects_bad_options_and_endo_missions() {
     let m = mission("exo/case-09.ron");
     let bad = FlyOptions { sample_period_s: 0.0, ..FlyOptions::standard() };
     assert!(matches!(fly(&m, &bad), Err(RunError::InvalidOption { .. })));
-    assert!(matches!(plan(&mission("ares-i-iss.ron")), Err(RunError::Setup(_))));
+    assert!(matches!(
+        plan(&mission("ares-i-iss.ron"), &FlyOptions::standard()),
+        Err(RunError::Setup(_))
+    ));
 }
 
 #[test]

@@ -71,46 +71,12 @@ pub const GUESS_DOWNRANGE_RAD: f64 = 0.15;
 /// guess; this one converges the ε = 0 problem in the unit tests of `ascent-endo`).
 pub const GUESS_PRIMER_RATE: f64 = 2.0;
 
-/// Newton tolerance on ‖E‖₂ (nd) of the closed-loop endo solves. The endo crate's default
-/// 1e-9, with its energy tolerance 1e-9, stalls the §6.1 secant at |J − J*| ≈ 2–3e-9
-/// (J carries noise of the order of the defects; measured in the calm X-33 closed loop: 20
-/// secant steps, then a failure, in 8 of 330 cycles).
-pub const NEWTON_TOLERANCE_ND: f64 = 1e-10;
-
-/// Stalled Newton runs at or below this ‖E‖₂ count as converged (nd; ≈ 0.6 m in position,
-/// 0.8 mm/s in velocity). With a wind profile the AD Jacobian is inexact (the profile is
-/// C¹ with second-derivative jumps at its 100 m grid, and the wind's second derivatives are
-/// not modelled), Newton converges linearly and stalls at ‖E‖₂ ≈ 1e-11–8e-8 (measured).
-pub const NEWTON_ACCEPTABLE_ND: f64 = 1e-7;
-
-/// Energy tolerance |J − J*| of the final-time secant (nd; ≈ 0.8 mm/s of final speed, since
-/// δJ = −V δV), above the J noise of [`NEWTON_ACCEPTABLE_ND`].
-pub const ENERGY_TOLERANCE_ND: f64 = 1e-7;
-
-/// Offsets of the cold-start t_f guesses from [`EndoSetup::burnout_time_s`], s, tried in
-/// order until one converges (after the caller's hint, if any): the §6.1 secant from a cold
-/// start is sensitive to its first t_f (measured on x33-i28.5, burnout ≈ 365 s, optimum
-/// 342.8 s: the list [0, +10, −10, +20] gave 6 failed cycles, this one none). Burnout is an
-/// upper bound of t_f when the mission
-/// enforces the propellant load, so the search goes down from it first; the positive offsets
-/// serve missions that do not (`enforce_last_stage_propellant: false`).
-pub const COLD_FINAL_TIME_OFFSETS_S: [f64; 8] =
-    [0.0, -10.0, -20.0, -30.0, -45.0, -60.0, 10.0, 20.0];
-
-/// Node density of the closed-loop solves ([`EndoSetup::closed_loop_mesh`]): twice as many
-/// nodes per second before 150 s of mission time as after (with the mission's 30 nodes and a
-/// ≈ 340 s ascent: ≈ 8 s steps in the atmosphere, ≈ 16 s in near vacuum, instead of ≈ 11 s).
-/// Why: on the uniform 30-node mesh the costate rate p_r' peaks inside one interval of the
-/// atmospheric ascent (−928 against −481 / −522 at the neighbouring midpoints, nd) and the
-/// one-second shift of each warm re-mesh moves that peak between intervals; one wind flight
-/// (x33-i51.6-raan-104, pair 7) lost its guidance that way, and flew with 0 failed cycles at 40
-/// or 60 uniform intervals (guidance doc "Winds"). 150 s covers the atmospheric part of the
-/// X-33 ascent (q below ≈ 1 kPa after it) and ratio 2 gives there about the step of 40 uniform
-/// nodes, at the cost of 30. One setting, chosen on those grounds and not swept: the measured
-/// effect on all flights is in `docs/vv/endo.md`. The open-loop plan (`ascent plan`, Table 1)
-/// stays on the report's uniform mesh.
-pub const CLOSED_LOOP_MESH_GRADING: MeshGrading =
-    MeshGrading { dense_until_s: 150.0, density_ratio: 2.0 };
+/// The closed-loop solver presets of `ascent-endo` (tolerances, the cold t_f retry list
+/// from [`EndoSetup::burnout_time_s`], the graded closed-loop mesh), used by every solve here.
+pub use ascent_endo::presets::{
+    CLOSED_LOOP_MESH_GRADING, COLD_FINAL_TIME_OFFSETS_S, ENERGY_TOLERANCE_ND, NEWTON_ACCEPTABLE_ND,
+    NEWTON_TOLERANCE_ND,
+};
 
 /// The mesh of one solve: the number of intervals and the node density.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -239,20 +205,11 @@ impl EndoSetup {
         }
     }
 
-    /// The final-time search options of every solve: [`FinalTimeOptions::auto`] with
-    /// [`NEWTON_TOLERANCE_ND`], [`NEWTON_ACCEPTABLE_ND`] and [`ENERGY_TOLERANCE_ND`].
+    /// The final-time search options of every solve: the closed-loop preset of `ascent-endo`
+    /// ([`ascent_endo::presets::closed_loop_final_time_options`]: [`NEWTON_TOLERANCE_ND`],
+    /// [`NEWTON_ACCEPTABLE_ND`], [`ENERGY_TOLERANCE_ND`], the FD Jacobian with a wind).
     pub fn final_time_options(&self, n_intervals: usize) -> FinalTimeOptions {
-        let mut o = FinalTimeOptions::auto(n_intervals);
-        o.continuation.newton.tolerance = NEWTON_TOLERANCE_ND;
-        o.continuation.newton.acceptable_tolerance = NEWTON_ACCEPTABLE_ND;
-        o.energy_tolerance_nd = ENERGY_TOLERANCE_ND;
-        if self.wind.is_some() {
-            // Central differences of f evaluate the wind at the perturbed positions, so they
-            // carry the wind's second derivatives that the AD Jacobian leaves out (measured on
-            // pair 0: the first failed warm cycle moved from t = 13 s with AD to t = 49 s).
-            o.continuation.newton.jacobian = ascent_endo::JacobianMethod::FiniteDifference;
-        }
-        o
+        ascent_endo::presets::closed_loop_final_time_options(n_intervals, self.wind.is_some())
     }
 
     /// The mesh of the closed-loop solves with `n_intervals` intervals
@@ -417,9 +374,30 @@ pub(crate) fn resample(
     WindProfile::from_east_north(grid, east, north)
 }
 
+/// Which guidance phases fly a mission (from its phase split).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MissionKind {
+    /// `ExoOnly`: the exo guidance alone (report §11).
+    ExoOnly,
+    /// `EndoOnly`: the vertical rise, then the endo guidance to insertion (§6).
+    EndoOnly,
+    /// An atmospheric phase linked to an exo phase (§10, §12): not flown yet; its setup returns
+    /// [`SetupError::NeedsEndoGuidance`].
+    Linked,
+}
+
+/// Which guidance phases fly `mission`.
+pub fn mission_kind(mission: &MissionConfig) -> MissionKind {
+    match mission.phases.endo_exo_switch {
+        SwitchDto::EndoOnly => MissionKind::EndoOnly,
+        SwitchDto::ExoOnly => MissionKind::ExoOnly,
+        _ => MissionKind::Linked,
+    }
+}
+
 /// Whether a mission is flown by the endo guidance (an `EndoOnly` phase split).
 pub fn is_endo_mission(mission: &MissionConfig) -> bool {
-    matches!(mission.phases.endo_exo_switch, SwitchDto::EndoOnly)
+    mission_kind(mission) == MissionKind::EndoOnly
 }
 
 /// Builds the endo guidance problem of an endo-atmospheric mission (module doc). `wind` is the

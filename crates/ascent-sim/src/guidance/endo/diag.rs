@@ -16,11 +16,11 @@
 use ascent_endo::{Solution, WindField};
 use nalgebra::Vector3;
 
-use super::EndoGuidance;
+use super::EndoPhase;
 use crate::flight::{NavState, VehicleStatus};
 use crate::guidance::CycleKind;
 
-impl EndoGuidance {
+impl EndoPhase {
     /// Diagnostic line per solved cycle (env `ASCENT_ENDO_TRACE`): the previous solution's
     /// prediction at `t_s` vs the navigation state, the new t_f, the first node's α and qα, and
     /// the told vs actual wind at the vehicle.
@@ -31,11 +31,12 @@ impl EndoGuidance {
         status: &VehicleStatus,
         sol: &Solution,
         kind: CycleKind,
+        last: Option<&Solution>,
     ) {
         let r_p = self.setup.dcm_p_eci.apply(&nav.r_eci_m);
         let v_p = self.setup.dcm_p_eci.apply(&nav.v_eci_m_s);
         let (mut dr, mut dv, mut dspeed, mut dalt) = (f64::NAN, f64::NAN, f64::NAN, f64::NAN);
-        if let Some(prev) = &self.last
+        if let Some(prev) = last
             && let Some(w) =
                 prev.nodes.windows(2).find(|w| w[0].time_s <= t_s && t_s <= w[1].time_s)
         {

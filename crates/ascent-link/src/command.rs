@@ -10,8 +10,8 @@
 //! over its node values ([`DirectionLaw::Polyline`]). Every law is closure-free plain data, so a
 //! command can be logged, compared and replayed.
 
-use super::air_relative::AirRelativeAttitude;
-use super::throttle::ThrottleLaw;
+use crate::air_relative::AirRelativeAttitude;
+use crate::throttle::ThrottleLaw;
 use nalgebra::Vector3;
 
 /// Smallest norm of an unnormalised direction for it to define a unit vector (below it the law

@@ -1,4 +1,4 @@
-//! The air-relative attitude law a [`super::Command`] may carry ([`AirRelativeAttitude`]): the
+//! The air-relative attitude law a [`crate::Command`] may carry ([`AirRelativeAttitude`]): the
 //! guidance's planned angle of attack flown about the vehicle's **sensed** air-relative
 //! velocity, with a q·α load-relief limiter, evaluated by the simulator at every derivative
 //! evaluation (a state feedback, like an ascent autopilot flying α and load relief rather than
@@ -32,7 +32,7 @@
 //! with the perfect navigation of the closed loop). On a real vehicle α (or q·α) comes from an
 //! air-data system or from the IMU's normal acceleration, n_z ≈ q S C_Nα α / m.
 
-use super::command::{CommandError, DirectionLaw};
+use crate::command::{CommandError, DirectionLaw};
 use nalgebra::Vector3;
 
 /// Below this |ê_p| (= sin α_p) or |ê| the plane of α is undefined (module doc).

@@ -1,4 +1,4 @@
-//! The closed-loop throttle law a [`super::Command`] may carry ([`ThrottleLaw`]): the prescribed
+//! The closed-loop throttle law a [`crate::Command`] may carry ([`ThrottleLaw`]): the prescribed
 //! throttle, the thrust-acceleration limit of report §4.7 eq. (42) and the dynamic-pressure
 //! feedback q ≤ q_max of §4.7 eqs. (49)–(52), evaluated by the simulator at the start of
 //! **every integration step** (a zero-order hold at the integration rate, 100 Hz) rather than
@@ -17,7 +17,11 @@
 //! predicted throttle agree whenever the q feedback is inactive. Holding η over a step keeps
 //! the simulator's mass an exact quadrature (the mass flow depends on the discrete state only).
 
-use super::command::CommandError;
+use crate::command::CommandError;
+
+/// The eq. (49) coefficients and their evaluation, for the simulator that feeds
+/// [`ThrottleInputs::q_rate`].
+pub use ascent_endo::{QRate, q_rate};
 
 /// The q ≤ q_max feedback of §4.7 eqs. (49)–(52).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -54,17 +58,17 @@ pub struct ThrottleLaw {
 
 /// What the simulator knows at the start of a step, for [`ThrottleLaw::throttle`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct ThrottleInputs {
+pub struct ThrottleInputs {
     /// Mass, kg.
-    pub(crate) mass_kg: f64,
+    pub mass_kg: f64,
     /// Rated vacuum thrust of the core's liquid engines at η = 1, N.
-    pub(crate) vacuum_thrust_newton: f64,
+    pub vacuum_thrust_newton: f64,
     /// Their smallest throttle η_min.
-    pub(crate) throttle_min: f64,
+    pub throttle_min: f64,
     /// Dynamic pressure q, Pa.
-    pub(crate) q_pa: f64,
+    pub q_pa: f64,
     /// The coefficients of eq. (49) (`None` in vacuum).
-    pub(crate) q_rate: Option<ascent_endo::QRate>,
+    pub q_rate: Option<QRate>,
 }
 
 fn positive(quantity: &'static str, v: f64) -> Result<(), CommandError> {
@@ -102,7 +106,7 @@ impl ThrottleLaw {
     }
 
     /// The throttle to fly over the coming step (module doc).
-    pub(crate) fn throttle(&self, x: &ThrottleInputs) -> f64 {
+    pub fn throttle(&self, x: &ThrottleInputs) -> f64 {
         let eta_a = self.acceleration_limited(x.mass_kg, x.vacuum_thrust_newton);
         match (self.q_feedback, x.q_rate) {
             (Some(f), Some(rate)) => ascent_endo::max_q_throttle(
