@@ -7,6 +7,9 @@
 //! - file formats (`serde`, `ron`, `serde_json`, `csv`), command-line parsing (`clap`), threads
 //!   (`rayon`) and plotting live only in `ascent-sim` and `xtask`; `faer` only where the sparse
 //!   Newton step lives (`ascent-endo`) and above;
+//! - the simulator (`crates/ascent-sim/src/flight/`) names no solver crate (`ascent_exo`,
+//!   `ascent_endo`): the commands, attitude and throttle laws it flies come from the guidance
+//!   library (`ascent-link`);
 //! - every crate inherits the workspace lints (which forbid `unsafe_code`);
 //! - every `.rs` file starts with a `//!` module doc;
 //! - no placeholder macros (`todo` or `unimplemented` invocations) in the code.
@@ -34,6 +37,8 @@ pub fn workspace_root() -> PathBuf {
 }
 
 /// The crates of the workspace in layer order, with the internal crates each may depend on.
+/// `ascent-link` is the guidance from lift-off to orbit (phases, junction, the closed-loop cycle
+/// policy, the commands the simulator flies); `ascent-sim` flies it.
 const LAYERS: &[(&str, &[&str])] = &[
     ("ascent-frames", &[]),
     ("ascent-models", &["ascent-frames"]),
@@ -246,11 +251,39 @@ pub fn check_sources(root: &Path) -> Vec<Violation> {
     out
 }
 
+/// The simulator's folder, and the solver crates it must not name (module doc).
+const SIMULATOR_DIR: &str = "crates/ascent-sim/src/flight";
+const SOLVER_CRATES: &[&str] = &["ascent_exo", "ascent_endo"];
+
+/// Check that the simulator names no solver crate (its laws come from the guidance library).
+pub fn check_simulator_imports(root: &Path) -> Vec<Violation> {
+    let dir = root.join(SIMULATOR_DIR);
+    let mut out = Vec::new();
+    for file in rust_files(root).into_iter().filter(|f| f.starts_with(&dir)) {
+        let Ok(text) = fs::read_to_string(&file) else { continue };
+        for (n, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            if let Some(krate) = SOLVER_CRATES.iter().find(|k| code.contains(*k)) {
+                out.push(Violation {
+                    file: file.clone(),
+                    message: format!(
+                        "line {}: the simulator names the solver crate `{krate}`; fly the \
+                         guidance library's commands and laws (`ascent_link`) instead",
+                        n + 1
+                    ),
+                });
+            }
+        }
+    }
+    out
+}
+
 /// Run every check; print violations; error if any.
 pub fn run() -> anyhow::Result<()> {
     let root = workspace_root();
     let mut all = check_manifests(&root);
     all.extend(check_sources(&root));
+    all.extend(check_simulator_imports(&root));
     for v in &all {
         eprintln!("{}: {}", v.file.display(), v.message);
     }
@@ -280,6 +313,11 @@ mod tests {
     #[test]
     fn every_file_has_a_module_doc_and_no_placeholders() {
         assert_clean(check_sources(&workspace_root()));
+    }
+
+    #[test]
+    fn the_simulator_names_no_solver_crate() {
+        assert_clean(check_simulator_imports(&workspace_root()));
     }
 
     #[test]

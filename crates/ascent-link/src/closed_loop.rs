@@ -412,3 +412,6 @@ impl<P: PhaseSolver> ClosedLoop<P> {
         self.cycles.push(rec);
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -1,7 +1,20 @@
-//! # ascent-link — one liftoff-to-orbit extremal (§10)
+//! # ascent-link — the guidance from lift-off to orbit: phases, junction, cycle policy
 //!
 //! ## What it owns
-//! The report's integration of the two guidance algorithms (§10 eqs. 1–3): a fixed-point
+//! - **The closed loop** ([`closed_loop`]): the seam a guidance phase's solver implements
+//!   ([`PhaseSolver`]: the cycle's problem, solve cold, solve warm from the last solution, the
+//!   command of a solution, time to go) and the one state machine that flies any phase
+//!   ([`ClosedLoop`]: cold/warm starts, terminal hold, early hold on a late failure, the last
+//!   good solution kept, failure counting, [`CycleRecord`]s and [`GuidanceStats`], under a
+//!   [`CyclePolicy`]). `ascent-sim`'s exo and endo phases implement the seam; the linked phase
+//!   is the next one.
+//! - **The commands a vehicle flies** ([`command`], [`throttle`], [`air_relative`]): the
+//!   thrust-direction laws ([`DirectionLaw`]), the per-step throttle law ([`ThrottleLaw`]: the
+//!   eq. (42) acceleration limit and the q ≤ q_max feedback of eqs. (49)–(52)), the
+//!   air-relative attitude law with its q·α limiter ([`AirRelativeAttitude`]), cut-off and
+//!   ignition times ([`Command`]) and the typed failure of a cycle ([`GuidanceFailure`]); the
+//!   simulator evaluates these laws without naming a solver crate.
+//! - **The §10 link.** The report's integration of the two guidance algorithms (§10 eqs. 1–3): a fixed-point
 //! iteration on the state x(τ₁) at the junction τ₁ where the atmospheric part ends. From x(τ₁)
 //! the exo solver ([`ascent_exo`]) finds the optimal vacuum trajectory to orbit and returns the
 //! costate p̂ at τ₁; the endo solver ([`ascent_endo`]) solves the fixed-final-time TPBVP from the
@@ -41,7 +54,8 @@
 //! the report's §12 vehicles (winged RLV, Ares I), and choosing τ₁ by altitude instead of time.
 //!
 //! ## What it never touches
-//! The physics models, the two solvers' internals, files and the simulator. App. C's
+//! The two solvers' internals, files, threads and the simulator (it defines what the simulator
+//! flies, not how it flies). App. C's
 //! fixed-point alternative for the endo sub-problem is not implemented (the endo part is the
 //! finite-difference Newton solve of `ascent-endo`).
 

@@ -11,8 +11,10 @@
 //! ignition) is flown until the next cycle — "the first point of the guidance solution", §6.3.
 //! A cycle that fails keeps the last good command and is counted.
 //!
-//! It owns the simulation time ([`SimTime`]), the guidance seam ([`Guidance`], [`Command`],
-//! [`DirectionLaw`], [`NavState`], [`VehicleStatus`]), the actuator hook ([`ActuatorModel`]),
+//! It owns the simulation time ([`SimTime`]), the guidance seam ([`Guidance`], [`NavState`],
+//! [`VehicleStatus`]; the commands it flies — [`Command`], [`DirectionLaw`], [`ThrottleLaw`],
+//! [`AirRelativeAttitude`] — are the guidance library's, `ascent_link`, re-exported here, and
+//! the simulator names no solver crate), the actuator hook ([`ActuatorModel`]),
 //! the event model ([`FlightEvent`]), the termination ([`FlightOutcome`], [`FlightResult`]), the
 //! trajectory recorder ([`Trajectory`]) and two simple open-loop guidances ([`open_loop`]).
 //! File formats (RON/CSV/SVG), Monte Carlo and the CLI are elsewhere in `ascent-sim`.

@@ -10,8 +10,8 @@
 //! | [`wind_library`] | the committed library of guidance/actual wind-profile pairs (`fixtures/winds/`) |
 //! | [`flight`] | the 100 Hz point-mass simulator (report §6.3, §11, §12): integer time, RK4 with exact event stepping (cut-off, staging, depletion, guidance cycles), gravity, thrust with back pressure, aerodynamics in the zero-sideslip frame, winds; the [`flight::Guidance`] seam; the trajectory recorder |
 //! | [`setup`] | mission → solver problem: arcs, masses and terminal conditions for `ascent-exo`; [`setup::endo`]: the endo model (vehicle phase, US-76, told wind, Q_α, 4 g), terminal set, J* and throttle law for `ascent-endo` |
-//! | [`guidance`] | the closed-loop guidances: exo (warm-started 1 Hz cycles, primer-vector steering between cycles, exact ignition and cut-off scheduling, terminal hold, last-good-solution fallback) and endo ([`guidance::EndoGuidance`]: vertical rise, cold then warm 1 Hz FD solves with mesh-shift retries, node-attitude polyline, per-step throttle law, exact cut-off, terminal hold) |
-//! | [`run`] | `plan` (open loop) and `fly` (closed loop) as library calls shared by the CLI and `xtask`, for exo and endo (`EndoOnly`) missions |
+//! | [`guidance`] | the exo and endo phases of the closed loop, each an [`ascent_link::PhaseSolver`] flown by the library's one cycle policy [`ascent_link::ClosedLoop`] (terminal hold, early hold, last good solution, failure counting): exo ([`guidance::ExoPhase`]: the remaining burn/coast sequence from the vehicle's discrete state, primer-vector steering between cycles, exact ignition and cut-off scheduling) and endo ([`guidance::EndoPhase`]: vertical rise, cold then warm 1 Hz FD solves with mesh-shift retries, the sensed-wind estimate, node-attitude polyline, per-step throttle law, exact cut-off) |
+//! | [`run`] | `plan` (open loop) and `fly` (closed loop) as library calls shared by the CLI and `xtask`: one pipeline over every mission kind (exo only, endo only; a linked mission is refused by its set-up) |
 //! | [`output`] | CSV tables, self-contained SVG figures (no font dependency), JSON summaries |
 //! | [`cli`] | the `ascent` command line: `check`, `plan`, `fly` |
 //!
@@ -22,8 +22,8 @@
 //! flight runs on one thread, and Monte-Carlo sample k seeds its draws from (master seed, k).
 //!
 //! ## What it never touches
-//! Solver internals: it calls `ascent-exo` / `ascent-endo` through their public problem and
-//! solution types only.
+//! Solver internals: it calls `ascent-exo` / `ascent-endo` through their public problem,
+//! solution and preset types only, and its simulator ([`flight`]) names no solver crate.
 
 pub mod cli;
 pub mod config;

@@ -1,18 +1,25 @@
 //! # `plan` and `fly` as library functions (used by the CLI and the V&V xtask)
 //!
-//! - [`plan`]: the open-loop optimal trajectory of an exo-atmospheric mission from its initial
-//!   state (one cold `ascent-exo` solve, §7–8): arcs and durations, final mass, insertion orbit,
-//!   solver termination and counters, κ₀ (§8 Property 1) and the trajectory sampled for output.
-//! - [`fly`]: the closed loop of §11 — the 3-DOF simulator ([`crate::flight`]) at the mission's
-//!   integration rate (100 Hz) with inverse-square gravity (J2 optional, [`FlyOptions::j2`]),
-//!   guided at the mission's guidance rate (1 Hz) by [`crate::guidance::ExoGuidance`]; insertion
-//!   accuracy against the target, final mass, coast and burn durations actually flown, guidance
-//!   cycles and failures, the recorded trajectory.
+//! One pipeline over every mission kind ([`crate::setup::MissionKind`]: exo only, endo only,
+//! linked), dispatched on the mission's phase split:
+//! - [`plan`]: the open-loop optimal trajectory from the initial state ([`MissionPlan`]): for an
+//!   exo mission one cold `ascent-exo` solve (§7–8: arcs and durations, final mass, insertion
+//!   orbit, solver termination and counters, κ₀ of §8 Property 1, the trajectory sampled for
+//!   output, [`PlanReport`]); for an endo mission the vertical rise, then one cold `ascent-endo`
+//!   solve (§6.2, [`EndoPlanReport`]);
+//! - [`fly`] / [`fly_with_wind`]: the closed loop — the 3-DOF simulator ([`crate::flight`]) at
+//!   the mission's integration rate (100 Hz), guided at the mission's guidance rate (1 Hz) by
+//!   the library's one cycle policy ([`ascent_link::ClosedLoop`]) flying the mission's phase
+//!   ([`crate::guidance::ExoGuidance`]: inverse-square gravity, J2 optional,
+//!   [`FlyOptions::j2`], §11; [`crate::guidance::EndoGuidance`]: lift-off, vertical rise, US-76,
+//!   winds, §6.3); insertion accuracy against the target, final mass, coast and burn durations
+//!   actually flown, guidance cycles and failures, the recorded trajectory ([`FlyReport`]).
 //!
-//! Both return typed reports ([`PlanReport`], [`FlyReport`]) that convert into the output
-//! module's JSON summary ([`PlanReport::summary`], [`FlyReport::summary`]) and trajectory table
-//! ([`PlanReport::table`], [`FlyReport::table`]); [`write_outputs`] writes the CSV and the SVG
-//! figure (report Figs. 16–17) into a directory.
+//! A linked mission (an atmospheric phase that ends before orbit, §10) is refused by its
+//! set-up with [`crate::setup::SetupError::NeedsEndoGuidance`]. The reports convert into the
+//! output module's JSON summary ([`PlanReport::summary`], [`FlyReport::summary`]) and trajectory
+//! table ([`PlanReport::table`], [`FlyReport::table`]); [`write_outputs`] writes the CSV and the
+//! SVG figure (report Figs. 16–17) into a directory.
 //!
 //! Errors are [`RunError`]s naming the mission file; nothing here panics on any mission.
 

@@ -111,8 +111,8 @@ mod tests {
             "0  success",
             "1  invalid input",
             "2  usage error",
-            "3  the run failed",
-            "4  the result is infeasible",
+            "3  the run could not finish",
+            "4  the mission cannot be flown as given",
         ] {
             assert!(help.contains(line), "help lacks {line:?}:\n{help}");
         }

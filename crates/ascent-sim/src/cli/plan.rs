@@ -1,6 +1,6 @@
 //! `ascent plan MISSION.ron [--json] [--out DIR] [--wind-pair N [--wind-library FILE]]`: the
-//! open-loop optimal trajectory of a mission: exo-atmospheric ([`crate::run::plan`]) or
-//! endo-atmospheric ([`crate::run::plan_endo`], report §6.2; `--out` writes the Figs. 7–13 set
+//! open-loop optimal trajectory of a mission ([`crate::run::plan`]): exo-atmospheric or
+//! endo-atmospheric (report §6.2; `--out` writes the Figs. 7–13 set
 //! from the solution's nodes). Prints a human summary (default) or one JSON
 //! object ([`crate::output::RunSummary`], `--json`); `--out DIR` writes the trajectory CSV and
 //! the altitude/speed/pitch/yaw SVG (report Figs. 16–17).

@@ -1,9 +1,9 @@
-//! [`fly_endo`]: the closed-loop endo-atmospheric flight of a mission (report §6.3): lift-off
+//! The endo branch of [`super::fly`]: the closed-loop endo-atmospheric flight of a mission (report §6.3): lift-off
 //! from the pad, the vertical rise, then the atmospheric optimal guidance
 //! ([`crate::guidance::EndoGuidance`], 1 Hz, warm-started, the mission's nodes) to insertion;
 //! 100 Hz RK4 through US-76 with the vehicle's aerodynamics and, optionally, the `actual`
 //! profile of a wind pair whose `guidance` profile the guidance is told. Reached through
-//! [`super::fly`], which dispatches on the mission's phase split.
+//! [`super::fly`] and [`super::fly_with_wind`], which dispatch on the mission's phase split.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;

@@ -1,4 +1,5 @@
-//! [`plan`]: the open-loop optimal exo-atmospheric trajectory of a mission ([`PlanReport`]).
+//! The exo branch of [`super::plan`]: the open-loop optimal exo-atmospheric trajectory of a
+//! mission ([`PlanReport`]).
 
 use std::path::PathBuf;
 use std::time::Instant;

@@ -1,4 +1,4 @@
-//! [`plan_endo`]: the open-loop optimal ascent of an endo-atmospheric mission (report §6.2,
+//! The endo branch of [`super::plan`]: the open-loop optimal ascent of an endo-atmospheric mission (report §6.2,
 //! Table 1): the simulator flies the vertical rise from the pad (the vehicle's own physics,
 //! [`crate::guidance::VerticalRise`]), then one cold `ascent-endo` solve (§5.4 guess, density
 //! continuation, §6.1 secant on t_f) at the mission's `plan_nodes` from that state. The report
