@@ -15,13 +15,13 @@
 //!   ignition times ([`Command`]) and the typed failure of a cycle ([`GuidanceFailure`]); the
 //!   simulator evaluates these laws without naming a solver crate.
 //! - **The §10 link.** The report's integration of the two guidance algorithms (§10 eqs. 1–3): a fixed-point
-//! iteration on the state x(τ₁) at the junction τ₁ where the atmospheric part ends. From x(τ₁)
-//! the exo solver ([`ascent_exo`]) finds the optimal vacuum trajectory to orbit and returns the
-//! costate p̂ at τ₁; the endo solver ([`ascent_endo`]) solves the fixed-final-time TPBVP from the
-//! current state with p(τ₁) = p̂ ([`JunctionCostate`], App. C eq. 16) and returns a new x(τ₁);
-//! eq. (1) relaxes the update with ε. At the fixed point state and costate are continuous at τ₁
-//! ([`link`], module [`fixed_point`]). The exo arcs after τ₁ follow from the endo model's
-//! phases ([`exo_arcs_after`]: the rest of the current burn, later stages with their drops).
+//!   iteration on the state x(τ₁) at the junction τ₁ where the atmospheric part ends. From x(τ₁)
+//!   the exo solver ([`ascent_exo`]) finds the optimal vacuum trajectory to orbit and returns the
+//!   costate p̂ at τ₁; the endo solver ([`ascent_endo`]) solves the fixed-final-time TPBVP from the
+//!   current state with p(τ₁) = p̂ ([`JunctionCostate`], App. C eq. 16) and returns a new x(τ₁);
+//!   eq. (1) relaxes the update with ε. At the fixed point state and costate are continuous at τ₁
+//!   ([`link`], module [`fixed_point`]). The exo arcs after τ₁ follow from the endo model's
+//!   phases ([`exo_arcs_after`]: the rest of the current burn, later stages with their drops).
 //!
 //! ## Measured (crate tests, X-33 surrogate, |qα| limit, no 4 g limit; [`example`])
 //! Mission i = 51.6°, against the endo-only extremal of the same problem (the endo solver alone flies pad to

@@ -481,7 +481,7 @@ pub mod endo;
 
 pub use endo::{
     AttitudeLaw, DEFAULT_ENDO_ATTITUDE, DEFAULT_ENDO_TERMINAL_HOLD_S,
-    DEFAULT_ENDO_TERMINAL_WINDOW_S, EndoGuidance, EndoGuidanceOptions, VerticalRise,
+    DEFAULT_ENDO_TERMINAL_WINDOW_S, EndoGuidance, EndoGuidanceOptions, EndoPhase, VerticalRise,
     vertical_command,
 };
 

@@ -25,7 +25,7 @@ use crate::setup::{CoastAfter, exo_setup};
 /// flying the last good command.
 pub const DEFAULT_MAX_CONSECUTIVE_FAILURES: u32 = 10;
 
-/// Options of [`fly`] beyond the mission file.
+/// Options of [`super::fly`] beyond the mission file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlyOptions {
     /// Fly (not guide) with the J2 zonal term (EGM96 J2, pole = ECI Z) on top of the
