@@ -11,8 +11,10 @@
 //! ignition) is flown until the next cycle — "the first point of the guidance solution", §6.3.
 //! A cycle that fails keeps the last good command and is counted.
 //!
-//! It owns the simulation time ([`SimTime`]), the guidance seam ([`Guidance`], [`Command`],
-//! [`DirectionLaw`], [`NavState`], [`VehicleStatus`]), the actuator hook ([`ActuatorModel`]),
+//! It owns the simulation time ([`SimTime`]), the guidance seam ([`Guidance`], [`NavState`],
+//! [`VehicleStatus`]; the commands it flies — [`Command`], [`DirectionLaw`], [`ThrottleLaw`],
+//! [`AirRelativeAttitude`] — are the guidance library's, `ascent_link`, re-exported here, and
+//! the simulator names no solver crate), the actuator hook ([`ActuatorModel`]),
 //! the event model ([`FlightEvent`]), the termination ([`FlightOutcome`], [`FlightResult`]), the
 //! trajectory recorder ([`Trajectory`]) and two simple open-loop guidances ([`open_loop`]).
 //! File formats (RON/CSV/SVG), Monte Carlo and the CLI are elsewhere in `ascent-sim`.
@@ -78,8 +80,6 @@
 //!   (staging, SRB thrust curves, wind pairs, dispersions).
 //! - Basilisk (`sec2nano`) and hifitime for integer simulation time (style.md L7).
 
-mod air_relative;
-mod command;
 mod dynamics;
 mod events;
 mod guidance;
@@ -89,14 +89,15 @@ mod outcome;
 mod recorder;
 pub mod simulator;
 mod stage_run;
-mod throttle;
 mod time;
 
 #[cfg(test)]
 mod tests;
 
-pub use air_relative::{AirData, AirRelativeAttitude, AlphaBlend};
-pub use command::{Command, CommandError, DirectionLaw, GuidanceFailure, MIN_DIRECTION_NORM};
+pub use ascent_link::{
+    AirData, AirRelativeAttitude, AlphaBlend, Command, CommandError, DirectionLaw, GuidanceFailure,
+    MIN_DIRECTION_NORM, QFeedback, ThrottleLaw,
+};
 pub use events::{CutoffCause, EventKind, FlightEvent};
 pub use guidance::{
     ActuatorModel, BoosterStatus, FlightPhase, Guidance, IdealActuator, NavState, VehicleStatus,
@@ -108,5 +109,4 @@ pub use outcome::{
 };
 pub use recorder::{CSV_COLUMNS, Trajectory, TrajectorySample};
 pub use simulator::{simulate, simulate_with_actuator};
-pub use throttle::{QFeedback, ThrottleLaw};
 pub use time::{SimTime, TICKS_PER_SECOND};

@@ -1,18 +1,25 @@
 //! # `plan` and `fly` as library functions (used by the CLI and the V&V xtask)
 //!
-//! - [`plan`]: the open-loop optimal trajectory of an exo-atmospheric mission from its initial
-//!   state (one cold `ascent-exo` solve, §7–8): arcs and durations, final mass, insertion orbit,
-//!   solver termination and counters, κ₀ (§8 Property 1) and the trajectory sampled for output.
-//! - [`fly`]: the closed loop of §11 — the 3-DOF simulator ([`crate::flight`]) at the mission's
-//!   integration rate (100 Hz) with inverse-square gravity (J2 optional, [`FlyOptions::j2`]),
-//!   guided at the mission's guidance rate (1 Hz) by [`crate::guidance::ExoGuidance`]; insertion
-//!   accuracy against the target, final mass, coast and burn durations actually flown, guidance
-//!   cycles and failures, the recorded trajectory.
+//! One pipeline over every mission kind ([`crate::setup::MissionKind`]: exo only, endo only,
+//! linked), dispatched on the mission's phase split:
+//! - [`plan`]: the open-loop optimal trajectory from the initial state ([`MissionPlan`]): for an
+//!   exo mission one cold `ascent-exo` solve (§7–8: arcs and durations, final mass, insertion
+//!   orbit, solver termination and counters, κ₀ of §8 Property 1, the trajectory sampled for
+//!   output, [`PlanReport`]); for an endo mission the vertical rise, then one cold `ascent-endo`
+//!   solve (§6.2, [`EndoPlanReport`]);
+//! - [`fly`] / [`fly_with_wind`]: the closed loop — the 3-DOF simulator ([`crate::flight`]) at
+//!   the mission's integration rate (100 Hz), guided at the mission's guidance rate (1 Hz) by
+//!   the library's one cycle policy ([`ascent_link::ClosedLoop`]) flying the mission's phase
+//!   ([`crate::guidance::ExoGuidance`]: inverse-square gravity, J2 optional,
+//!   [`FlyOptions::j2`], §11; [`crate::guidance::EndoGuidance`]: lift-off, vertical rise, US-76,
+//!   winds, §6.3); insertion accuracy against the target, final mass, coast and burn durations
+//!   actually flown, guidance cycles and failures, the recorded trajectory ([`FlyReport`]).
 //!
-//! Both return typed reports ([`PlanReport`], [`FlyReport`]) that convert into the output
-//! module's JSON summary ([`PlanReport::summary`], [`FlyReport::summary`]) and trajectory table
-//! ([`PlanReport::table`], [`FlyReport::table`]); [`write_outputs`] writes the CSV and the SVG
-//! figure (report Figs. 16–17) into a directory.
+//! A linked mission (an atmospheric phase that ends before orbit, §10) is refused by its
+//! set-up with [`crate::setup::SetupError::NeedsEndoGuidance`]. The reports convert into the
+//! output module's JSON summary ([`PlanReport::summary`], [`FlyReport::summary`]) and trajectory
+//! table ([`PlanReport::table`], [`FlyReport::table`]); [`write_outputs`] writes the CSV and the
+//! SVG figure (report Figs. 16–17) into a directory.
 //!
 //! Errors are [`RunError`]s naming the mission file; nothing here panics on any mission.
 
@@ -33,20 +40,123 @@ use std::path::PathBuf;
 
 pub use fly::{
     DEFAULT_CLI_MAX_WALL_S, DEFAULT_MAX_CONSECUTIVE_FAILURES, FlownArc, FlyOptions, FlyReport,
-    PathLimits, fly,
+    PathLimits,
 };
-pub use fly_endo::{fly_endo, fly_endo_with_wind, resolve_wind};
+pub use fly_endo::resolve_wind;
 pub use insertion::{Insertion, InsertionErrors, insertion_errors};
 pub use output::{
     FIGURE_FILE, FigureSet, GEODETIC_ALT_M, RunFigures, TRAJECTORY_FILE, write_outputs,
 };
 pub(crate) use plan::launch_frames;
-pub use plan::{PLAN_SAMPLE_PERIOD_S, PlanArc, PlanReport, PlanSample, plan};
-pub use plan_endo::{
-    EndoPlanOptions, EndoPlanReport, MAX_PLAN_NODES, final_mass_text, plan_endo, plan_endo_with,
-};
+pub use plan::{PLAN_SAMPLE_PERIOD_S, PlanArc, PlanReport, PlanSample};
+pub use plan_endo::{EndoPlanOptions, EndoPlanReport, MAX_PLAN_NODES, final_mass_text};
 
+use crate::config::MissionConfig;
 use crate::flight::FlightError;
+use crate::setup::{FlownWind, MissionKind, mission_kind};
+
+/// The open-loop plan of a mission, by its kind ([`plan`]).
+#[derive(Debug)]
+pub enum MissionPlan {
+    /// An exo-atmospheric mission: one cold `ascent-exo` solve from the initial state.
+    Exo(Box<PlanReport>),
+    /// An endo-atmospheric mission: the vertical rise, then one cold `ascent-endo` solve.
+    Endo(Box<EndoPlanReport>),
+}
+
+impl MissionPlan {
+    /// The exo plan (`None` for another mission kind).
+    pub fn exo(self) -> Option<PlanReport> {
+        match self {
+            Self::Exo(r) => Some(*r),
+            Self::Endo(_) => None,
+        }
+    }
+
+    /// The endo plan (`None` for another mission kind).
+    pub fn endo(self) -> Option<EndoPlanReport> {
+        match self {
+            Self::Endo(r) => Some(*r),
+            Self::Exo(_) => None,
+        }
+    }
+}
+
+/// The open-loop optimal trajectory of any mission: the exo plan of an exo-atmospheric
+/// mission, the endo plan of an endo-atmospheric one (`options.wind_pair` or the mission's
+/// `LibraryPair` selects the wind the endo planner is told; an exo plan uses no option); a
+/// linked mission returns the setup's [`SetupError::NeedsEndoGuidance`].
+///
+/// # Errors
+/// [`RunError::Setup`] for a mission the guidance cannot fly, [`RunError::Solve`] /
+/// [`RunError::EndoSolve`] when the solver fails, [`RunError::Flight`] if the vertical rise
+/// cannot be flown, [`RunError::InvalidOption`] / [`RunError::Wind`] for bad endo options.
+pub fn plan(mission: &MissionConfig, options: &FlyOptions) -> Result<MissionPlan, RunError> {
+    plan_with(mission, options, &EndoPlanOptions::default())
+}
+
+/// [`plan`] with the mesh options of an endo-atmospheric plan ([`EndoPlanOptions`]: the
+/// number of intervals, and the mesh-extrapolated accurate mode).
+///
+/// # Errors
+/// As [`plan`].
+pub fn plan_with(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    endo: &EndoPlanOptions,
+) -> Result<MissionPlan, RunError> {
+    match mission_kind(mission) {
+        MissionKind::EndoOnly => plan_endo::plan_endo_with(mission, options, endo)
+            .map(|r| MissionPlan::Endo(Box::new(r))),
+        MissionKind::ExoOnly | MissionKind::Linked => {
+            plan::plan_exo(mission).map(|r| MissionPlan::Exo(Box::new(r)))
+        }
+    }
+}
+
+/// The closed-loop flight of any mission (module doc): the wind pair of an endo mission is
+/// resolved from `options` (or the mission's `LibraryPair`), then [`fly_with_wind`].
+///
+/// # Errors
+/// [`RunError::Setup`] for a mission the guidance cannot fly (a linked mission:
+/// [`SetupError::NeedsEndoGuidance`]), [`RunError::Flight`] when the simulation cannot start
+/// (including a failed first guidance cycle) or diverges, [`RunError::InvalidOption`] for bad
+/// options, [`RunError::Wind`] for a wind pair that cannot be resolved.
+pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, RunError> {
+    options.validate()?;
+    let wind = match mission_kind(mission) {
+        MissionKind::EndoOnly => fly_endo::resolve_wind(mission, options)?,
+        MissionKind::ExoOnly | MissionKind::Linked => None,
+    };
+    fly_with_wind(mission, options, wind)
+}
+
+/// [`fly`] with the wind pair given directly (`None`: calm), e.g. a pair whose guidance and
+/// actual profiles are the same (perfect wind knowledge, §6.3); `options.wind_pair` and
+/// `options.wind_library` are ignored. An exo-atmospheric mission flies in vacuum and refuses
+/// a wind.
+///
+/// # Errors
+/// As [`fly`].
+pub fn fly_with_wind(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    wind: Option<FlownWind>,
+) -> Result<FlyReport, RunError> {
+    match mission_kind(mission) {
+        MissionKind::EndoOnly => fly_endo::fly_endo(mission, options, wind),
+        MissionKind::ExoOnly | MissionKind::Linked => {
+            if wind.is_some() {
+                return Err(RunError::InvalidOption {
+                    quantity: "wind pair of an exo-atmospheric mission (it flies in vacuum)",
+                    value: 1.0,
+                    allowed: "none",
+                });
+            }
+            fly::fly_exo(mission, options)
+        }
+    }
+}
 
 /// Lowest point (geodetic altitude, time) of a trajectory table with ECI positions
 /// ([`crate::feasibility::lowest_altitude`]).

@@ -172,11 +172,10 @@ fn plan_verdict(r: &mut super::report::Report, m: &crate::config::MissionConfig)
     if !r.unreachable.is_empty() || !matches!(kind, SwitchDto::EndoOnly | SwitchDto::ExoOnly) {
         return;
     }
-    let verdict = if crate::setup::is_endo_mission(m) {
-        crate::run::plan_endo(m, &crate::run::FlyOptions::standard()).map(|p| p.verdict)
-    } else {
-        crate::run::plan(m).map(|p| p.verdict)
-    };
+    let verdict = crate::run::plan(m, &crate::run::FlyOptions::standard()).map(|p| match p {
+        crate::run::MissionPlan::Exo(r) => r.verdict,
+        crate::run::MissionPlan::Endo(r) => r.verdict,
+    });
     let row = match verdict {
         Ok(v) if v.feasible() => format!(
             "the open-loop optimum passes the physics checks (propellant margin {:.1} kg)",

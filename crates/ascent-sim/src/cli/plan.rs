@@ -1,6 +1,6 @@
 //! `ascent plan MISSION.ron [--json] [--out DIR] [--wind-pair N [--wind-library FILE]]`: the
-//! open-loop optimal trajectory of a mission: exo-atmospheric ([`crate::run::plan`]) or
-//! endo-atmospheric ([`crate::run::plan_endo`], report §6.2; `--out` writes the Figs. 7–13 set
+//! open-loop optimal trajectory of a mission ([`crate::run::plan`]): exo-atmospheric or
+//! endo-atmospheric (report §6.2; `--out` writes the Figs. 7–13 set
 //! from the solution's nodes). Prints a human summary (default) or one JSON
 //! object ([`crate::output::RunSummary`], `--json`); `--out DIR` writes the trajectory CSV and
 //! the altitude/speed/pitch/yaw SVG (report Figs. 16–17).
@@ -19,8 +19,8 @@ use crate::config::{MissionConfig, load_mission_file};
 use crate::feasibility::{Diagnosis, Verdict, Violation};
 use crate::output::{FlownSummary, RunSummary, to_json_string};
 use crate::run::{
-    EndoPlanReport, FlyOptions, Insertion, InsertionErrors, PlanReport, RunError, RunFigures, fly,
-    plan, write_outputs,
+    EndoPlanReport, FlyOptions, Insertion, InsertionErrors, MissionPlan, PlanReport, RunError,
+    RunFigures, fly, write_outputs,
 };
 
 /// Exit code when the mission is valid but the solve (plan) or the flight (fly) failed.
@@ -425,17 +425,12 @@ impl Checked {
     }
 }
 
-fn execute_endo(args: &PlanArgs, mission: &MissionConfig, diag: &Diagnosis) -> CliOutput {
-    let options = FlyOptions {
-        wind_pair: args.wind_pair,
-        wind_library: args.wind_library.clone(),
-        ..FlyOptions::standard()
-    };
-    let mesh = crate::run::EndoPlanOptions { nodes: args.nodes, accurate: args.accurate };
-    let report = match crate::run::plan_endo_with(mission, &options, &mesh) {
-        Ok(r) => r,
-        Err(e) => return verdict::run_failure(mission, &e, diag),
-    };
+fn execute_endo(
+    args: &PlanArgs,
+    mission: &MissionConfig,
+    diag: &Diagnosis,
+    report: EndoPlanReport,
+) -> CliOutput {
     let table = report.table();
     let model = report.verdict.clone();
     let checked = Checked::new(args, mission, model, report.wall_time_s);
@@ -506,11 +501,16 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
         Ok(d) => d,
         Err(out) => return out,
     };
-    if endo {
-        return execute_endo(args, &mission, &diag);
-    }
-    let report = match plan(&mission) {
-        Ok(r) => r,
+    // Only an endo mission uses the options (an exo one refused them above).
+    let options = FlyOptions {
+        wind_pair: args.wind_pair,
+        wind_library: args.wind_library.clone(),
+        ..FlyOptions::standard()
+    };
+    let mesh = crate::run::EndoPlanOptions { nodes: args.nodes, accurate: args.accurate };
+    let report = match crate::run::plan_with(&mission, &options, &mesh) {
+        Ok(MissionPlan::Endo(r)) => return execute_endo(args, &mission, &diag, *r),
+        Ok(MissionPlan::Exo(r)) => *r,
         Err(e) => return verdict::run_failure(&mission, &e, &diag),
     };
     let model = report.verdict.clone();

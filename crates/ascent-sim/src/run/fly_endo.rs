@@ -1,9 +1,9 @@
-//! [`fly_endo`]: the closed-loop endo-atmospheric flight of a mission (report §6.3): lift-off
+//! The endo branch of [`super::fly`]: the closed-loop endo-atmospheric flight of a mission (report §6.3): lift-off
 //! from the pad, the vertical rise, then the atmospheric optimal guidance
 //! ([`crate::guidance::EndoGuidance`], 1 Hz, warm-started, the mission's nodes) to insertion;
 //! 100 Hz RK4 through US-76 with the vehicle's aerodynamics and, optionally, the `actual`
 //! profile of a wind pair whose `guidance` profile the guidance is told. Reached through
-//! [`super::fly`], which dispatches on the mission's phase split.
+//! [`super::fly`] and [`super::fly_with_wind`], which dispatch on the mission's phase split.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -83,22 +83,12 @@ fn load_pairs(mission: &MissionConfig, library: &Path) -> Result<Vec<WindPair>, 
         .map_err(|e| RunError::Wind { file: mission.file.clone(), message: e.to_string() })
 }
 
-/// The closed-loop flight of an endo-atmospheric mission (module doc).
+/// The closed-loop flight of an endo-atmospheric mission with the wind pair given directly
+/// (`None`: calm), the endo branch of [`super::fly_with_wind`] (module doc).
 ///
 /// # Errors
-/// As [`super::fly`]; [`RunError::Wind`] for a wind pair that cannot be resolved.
-pub fn fly_endo(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, RunError> {
-    let wind = resolve_wind(mission, options)?;
-    fly_endo_with_wind(mission, options, wind)
-}
-
-/// [`fly_endo`] with the wind pair given directly (`None`: calm), e.g. a pair whose guidance
-/// and actual profiles are the same (perfect wind knowledge, §6.3); `options.wind_pair` and
-/// `options.wind_library` are ignored.
-///
-/// # Errors
-/// As [`fly_endo`].
-pub fn fly_endo_with_wind(
+/// As [`super::fly`].
+pub(super) fn fly_endo(
     mission: &MissionConfig,
     options: &FlyOptions,
     wind: Option<FlownWind>,

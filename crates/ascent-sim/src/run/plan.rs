@@ -1,4 +1,5 @@
-//! [`plan`]: the open-loop optimal exo-atmospheric trajectory of a mission ([`PlanReport`]).
+//! The exo branch of [`super::plan`]: the open-loop optimal exo-atmospheric trajectory of a
+//! mission ([`PlanReport`]).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -136,7 +137,7 @@ pub(crate) fn pitch_yaw_rad(dcm: Option<&Dcm<Plumbline, Eci>>, u_eci: &Vector3<f
 /// # Errors
 /// [`RunError::Setup`] for a mission the exo guidance cannot fly, [`RunError::Solve`] when the
 /// solver fails.
-pub fn plan(mission: &MissionConfig) -> Result<PlanReport, RunError> {
+pub(super) fn plan_exo(mission: &MissionConfig) -> Result<PlanReport, RunError> {
     let setup = exo_setup(mission)?;
     let start = Instant::now();
     let solution = solve(&setup.problem, &*setup.terminal, &SolverOptions::standard())

@@ -1,4 +1,4 @@
-//! [`plan_endo`]: the open-loop optimal ascent of an endo-atmospheric mission (report §6.2,
+//! The endo branch of [`super::plan`]: the open-loop optimal ascent of an endo-atmospheric mission (report §6.2,
 //! Table 1): the simulator flies the vertical rise from the pad (the vehicle's own physics,
 //! [`crate::guidance::VerticalRise`]), then one cold `ascent-endo` solve (§5.4 guess, density
 //! continuation, §6.1 secant on t_f) at the mission's `plan_nodes` (or
@@ -112,19 +112,6 @@ pub fn final_mass_text(r: &EndoPlanReport) -> String {
             x.final_masses_kg[2],
         ),
     }
-}
-
-/// The open-loop optimal ascent of an endo mission (module doc). `options.wind_pair` (or the
-/// mission's `LibraryPair`) selects the wind profile the planner is told.
-///
-/// # Errors
-/// [`RunError::Setup`] for an unsupported mission, [`RunError::Flight`] if the vertical rise
-/// cannot be flown, [`RunError::EndoSolve`] when the solver fails.
-pub fn plan_endo(
-    mission: &MissionConfig,
-    options: &FlyOptions,
-) -> Result<EndoPlanReport, RunError> {
-    plan_endo_with(mission, options, &EndoPlanOptions::default())
 }
 
 /// [`plan_endo`] on the mesh of `plan` (nodes, Richardson extrapolation).
