@@ -13,8 +13,7 @@ use clap::Args;
 
 use super::EXIT_USAGE;
 use super::plan::{
-    CliOutput, check_out_dir, final_state_text, insertion_text, json_line, kind_word, load,
-    write_files,
+    CliOutput, final_state_text, insertion_text, json_line, kind_word, load, write_files,
 };
 use super::verdict;
 use crate::run::{FlyOptions, FlyReport, fly};
@@ -67,6 +66,26 @@ pub struct FlyArgs {
     /// no result, exit 3).
     #[arg(long, value_name = "S")]
     pub max_wall_s: Option<f64>,
+}
+
+impl FlyArgs {
+    /// The arguments of `ascent fly MISSION` with no option given (text output, the defaults).
+    pub fn new(mission: PathBuf) -> Self {
+        Self {
+            mission,
+            json: false,
+            out: None,
+            j2: false,
+            hold: None,
+            wind_pair: None,
+            wind_library: None,
+            perfect_wind: false,
+            attitude: None,
+            no_wind_estimate: false,
+            max_failures: None,
+            max_wall_s: None,
+        }
+    }
 }
 
 /// The endo attitude laws of `--attitude` ([`crate::guidance::AttitudeLaw`]).
@@ -246,10 +265,7 @@ pub fn execute(args: &FlyArgs) -> CliOutput {
     if let Err(out) = refuse_unused_options(args, &mission) {
         return out;
     }
-    if let Err(out) = check_out_dir(args.out.as_deref()) {
-        return out;
-    }
-    let diag = match verdict::preflight(&mission, "fly", args.json) {
+    let diag = match verdict::before_run(&mission, args.out.as_deref(), "fly", args.json) {
         Ok(d) => d,
         Err(out) => return out,
     };

@@ -494,10 +494,7 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
     if let Err(out) = refuse_unused_options(args, endo) {
         return out;
     }
-    if let Err(out) = check_out_dir(args.out.as_deref()) {
-        return out;
-    }
-    let diag = match verdict::preflight(&mission, "plan", args.json) {
+    let diag = match verdict::before_run(&mission, args.out.as_deref(), "plan", args.json) {
         Ok(d) => d,
         Err(out) => return out,
     };

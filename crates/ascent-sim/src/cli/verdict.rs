@@ -48,6 +48,18 @@ pub(crate) fn preflight(
     Err(CliOutput::error(format!("{}: {reason}", mission.file.display()), EXIT_INFEASIBLE))
 }
 
+/// What `plan` and `fly` do before any solve, once the options are known to apply: `--out` is
+/// checked writable, then the mission is diagnosed ([`preflight`]).
+pub(crate) fn before_run(
+    mission: &MissionConfig,
+    out: Option<&std::path::Path>,
+    command: &str,
+    json: bool,
+) -> Result<Diagnosis, CliOutput> {
+    super::plan::check_out_dir(out)?;
+    preflight(mission, command, json)
+}
+
 /// The Δv bounds for the summary.
 pub(crate) fn delta_v_summary(d: &Diagnosis) -> Option<DeltaVSummary> {
     d.budget.map(|b| DeltaVSummary {

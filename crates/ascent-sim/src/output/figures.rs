@@ -408,6 +408,31 @@ fn case_panel(
 }
 
 /// A panel against time with the event markers of `options`.
+/// The pitch and yaw panels of the body axis (plumbline 2-3-1 Euler angles, §3.5 eq. (8)).
+fn euler_panels(
+    tables: &[&Table],
+    labels: &[&str],
+    t: &str,
+    (pitch, yaw): (&str, &str),
+    time: &str,
+    options: &FigureOptions,
+) -> Result<Vec<Panel>, OutputError> {
+    let angle = |column: &str, title: &str, y_label: &str| {
+        time_panel(
+            tables,
+            labels,
+            t,
+            (column, 1.0),
+            &Axis { title, x_label: time, y_label, min_y_span: ANGLE_MIN_SPAN_DEG },
+            options,
+        )
+    };
+    Ok(vec![
+        angle(pitch, "Pitch of the body axis (§3.5 eq. (8))", PITCH_LABEL)?,
+        angle(yaw, "Yaw of the body axis (§3.5 eq. (8))", YAW_LABEL)?,
+    ])
+}
+
 fn time_panel(
     tables: &[&Table],
     labels: &[&str],
@@ -461,7 +486,7 @@ pub fn vacuum_ascent_figure(
     let t = columns.t_s.as_str();
     let time = "time [s]";
     let altitude_title = format!("Altitude {}", columns.altitude.description());
-    let panels = vec![
+    let mut panels = vec![
         time_panel(
             tables,
             labels,
@@ -488,33 +513,15 @@ pub fn vacuum_ascent_figure(
             },
             options,
         )?,
-        time_panel(
-            tables,
-            labels,
-            t,
-            (&columns.pitch_deg, 1.0),
-            &Axis {
-                title: "Pitch of the body axis (§3.5 eq. (8))",
-                x_label: time,
-                y_label: PITCH_LABEL,
-                min_y_span: ANGLE_MIN_SPAN_DEG,
-            },
-            options,
-        )?,
-        time_panel(
-            tables,
-            labels,
-            t,
-            (&columns.yaw_deg, 1.0),
-            &Axis {
-                title: "Yaw of the body axis (§3.5 eq. (8))",
-                x_label: time,
-                y_label: YAW_LABEL,
-                min_y_span: ANGLE_MIN_SPAN_DEG,
-            },
-            options,
-        )?,
     ];
+    panels.extend(euler_panels(
+        tables,
+        labels,
+        t,
+        (&columns.pitch_deg, &columns.yaw_deg),
+        time,
+        options,
+    )?);
     Ok(Figure::new(&options.title_or("Vacuum ascent"), panels, 2))
 }
 
@@ -663,34 +670,8 @@ pub fn atmospheric_ascent_figures(
     }
     out.push(("throttle".to_owned(), figure(throttle_panels)));
 
-    let mut euler = vec![
-        time_panel(
-            tables,
-            labels,
-            t,
-            (&columns.pitch_deg, 1.0),
-            &Axis {
-                title: "Pitch of the body axis (§3.5 eq. (8))",
-                x_label: time,
-                y_label: PITCH_LABEL,
-                min_y_span: ANGLE_MIN_SPAN_DEG,
-            },
-            options,
-        )?,
-        time_panel(
-            tables,
-            labels,
-            t,
-            (&columns.yaw_deg, 1.0),
-            &Axis {
-                title: "Yaw of the body axis (§3.5 eq. (8))",
-                x_label: time,
-                y_label: YAW_LABEL,
-                min_y_span: ANGLE_MIN_SPAN_DEG,
-            },
-            options,
-        )?,
-    ];
+    let mut euler =
+        euler_panels(tables, labels, t, (&columns.pitch_deg, &columns.yaw_deg), time, options)?;
     if let Some(roll) = &columns.roll_deg {
         let roll_title = format!("Roll (not drawn where |α| < {ROLL_MASK_ALPHA_DEG}°: undefined)");
         let mut panel = time_panel(

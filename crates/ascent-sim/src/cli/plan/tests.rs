@@ -76,18 +76,9 @@ fn plan_json_and_out_files() {
 fn fly_json_has_the_required_keys_and_out_writes_files() {
     let dir = std::env::temp_dir().join(format!("ascent-fly-test-{}", std::process::id()));
     let args = FlyArgs {
-        mission: mission_path("exo/case-39.ron"),
         json: true,
         out: Some(dir.clone()),
-        j2: false,
-        hold: None,
-        wind_pair: None,
-        wind_library: None,
-        perfect_wind: false,
-        attitude: None,
-        no_wind_estimate: false,
-        max_failures: None,
-        max_wall_s: None,
+        ..FlyArgs::new(mission_path("exo/case-39.ron"))
     };
     let out = fly_execute(&args);
     assert_eq!(out.code, EXIT_OK, "{out:?}");
@@ -115,40 +106,16 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
     assert_eq!(missing.code, EXIT_INVALID, "{missing:?}");
     assert!(missing.stdout.is_empty());
     assert!(missing.stderr.contains("mission.ron"), "{}", missing.stderr);
-    let endo = fly_execute(&FlyArgs {
-        mission: mission_path("ares-i-iss.ron"),
-        json: false,
-        out: None,
-        j2: false,
-        hold: Some(10.0),
-        wind_pair: None,
-        wind_library: None,
-        perfect_wind: false,
-        attitude: None,
-        no_wind_estimate: false,
-        max_failures: None,
-        max_wall_s: None,
-    });
+    let endo =
+        fly_execute(&FlyArgs { hold: Some(10.0), ..FlyArgs::new(mission_path("ares-i-iss.ron")) });
     assert_eq!(endo.code, EXIT_INVALID, "{endo:?}");
     assert!(
         endo.stderr.contains("endo") && endo.stderr.contains("ares-i-iss.ron"),
         "{}",
         endo.stderr
     );
-    let bad_hold = fly_execute(&FlyArgs {
-        mission: mission_path("exo/case-09.ron"),
-        json: false,
-        out: None,
-        j2: false,
-        hold: Some(-1.0),
-        wind_pair: None,
-        wind_library: None,
-        perfect_wind: false,
-        attitude: None,
-        no_wind_estimate: false,
-        max_failures: None,
-        max_wall_s: None,
-    });
+    let bad_hold =
+        fly_execute(&FlyArgs { hold: Some(-1.0), ..FlyArgs::new(mission_path("exo/case-09.ron")) });
     assert_eq!(bad_hold.code, EXIT_INVALID, "{bad_hold:?}");
 }
 
@@ -156,18 +123,11 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
 /// attitude law; `perfect_wind`: `--perfect-wind`.
 fn fly_library_pair_0(perfect_wind: bool) -> serde_json::Value {
     let out = fly_execute(&FlyArgs {
-        mission: mission_path("endo/x33-i51.6.ron"),
         json: true,
-        out: None,
-        j2: false,
-        hold: None,
         wind_pair: Some(0),
         wind_library: Some(mission_path("../winds/ksc-february-114.ron")),
         perfect_wind,
-        attitude: None,
-        no_wind_estimate: false,
-        max_failures: None,
-        max_wall_s: None,
+        ..FlyArgs::new(mission_path("endo/x33-i51.6.ron"))
     });
     assert_eq!(out.code, EXIT_OK, "{out:?}");
     json_of(&out)

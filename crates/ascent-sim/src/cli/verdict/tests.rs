@@ -35,6 +35,22 @@ fn mutated(dir: &Path, fixture: &str, replace: &[(&str, &str)]) -> PathBuf {
     p
 }
 
+/// The x33-i51.6 mission on an X-33 loaded with 80 t of propellant instead of 108.9 t: its
+/// optimum ends below the 31 t dry mass.
+fn x33_with_80_t_of_propellant(tag: &str) -> PathBuf {
+    let d = temp_dir(tag);
+    let vehicle = mutated(
+        &d,
+        "vehicles/x33-surrogate.ron",
+        &[("propellant_mass_kg: 108926.0", "propellant_mass_kg: 80000.0")],
+    );
+    mutated(
+        &d,
+        "missions/endo/x33-i51.6.ron",
+        &[("\"../../vehicles/x33-surrogate.ron\"", &format!("\"{}\"", vehicle.display()))],
+    )
+}
+
 fn plan(mission: PathBuf, json: bool) -> CliOutput {
     plan_execute(&PlanArgs {
         mission,
@@ -49,20 +65,7 @@ fn plan(mission: PathBuf, json: bool) -> CliOutput {
 }
 
 fn fly_args(mission: PathBuf) -> FlyArgs {
-    FlyArgs {
-        mission,
-        json: true,
-        out: None,
-        j2: false,
-        hold: None,
-        wind_pair: None,
-        wind_library: None,
-        perfect_wind: false,
-        attitude: None,
-        no_wind_estimate: false,
-        max_failures: None,
-        max_wall_s: None,
-    }
+    FlyArgs { json: true, ..FlyArgs::new(mission) }
 }
 
 fn json(out: &CliOutput) -> serde_json::Value {
@@ -134,17 +137,7 @@ fn an_x37_with_50_kg_of_propellant_is_infeasible_with_its_margin() {
 
 #[test]
 fn an_endo_plan_below_the_dry_mass_is_infeasible() {
-    let d = temp_dir("x33-80t");
-    let vehicle = mutated(
-        &d,
-        "vehicles/x33-surrogate.ron",
-        &[("propellant_mass_kg: 108926.0", "propellant_mass_kg: 80000.0")],
-    );
-    let m = mutated(
-        &d,
-        "missions/endo/x33-i51.6.ron",
-        &[("\"../../vehicles/x33-surrogate.ron\"", &format!("\"{}\"", vehicle.display()))],
-    );
+    let m = x33_with_80_t_of_propellant("x33-80t");
     let out = plan(m, true);
     assert_eq!(out.code, EXIT_INFEASIBLE, "{out:?}");
     let v = json(&out);
@@ -178,17 +171,7 @@ fn a_good_plan_is_verified_in_the_full_dynamics() {
 
 #[test]
 fn check_proves_an_infeasible_optimum_out_of_reach() {
-    let d = temp_dir("check-x33-80t");
-    let vehicle = mutated(
-        &d,
-        "vehicles/x33-surrogate.ron",
-        &[("propellant_mass_kg: 108926.0", "propellant_mass_kg: 80000.0")],
-    );
-    let m = mutated(
-        &d,
-        "missions/endo/x33-i51.6.ron",
-        &[("\"../../vehicles/x33-surrogate.ron\"", &format!("\"{}\"", vehicle.display()))],
-    );
+    let m = x33_with_80_t_of_propellant("check-x33-80t");
     let out = crate::cli::check::check_files_with(std::slice::from_ref(&m), true);
     let r = out[0].result.as_ref().expect("valid file");
     assert_eq!(r.unreachable.len(), 1, "{r:?}");
