@@ -12,9 +12,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::EXIT_USAGE;
-use super::plan::{
-    CliOutput, final_state_text, insertion_text, json_line, kind_word, load, write_files,
-};
+use super::plan::{CliOutput, emit, final_state_text, insertion_text, kind_word, load};
 use super::verdict;
 use crate::run::{FlyOptions, FlyReport, fly};
 
@@ -121,12 +119,7 @@ pub fn fly_text(r: &FlyReport, files: &[String]) -> String {
     let _ = writeln!(out, "fly {} ({})", r.mission_name, r.mission_file.display());
     let _ = writeln!(out, "  target:    {}", r.target_mode);
     let g = &r.guidance;
-    let last_solve_failed = r
-        .cycles
-        .iter()
-        .rev()
-        .find(|c| c.kind != crate::guidance::CycleKind::Hold)
-        .is_some_and(|c| c.kind == crate::guidance::CycleKind::Failed);
+    let last_solve_failed = !crate::run::last_solve_converged(&r.cycles);
     let _ = writeln!(
         out,
         "  outcome:   {} at t = {:.3} s{}",
@@ -298,30 +291,23 @@ pub fn execute(args: &FlyArgs) -> CliOutput {
         summary.final_state = summary.insertion.take();
         summary.insertion_error = None;
     }
-    let figures = super::plan::figures_with_verdict(report.figures(), &summary);
-    if let Err(out) = write_files(
-        args.out.as_deref(),
-        report.table(),
-        &report.mission_name,
-        &mut summary,
-        &figures,
-    ) {
-        return out;
-    }
-    let stdout = if args.json {
-        match json_line(&summary) {
-            Ok(s) => s,
-            Err(out) => return out,
-        }
-    } else {
-        let mut t = fly_text(&report, &summary.files);
-        verdict::delta_v_text(&mut t, &diag);
-        verdict::verdict_text(&mut t, "verdict", &v);
-        t
-    };
     let code = verdict::exit_code(&v, verdict::run_failed(&report));
-    let stderr = verdict::error_line(&args.mission, code, summary.reason.as_deref());
-    CliOutput { stdout, stderr, code }
+    emit(
+        &args.mission,
+        args.out.as_deref(),
+        args.json,
+        &report.mission_name,
+        report.table(),
+        report.figures(),
+        summary,
+        code,
+        |files| {
+            let mut t = fly_text(&report, files);
+            verdict::delta_v_text(&mut t, &diag);
+            verdict::verdict_text(&mut t, "verdict", &v);
+            t
+        },
+    )
 }
 
 /// Runs `ascent fly`, printing; returns the exit code.

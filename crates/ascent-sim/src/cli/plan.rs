@@ -56,6 +56,22 @@ pub struct PlanArgs {
     pub accurate: bool,
 }
 
+impl PlanArgs {
+    /// The arguments of `ascent plan MISSION` with no option given (text output, the defaults).
+    pub fn new(mission: PathBuf) -> Self {
+        Self {
+            mission,
+            json: false,
+            out: None,
+            wind_pair: None,
+            wind_library: None,
+            no_fly: false,
+            nodes: None,
+            accurate: false,
+        }
+    }
+}
+
 /// What a command prints and its exit code (the commands run in-process, so tests can read
 /// their output without the binary).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -105,6 +121,37 @@ pub(crate) fn figures_with_verdict(mut figures: RunFigures, summary: &RunSummary
     figures
 }
 
+/// The end of every `plan` and `fly`: writes `--out` (the figures titled with the verdict),
+/// then prints the summary as one JSON line or the text `text` builds from the written files;
+/// the first stderr line of a non-success names its reason.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn emit(
+    mission: &Path,
+    out: Option<&Path>,
+    json: bool,
+    label: &str,
+    table: Result<crate::output::Table, crate::output::OutputError>,
+    figures: RunFigures,
+    mut summary: RunSummary,
+    code: u8,
+    text: impl FnOnce(&[String]) -> String,
+) -> CliOutput {
+    let figures = figures_with_verdict(figures, &summary);
+    if let Err(out) = write_files(out, table, label, &mut summary, &figures) {
+        return out;
+    }
+    let stdout = if json {
+        match json_line(&summary) {
+            Ok(s) => s,
+            Err(out) => return out,
+        }
+    } else {
+        text(&summary.files)
+    };
+    let stderr = verdict::error_line(mission, code, summary.reason.as_deref());
+    CliOutput { stdout, stderr, code }
+}
+
 /// Writes the outputs if asked and records them in the summary.
 pub(crate) fn write_files(
     out: Option<&Path>,
@@ -131,7 +178,6 @@ pub(crate) fn json_line(summary: &RunSummary) -> Result<String, CliOutput> {
 
 /// Insertion lines shared by `plan` and `fly`.
 pub(crate) fn insertion_text(out: &mut String, ins: &Insertion, err: &InsertionErrors) {
-    let r0 = ascent_models::earth::EQUATORIAL_RADIUS_M;
     if let Some(e) = ins.elements {
         let _ = writeln!(
             out,
@@ -144,14 +190,7 @@ pub(crate) fn insertion_text(out: &mut String, ins: &Insertion, err: &InsertionE
             angle_deg(e.true_anomaly_rad, 4),
         );
     }
-    let _ = writeln!(
-        out,
-        "  state:     r = {:.3} km (altitude {:.3} km above R₀), V = {:.3} m/s, γ = {}",
-        ins.radius_m / 1e3,
-        (ins.radius_m - r0) / 1e3,
-        ins.speed_m_s,
-        angle_deg(ins.flight_path_angle_rad, 4)
-    );
+    state_line(out, "state:    ", ins);
     let mut parts = Vec::new();
     let mut add = |name: &str, v: Option<f64>, unit: &str, scale: f64| {
         if let Some(v) = v {
@@ -174,10 +213,15 @@ pub(crate) fn insertion_text(out: &mut String, ins: &Insertion, err: &InsertionE
 /// The final state of a flight that did not insert (no "vs target" line: it is not an
 /// insertion).
 pub(crate) fn final_state_text(out: &mut String, ins: &Insertion) {
+    state_line(out, "final state (not an insertion):", ins);
+}
+
+/// r (with the altitude above R₀), V and γ of a state, after `label`.
+fn state_line(out: &mut String, label: &str, ins: &Insertion) {
     let r0 = ascent_models::earth::EQUATORIAL_RADIUS_M;
     let _ = writeln!(
         out,
-        "  final state (not an insertion): r = {:.3} km (altitude {:.3} km above R₀), V = {:.3} m/s, γ = {}",
+        "  {label} r = {:.3} km (altitude {:.3} km above R₀), V = {:.3} m/s, γ = {}",
         ins.radius_m / 1e3,
         (ins.radius_m - r0) / 1e3,
         ins.speed_m_s,
@@ -187,15 +231,14 @@ pub(crate) fn final_state_text(out: &mut String, ins: &Insertion) {
 
 /// An angle in degrees for display: `-0.0000` and a wrap-around `360.0000` print as `0.0000`.
 pub(crate) fn angle_deg(x_rad: f64, decimals: usize) -> String {
-    let mut d = x_rad.to_degrees();
+    let d = x_rad.to_degrees();
     let s = format!("{d:.decimals$}");
-    let full = format!("{:.decimals$}", 360.0);
-    if s == full {
-        d = 0.0;
+    let is_zero = |t: &str| t.trim_start_matches('-').chars().all(|c| c == '0' || c == '.');
+    if is_zero(&s) || s == format!("{:.decimals$}", 360.0) {
+        format!("{:.decimals$}°", 0.0)
+    } else {
+        format!("{s}°")
     }
-    let s = format!("{d:.decimals$}");
-    let zero = format!("{:.decimals$}", 0.0);
-    if s == format!("-{zero}") { format!("{zero}°") } else { format!("{s}°") }
 }
 
 /// Arc kind in words.
@@ -438,26 +481,23 @@ fn execute_endo(
     summary.mission = Some(mission.name.clone());
     summary.target = Some(mission.target.mode_name().into());
     checked.apply(&mut summary, diag);
-    let figures = figures_with_verdict(report.figures(), &summary);
-    if let Err(out) =
-        write_files(args.out.as_deref(), table, &report.mission_name, &mut summary, &figures)
-    {
-        return out;
-    }
-    let stdout = if args.json {
-        match json_line(&summary) {
-            Ok(s) => s,
-            Err(out) => return out,
-        }
-    } else {
-        let mut t = endo_plan_text(&report, &summary.files);
-        verdict::delta_v_text(&mut t, diag);
-        checked.text(&mut t);
-        t
-    };
     let code = checked.code();
-    let stderr = verdict::error_line(&args.mission, code, summary.reason.as_deref());
-    CliOutput { stdout, stderr, code }
+    emit(
+        &args.mission,
+        args.out.as_deref(),
+        args.json,
+        &report.mission_name,
+        table,
+        report.figures(),
+        summary,
+        code,
+        |files| {
+            let mut t = endo_plan_text(&report, files);
+            verdict::delta_v_text(&mut t, diag);
+            checked.text(&mut t);
+            t
+        },
+    )
 }
 
 /// Refuses options that would do nothing for this mission.
@@ -516,30 +556,23 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
     summary.mission = Some(mission.name.clone());
     summary.target = Some(mission.target.mode_name().into());
     checked.apply(&mut summary, &diag);
-    let figures = figures_with_verdict(report.figures(), &summary);
-    if let Err(out) = write_files(
-        args.out.as_deref(),
-        report.table(),
-        &report.mission_name,
-        &mut summary,
-        &figures,
-    ) {
-        return out;
-    }
-    let stdout = if args.json {
-        match json_line(&summary) {
-            Ok(s) => s,
-            Err(out) => return out,
-        }
-    } else {
-        let mut t = plan_text(&report, &summary.files);
-        verdict::delta_v_text(&mut t, &diag);
-        checked.text(&mut t);
-        t
-    };
     let code = checked.code();
-    let stderr = verdict::error_line(&args.mission, code, summary.reason.as_deref());
-    CliOutput { stdout, stderr, code }
+    emit(
+        &args.mission,
+        args.out.as_deref(),
+        args.json,
+        &report.mission_name,
+        report.table(),
+        report.figures(),
+        summary,
+        code,
+        |files| {
+            let mut t = plan_text(&report, files);
+            verdict::delta_v_text(&mut t, &diag);
+            checked.text(&mut t);
+            t
+        },
+    )
 }
 
 /// Checks before any solve that `--out DIR` can be written: creates it and writes (then

@@ -424,7 +424,7 @@ pub(super) fn flown_arcs(events: &[FlightEvent], has_coast: &[bool]) -> Vec<Flow
 }
 
 /// Whether the last guidance cycle that tried to solve (not a terminal-hold cycle) converged.
-pub(super) fn last_solve_converged(cycles: &[CycleRecord]) -> bool {
+pub fn last_solve_converged(cycles: &[CycleRecord]) -> bool {
     cycles
         .iter()
         .rev()

@@ -38,14 +38,9 @@ fn check_required_keys(v: &serde_json::Value) {
 fn plan_json_and_out_files() {
     let dir = std::env::temp_dir().join(format!("ascent-plan-test-{}", std::process::id()));
     let args = PlanArgs {
-        mission: mission_path("exo/case-17.ron"),
         json: true,
         out: Some(dir.clone()),
-        wind_pair: None,
-        wind_library: None,
-        no_fly: false,
-        nodes: None,
-        accurate: false,
+        ..PlanArgs::new(mission_path("exo/case-17.ron"))
     };
     let out = execute(&args);
     assert_eq!(out.code, EXIT_OK, "{out:?}");
@@ -94,14 +89,8 @@ fn fly_json_has_the_required_keys_and_out_writes_files() {
 #[test]
 fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
     let missing = execute(&PlanArgs {
-        mission: PathBuf::from("/nonexistent/mission.ron"),
         json: true,
-        out: None,
-        wind_pair: None,
-        wind_library: None,
-        no_fly: false,
-        nodes: None,
-        accurate: false,
+        ..PlanArgs::new(PathBuf::from("/nonexistent/mission.ron"))
     });
     assert_eq!(missing.code, EXIT_INVALID, "{missing:?}");
     assert!(missing.stdout.is_empty());
@@ -157,14 +146,10 @@ fn fly_wind_pair_told_not_flown_flies_to_orbit() {
 #[test]
 fn endo_plan_nodes_and_accurate() {
     let args = |mission: &str, nodes, accurate| PlanArgs {
-        mission: mission_path(mission),
-        json: false,
-        out: None,
-        wind_pair: None,
-        wind_library: None,
         no_fly: true,
         nodes,
         accurate,
+        ..PlanArgs::new(mission_path(mission))
     };
     let out = execute(&args("endo/x33-i51.6.ron", Some(20), true));
     assert!(out.stdout.contains("80 intervals"), "{out:?}");
@@ -174,4 +159,12 @@ fn endo_plan_nodes_and_accurate() {
     assert_ne!(bad.code, EXIT_OK, "{bad:?}");
     let exo = execute(&args("exo/case-17.ron", Some(50), false));
     assert_eq!(exo.code, crate::cli::EXIT_USAGE, "{exo:?}");
+}
+
+#[test]
+fn angles_print_without_a_negative_zero_or_a_full_turn() {
+    assert_eq!(angle_deg(-1e-9, 4), "0.0000°");
+    assert_eq!(angle_deg(std::f64::consts::TAU - 1e-9, 4), "0.0000°");
+    assert_eq!(angle_deg(-0.5_f64.to_radians(), 2), "-0.50°");
+    assert_eq!(angle_deg(51.6_f64.to_radians(), 4), "51.6000°");
 }

@@ -52,16 +52,7 @@ fn x33_with_80_t_of_propellant(tag: &str) -> PathBuf {
 }
 
 fn plan(mission: PathBuf, json: bool) -> CliOutput {
-    plan_execute(&PlanArgs {
-        mission,
-        json,
-        out: None,
-        wind_pair: None,
-        wind_library: None,
-        no_fly: false,
-        nodes: None,
-        accurate: false,
-    })
+    plan_execute(&PlanArgs { json, ..PlanArgs::new(mission) })
 }
 
 fn fly_args(mission: PathBuf) -> FlyArgs {
