@@ -24,13 +24,23 @@
 //! pressure term so that m(t) stays independent of the trajectory), bounded below by η_min. The
 //! mass is therefore a closed-form function of time: linear at constant η, exponential
 //! m = m_s exp(−a_max (t − t_s)/c) while throttled (c = g₀ I_sp).
+//!
+//! # Solid motors (§12.2, Figs. 38–39)
+//! A phase may burn solid motors ([`SolidGroup`]: a thrust curve, a count and the time since
+//! their ignition at the phase start) beside or instead of its liquid engines. Their vacuum
+//! thrust T_vac(t) and mass flow ṁ(t) = T_vac(t)/(g₀ I_sp) follow the curve, so thrust and mass
+//! stay prescribed functions of time (the costate equations gain no term):
+//! m(t) = m₀ − η ṁ_liq τ − Σ n (m_b(e + τ) − m_b(e)), with m_b the propellant a motor has burned
+//! since ignition, e the time since ignition at the phase start and τ the time in the phase.
+//! The acceleration limit of eq. (42) throttles liquid engines of constant thrust only, so a
+//! phase with solids has none.
 
 use crate::dual::{ALPHA_STEP_RAD, ALT_STEP_M, MACH_STEP, V3, carries, taylor1d, taylor2d};
 use crate::error::EndoError;
 use ascent_frames::Scales;
 use ascent_models::aero::AeroData;
 use ascent_models::atmosphere::Atmosphere;
-use ascent_models::propulsion::Engine;
+use ascent_models::propulsion::{Engine, ThrustCurve};
 use ascent_models::wind::WindProfile;
 use nalgebra::{Matrix3, Vector3};
 use num_dual::DualNum;
@@ -85,14 +95,29 @@ impl WindField for ProfileWind {
     }
 }
 
-/// The inputs of a [`Phase`]: one powered stage (or part of one) flown with one engine set and
-/// one aero data set.
+/// Solid motors burning in a [`Phase`] (module doc "Solid motors").
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolidGroup {
+    /// One motor's vacuum thrust and mass flow against the time since its ignition.
+    pub curve: ThrustCurve,
+    /// Number of motors. `>= 1`.
+    pub count: u32,
+    /// Time since the motors' ignition at the phase start, s. `finite, >= 0`.
+    pub time_since_ignition_s: f64,
+}
+
+/// The inputs of a [`Phase`]: one powered stage (or part of one) flown with one liquid engine
+/// set, its solid motors, and one aero data set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PhaseParams {
-    /// The engine of this phase (per engine).
+    /// The liquid engine of this phase (per engine). With `engine_count = 0` it burns nothing
+    /// and only bounds the prescribed throttle (use η = 1).
     pub engine: Engine,
-    /// Number of engines burning. `>= 1`.
+    /// Number of liquid engines burning. `>= 1`, or `0` for a phase of solids only.
     pub engine_count: u32,
+    /// Solid motors burning in this phase (module doc "Solid motors"); empty for a liquid
+    /// phase.
+    pub solids: Vec<SolidGroup>,
     /// Aerodynamic data (reference area + coefficients) of the vehicle in this phase.
     pub aero: AeroData,
     /// Vehicle mass at the start of the phase, kg. `finite, > 0`.
@@ -128,11 +153,34 @@ impl Phase {
     /// Validates the parameters (ranges on [`PhaseParams`]).
     pub fn new(params: PhaseParams) -> Result<Self, EndoError> {
         positive("phase initial mass (kg)", params.initial_mass_kg)?;
-        if params.engine_count == 0 {
+        if params.engine_count == 0 && params.solids.is_empty() {
             return Err(EndoError::InvalidParameter {
                 name: "phase engine count",
                 value: 0.0,
-                allowed: ">= 1",
+                allowed: ">= 1 (or 0 with solid motors)",
+            });
+        }
+        for g in &params.solids {
+            if g.count == 0 {
+                return Err(EndoError::InvalidParameter {
+                    name: "phase solid motor count",
+                    value: 0.0,
+                    allowed: ">= 1",
+                });
+            }
+            if !(g.time_since_ignition_s.is_finite() && g.time_since_ignition_s >= 0.0) {
+                return Err(EndoError::InvalidParameter {
+                    name: "phase solid motor time since ignition (s)",
+                    value: g.time_since_ignition_s,
+                    allowed: "finite, >= 0",
+                });
+            }
+        }
+        if !params.solids.is_empty() && params.acceleration_limit_m_s2.is_some() {
+            return Err(EndoError::InvalidParameter {
+                name: "phase acceleration limit with solid motors (m/s^2)",
+                value: params.acceleration_limit_m_s2.unwrap_or(0.0),
+                allowed: "none (eq. (42) throttles constant-thrust liquid engines only)",
             });
         }
         if let Some(b) = params.burn_time_s {
@@ -181,14 +229,53 @@ impl Phase {
         &self.params
     }
 
-    /// Total vacuum thrust at η = 1, N.
+    /// Total vacuum thrust of the liquid engines at η = 1, N (the solids: [`Self::vacuum_thrust_at`]).
     pub fn vacuum_thrust_newton(&self) -> f64 {
         self.t_vac_newton
     }
 
-    /// Total nozzle exit area, m².
+    /// Total vacuum thrust at `tau_s` seconds after the phase start and throttle `eta`, N: the
+    /// liquid engines at η plus the solids' curves.
+    pub fn vacuum_thrust_at(&self, tau_s: f64, eta: f64) -> f64 {
+        let solid: f64 = self
+            .params
+            .solids
+            .iter()
+            .map(|g| {
+                f64::from(g.count) * g.curve.vacuum_thrust_newton(g.time_since_ignition_s + tau_s)
+            })
+            .sum();
+        eta * self.t_vac_newton + solid
+    }
+
+    /// Whether solid motors burn in this phase.
+    pub fn has_solids(&self) -> bool {
+        !self.params.solids.is_empty()
+    }
+
+    /// Total nozzle exit area (liquid engines and solids), m².
     pub fn nozzle_exit_area_m2(&self) -> f64 {
-        self.params.engine.nozzle_exit_area_m2() * f64::from(self.params.engine_count)
+        let solid: f64 = self
+            .params
+            .solids
+            .iter()
+            .map(|g| f64::from(g.count) * g.curve.nozzle_exit_area_m2())
+            .sum();
+        self.params.engine.nozzle_exit_area_m2() * f64::from(self.params.engine_count) + solid
+    }
+
+    /// Propellant the solids burn from the phase start to `tau_s` after it, kg.
+    fn solid_burned_kg(&self, tau_s: f64) -> f64 {
+        self.params
+            .solids
+            .iter()
+            .map(|g| {
+                let e = g.time_since_ignition_s;
+                f64::from(g.count)
+                    * (g.curve.propellant_burned_until_kg(e + tau_s)
+                        - g.curve.propellant_burned_until_kg(e))
+            })
+            .sum()
     }
 
     /// Mass (kg) and throttle η at `tau_s` seconds after the phase start (module doc).
@@ -197,7 +284,8 @@ impl Phase {
         let tau = tau_s.max(0.0);
         if tau <= self.tau_limit_s {
             let mdot = p.throttle * self.t_vac_newton / self.c_m_s;
-            return (p.initial_mass_kg - mdot * tau, p.throttle);
+            let solid = if p.solids.is_empty() { 0.0 } else { self.solid_burned_kg(tau) };
+            return (p.initial_mass_kg - mdot * tau - solid, p.throttle);
         }
         let a = p.acceleration_limit_m_s2.unwrap_or(f64::INFINITY);
         if tau <= self.tau_min_s {
@@ -467,6 +555,7 @@ impl EndoModel {
         let t_s = sc.dim_time(t_nd);
         let (m_kg, eta, ip) = self.mass_throttle(t_s);
         let phase = &self.phases[ip];
+        let t_vac_n = phase.vacuum_thrust_at(t_s - self.phase_start_s[ip], eta);
         let r_norm = r.norm();
         let alt = r_norm * sc.length_m() - self.surface_radius_m;
         let alt0 = alt.re();
@@ -506,7 +595,7 @@ impl EndoModel {
         let vr_norm = vr2.sqrt();
         let s_ref = phase.params.aero.reference_area_m2();
         let kv2 = rho * vr2 * (0.5 * sc.length_m() * s_ref / m_kg);
-        let thrust_n = -(p * phase.nozzle_exit_area_m2()) + eta * phase.t_vac_newton;
+        let thrust_n = -(p * phase.nozzle_exit_area_m2()) + t_vac_n;
         let thrust =
             if thrust_n.re() > 0.0 { thrust_n / (m_kg * sc.accel_m_s2()) } else { D::from(0.0) };
         let mach = vr_norm / a_snd;
@@ -603,6 +692,7 @@ mod tests {
         Phase::new(PhaseParams {
             engine,
             engine_count: 1,
+            solids: Vec::new(),
             aero,
             initial_mass_kg: 60_000.0,
             burn_time_s: None,

@@ -214,6 +214,7 @@ pub fn x33_model(
         phases: vec![PhaseParams {
             engine: x33_engine()?,
             engine_count: ENGINE_COUNT,
+            solids: Vec::new(),
             aero: x33_aero()?,
             initial_mass_kg: launch_mass_kg,
             burn_time_s: None,

@@ -158,7 +158,8 @@ pub use continuation::{
 };
 pub use control::{AlphaStatus, Control, QRate, max_q_throttle, q_rate};
 pub use dynamics::{
-    Calm, EndoModel, ModelParams, Phase, PhaseParams, ProfileWind, WindField, WindSample,
+    Calm, EndoModel, ModelParams, Phase, PhaseParams, ProfileWind, SolidGroup, WindField,
+    WindSample,
 };
 pub use error::EndoError;
 pub use final_time::{

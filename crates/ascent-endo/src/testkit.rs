@@ -77,6 +77,7 @@ pub fn x33_two_stage_model(staging_s: f64, dropped_kg: f64) -> EndoModel {
     let phase = |m0: f64, burn: Option<f64>| PhaseParams {
         engine: x33_engine(),
         engine_count: example::ENGINE_COUNT,
+        solids: Vec::new(),
         aero: x33_aero().unwrap(),
         initial_mass_kg: m0,
         burn_time_s: burn,

@@ -28,6 +28,12 @@ pub fn exo_arcs_after(model: &EndoModel, tau1_s: f64) -> Result<Vec<ArcSpec>, Li
     let mut arcs = Vec::new();
     for (j, phase) in phases.iter().enumerate().skip(first) {
         let p = phase.params();
+        if phase.has_solids() {
+            return Err(LinkError::Unsupported {
+                phase: j,
+                what: "solid motors (the exo burns are constant-thrust)",
+            });
+        }
         if p.acceleration_limit_m_s2.is_some() {
             return Err(LinkError::Unsupported {
                 phase: j,

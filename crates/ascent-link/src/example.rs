@@ -81,6 +81,7 @@ pub fn x33_two_stage_model(staging_s: f64, dropped_kg: f64) -> Result<EndoModel,
         Ok(PhaseParams {
             engine: x33_engine().map_err(endo)?,
             engine_count: ENGINE_COUNT,
+            solids: Vec::new(),
             aero: x33_aero().map_err(endo)?,
             initial_mass_kg: m0,
             burn_time_s: burn,

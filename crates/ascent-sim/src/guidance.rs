@@ -172,6 +172,9 @@ pub struct ExoPhase {
     terminal: Terminal,
     options: ExoGuidanceOptions,
     scales: Scales,
+    /// Simulator stage index of `vehicle.stages[0]` (0, or the first stage after the junction
+    /// of a linked mission).
+    stage_offset: usize,
 }
 
 impl std::fmt::Debug for ExoPhase {
@@ -234,13 +237,25 @@ impl ExoGuidance {
 impl ExoPhase {
     /// The exo phase for `vehicle` and `terminal`.
     pub fn new(vehicle: ExoVehicle, terminal: Terminal, options: ExoGuidanceOptions) -> Self {
-        Self { vehicle, terminal, options, scales: Scales::earth() }
+        Self { vehicle, terminal, options, scales: Scales::earth(), stage_offset: 0 }
+    }
+
+    /// The same phase for a vehicle whose `stages[0]` is the simulator's stage `stage_offset`
+    /// (the exo part of a linked mission, [`crate::setup::exo_vehicle_from`]).
+    pub fn with_stage_offset(mut self, stage_offset: usize) -> Self {
+        self.stage_offset = stage_offset;
+        self
     }
 
     /// Where the vehicle is in its sequence, from the simulator's discrete state.
     fn point(&self, t_s: f64, status: &VehicleStatus) -> Result<SequencePoint, GuidanceFailure> {
         let n = self.vehicle.stages.len();
-        let k = status.stage_index;
+        let Some(k) = status.stage_index.checked_sub(self.stage_offset) else {
+            return Err(GuidanceFailure::UnsupportedState {
+                quantity: "stage index before the exo phase",
+                value: status.stage_index as f64,
+            });
+        };
         if k >= n {
             return Err(GuidanceFailure::UnsupportedState {
                 quantity: "stage index",
@@ -259,11 +274,12 @@ impl ExoPhase {
                 Ok(SequencePoint::Burning { stage: k, remaining_s: 0.0 })
             }
             FlightPhase::Coasting {
-                next_stage,
+                next_stage: next_sim_stage,
                 earliest_ignition_s,
                 latest_ignition_s,
                 guidance_chooses,
             } => {
+                let next_stage = next_sim_stage.saturating_sub(self.stage_offset);
                 if !guidance_chooses {
                     return Err(GuidanceFailure::UnsupportedState {
                         quantity: "coast not chosen by the guidance, before stage",
@@ -478,6 +494,7 @@ impl Guidance for ExoGuidance {
 }
 
 pub mod endo;
+pub mod linked;
 
 pub use endo::{
     AttitudeLaw, DEFAULT_ENDO_ATTITUDE, DEFAULT_ENDO_TERMINAL_HOLD_S,

@@ -25,6 +25,7 @@
 
 mod fly;
 mod fly_endo;
+mod fly_linked;
 mod insertion;
 mod output;
 mod plan;
@@ -125,8 +126,8 @@ pub fn plan_with(
 pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, RunError> {
     options.validate()?;
     let wind = match mission_kind(mission) {
-        MissionKind::EndoOnly => fly_endo::resolve_wind(mission, options)?,
-        MissionKind::ExoOnly | MissionKind::Linked => None,
+        MissionKind::EndoOnly | MissionKind::Linked => fly_endo::resolve_wind(mission, options)?,
+        MissionKind::ExoOnly => None,
     };
     fly_with_wind(mission, options, wind)
 }
@@ -145,7 +146,8 @@ pub fn fly_with_wind(
 ) -> Result<FlyReport, RunError> {
     match mission_kind(mission) {
         MissionKind::EndoOnly => fly_endo::fly_endo(mission, options, wind),
-        MissionKind::ExoOnly | MissionKind::Linked => {
+        MissionKind::Linked => fly_linked::fly_linked(mission, options, wind),
+        MissionKind::ExoOnly => {
             if wind.is_some() {
                 return Err(RunError::InvalidOption {
                     quantity: "wind pair of an exo-atmospheric mission (it flies in vacuum)",

@@ -375,10 +375,20 @@ pub fn exo_setup(mission: &MissionConfig) -> Result<ExoSetup, SetupError> {
 
 /// The vehicle of a mission in solver form (module doc), or why it cannot be.
 pub fn exo_vehicle(mission: &MissionConfig) -> Result<ExoVehicle, SetupError> {
+    exo_vehicle_from(mission, 0)
+}
+
+/// The stages from `first_stage` on of a mission's vehicle in solver form ([`exo_vehicle`];
+/// index 0 of the result is stage `first_stage`): the exo guidance after the junction of a
+/// linked mission.
+pub fn exo_vehicle_from(
+    mission: &MissionConfig,
+    first_stage: usize,
+) -> Result<ExoVehicle, SetupError> {
     let model: &Vehicle = &mission.model;
     let n = model.stages().len();
     let mut stages = Vec::with_capacity(n);
-    for (k, stage) in model.stages().iter().enumerate() {
+    for (k, stage) in model.stages().iter().enumerate().skip(first_stage) {
         let unsupported = |what: String| SetupError::UnsupportedStage {
             file: mission.file.clone(),
             stage: k,
@@ -533,12 +543,14 @@ fn element_targets(t: &ElementTargets, l: f64, s: f64) -> Vec<ElementTarget> {
 }
 
 pub mod endo;
+pub mod linked;
 pub mod sensed_wind;
 
 pub use endo::{
     EndoSetup, EndoTerminal, FlownWind, MeshSpec, MissionKind, endo_setup, is_endo_mission,
     mission_kind,
 };
+pub use linked::{LinkedSetup, StagePhase, linked_setup};
 
 #[cfg(test)]
 mod tests;

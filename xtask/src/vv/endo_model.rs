@@ -150,6 +150,7 @@ pub fn endo_problem_variant(m: &MissionConfig, variant: &Variant) -> anyhow::Res
         phases: vec![PhaseParams {
             engine,
             engine_count: count,
+            solids: Vec::new(),
             aero,
             initial_mass_kg: launch_mass_kg,
             burn_time_s: None,

@@ -451,58 +451,73 @@ impl EndoPhase {
 
     /// The command that flies `sol` from `t_s` (module doc).
     fn command(&self, sol: &Solution, t_s: f64, hold: bool) -> Result<Command, GuidanceFailure> {
-        let back = self.setup.dcm_p_eci.transpose();
-        let to_eci = |u: &Vector3<f64>| back.apply(u);
         let attitude = if hold { AttitudeLaw::Nodes } else { self.options.attitude };
-        let polyline = |f: &dyn Fn(&ascent_endo::NodeSolution) -> Vector3<f64>| {
-            let mut times_s = Vec::with_capacity(sol.nodes.len());
-            let mut directions_eci = Vec::with_capacity(sol.nodes.len());
-            for n in &sol.nodes {
-                if times_s.last().is_some_and(|&t| n.time_s <= t) {
-                    continue;
-                }
-                times_s.push(n.time_s);
-                directions_eci.push(to_eci(&f(n)));
-            }
-            DirectionLaw::Polyline { times_s, directions_eci }
-        };
-        let direction = match attitude {
-            AttitudeLaw::Nodes
-            | AttitudeLaw::AirRelative
-            | AttitudeLaw::NormalForce
-            | AttitudeLaw::NodesLimited => polyline(&|n| n.one_b),
-            AttitudeLaw::FirstNode => {
-                let first = sol.nodes.iter().rev().find(|n| n.time_s <= t_s + 1e-9);
-                let n = first.unwrap_or(&sol.nodes[0]);
-                DirectionLaw::fixed(to_eci(&n.one_b))
-            }
-        };
-        direction.validate().map_err(GuidanceFailure::from)?;
         let law = self.setup.throttle_law;
-        let cmd = Command::burn(direction, law.prescribed)
-            .with_throttle_law(law)
-            .with_cutoff_at(sol.final_time_s());
-        let blend = match attitude {
-            AttitudeLaw::AirRelative => AlphaBlend::Alpha,
-            AttitudeLaw::NormalForce => AlphaBlend::NormalForce,
-            AttitudeLaw::NodesLimited => AlphaBlend::Planned,
-            AttitudeLaw::Nodes | AttitudeLaw::FirstNode => return Ok(cmd),
-        };
-        let air = AirRelativeAttitude {
-            planned_v_rel: polyline(&|n| self.planned_v_rel_p(n)),
-            q_alpha_limit_pa_rad: self.setup.q_alpha_limit_pa_rad,
-            blend,
-        };
-        air.validate().map_err(GuidanceFailure::from)?;
-        Ok(cmd.with_air_relative(air))
+        endo_command(&self.setup, sol, t_s, attitude, law, Some(sol.final_time_s()))
     }
+}
 
-    /// The air-relative velocity the solution plans at node `n` with the told wind, V − ω_E × r
-    /// − V_w (§4.4 eq. (14)), plumbline frame, m/s.
-    pub(super) fn planned_v_rel_p(&self, n: &ascent_endo::NodeSolution) -> Vector3<f64> {
-        let w = self.setup.guidance_wind.wind(&n.position_m).velocity_m_s;
-        n.velocity_m_s - self.setup.earth_rotation_p_rad_s.cross(&n.position_m) - w
+/// The command that flies the endo solution `sol` from `t_s` with the attitude law
+/// `attitude` and the throttle law `law`, cut off at `cutoff_s` (module doc; the endo phase
+/// and the atmospheric part of the linked phase).
+pub(crate) fn endo_command(
+    setup: &EndoSetup,
+    sol: &Solution,
+    t_s: f64,
+    attitude: AttitudeLaw,
+    law: ThrottleLaw,
+    cutoff_s: Option<f64>,
+) -> Result<Command, GuidanceFailure> {
+    let back = setup.dcm_p_eci.transpose();
+    let to_eci = |u: &Vector3<f64>| back.apply(u);
+    let polyline = |f: &dyn Fn(&ascent_endo::NodeSolution) -> Vector3<f64>| {
+        let mut times_s = Vec::with_capacity(sol.nodes.len());
+        let mut directions_eci = Vec::with_capacity(sol.nodes.len());
+        for n in &sol.nodes {
+            if times_s.last().is_some_and(|&t| n.time_s <= t) {
+                continue;
+            }
+            times_s.push(n.time_s);
+            directions_eci.push(to_eci(&f(n)));
+        }
+        DirectionLaw::Polyline { times_s, directions_eci }
+    };
+    let direction = match attitude {
+        AttitudeLaw::Nodes
+        | AttitudeLaw::AirRelative
+        | AttitudeLaw::NormalForce
+        | AttitudeLaw::NodesLimited => polyline(&|n| n.one_b),
+        AttitudeLaw::FirstNode => {
+            let first = sol.nodes.iter().rev().find(|n| n.time_s <= t_s + 1e-9);
+            let n = first.unwrap_or(&sol.nodes[0]);
+            DirectionLaw::fixed(to_eci(&n.one_b))
+        }
+    };
+    direction.validate().map_err(GuidanceFailure::from)?;
+    let mut cmd = Command::burn(direction, law.prescribed).with_throttle_law(law);
+    if let Some(c) = cutoff_s {
+        cmd = cmd.with_cutoff_at(c);
     }
+    let blend = match attitude {
+        AttitudeLaw::AirRelative => AlphaBlend::Alpha,
+        AttitudeLaw::NormalForce => AlphaBlend::NormalForce,
+        AttitudeLaw::NodesLimited => AlphaBlend::Planned,
+        AttitudeLaw::Nodes | AttitudeLaw::FirstNode => return Ok(cmd),
+    };
+    let air = AirRelativeAttitude {
+        planned_v_rel: polyline(&|n| planned_v_rel_p(setup, n)),
+        q_alpha_limit_pa_rad: setup.q_alpha_limit_pa_rad,
+        blend,
+    };
+    air.validate().map_err(GuidanceFailure::from)?;
+    Ok(cmd.with_air_relative(air))
+}
+
+/// The air-relative velocity an endo solution plans at node `n` with the told wind,
+/// V − ω_E × r − V_w (§4.4 eq. (14)), plumbline frame, m/s.
+pub(crate) fn planned_v_rel_p(setup: &EndoSetup, n: &ascent_endo::NodeSolution) -> Vector3<f64> {
+    let w = setup.guidance_wind.wind(&n.position_m).velocity_m_s;
+    n.velocity_m_s - setup.earth_rotation_p_rad_s.cross(&n.position_m) - w
 }
 
 impl PhaseSolver for EndoPhase {

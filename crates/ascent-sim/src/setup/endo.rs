@@ -381,8 +381,8 @@ pub enum MissionKind {
     ExoOnly,
     /// `EndoOnly`: the vertical rise, then the endo guidance to insertion (§6).
     EndoOnly,
-    /// An atmospheric phase linked to an exo phase (§10, §12): not flown yet; its setup returns
-    /// [`SetupError::NeedsEndoGuidance`].
+    /// The vertical rise, then an atmospheric phase linked to an exo phase (§10, §12): the
+    /// linked guidance to the junction τ₁, the exo guidance after it ([`super::linked`]).
     Linked,
 }
 
@@ -411,14 +411,32 @@ pub fn endo_setup(
     wind: Option<FlownWind>,
 ) -> Result<EndoSetup, SetupError> {
     let file = mission.file.clone();
-    let unsupported = |what: String| SetupError::EndoUnsupported { file: file.clone(), what };
     if !is_endo_mission(mission) {
-        return Err(unsupported(format!(
-            "phases.endo_exo_switch = {:?} (the endo guidance flies EndoOnly missions; the \
-             linked endo/exo guidance is not built yet)",
-            mission.phases.endo_exo_switch
-        )));
+        return Err(SetupError::EndoUnsupported {
+            file,
+            what: format!(
+                "phases.endo_exo_switch = {:?} (the endo guidance alone flies EndoOnly \
+                 missions; a linked mission is set up by `setup::linked_setup`)",
+                mission.phases.endo_exo_switch
+            ),
+        });
     }
+    let phase = endo_phase(mission)?;
+    endo_setup_with(mission, wind, phase, None)
+}
+
+/// The endo-atmospheric part of any mission with an on-pad start: [`endo_setup`] with the
+/// vehicle phase `phase` (the first stage's) and, for a linked mission, the insertion target
+/// stated as an endo terminal set by `endo_target` (`None`: the mission's `EndoFour` /
+/// `EndoFive` target).
+pub(crate) fn endo_setup_with(
+    mission: &MissionConfig,
+    wind: Option<FlownWind>,
+    phase: PhaseParams,
+    endo_target: Option<TargetSpec>,
+) -> Result<EndoSetup, SetupError> {
+    let file = mission.file.clone();
+    let unsupported = |what: String| SetupError::EndoUnsupported { file: file.clone(), what };
     let InitialState::OnPad { vertical_rise_s } = mission.initial_state else {
         return Err(unsupported("an initial state other than OnPad".into()));
     };
@@ -428,7 +446,6 @@ pub fn endo_setup(
     let frames = crate::run::launch_frames(mission)
         .ok_or_else(|| unsupported("a launch site/inclination without a launch azimuth".into()))?;
     let dcm_p_eci = frames.dcm_p_eci();
-    let phase = endo_phase(mission)?;
     let scales = Scales::earth();
     let north_p = north_pole_in(&dcm_p_eci);
     let surface_radius_m = frames.site.radius_m();
@@ -438,31 +455,39 @@ pub fn endo_setup(
         source,
     };
     let l = scales.length_m();
-    let (terminal, radius_m, speed_m_s): (EndoTerminal, f64, f64) = match mission.target {
-        TargetSpec::EndoFour { radius_m, speed_m_s, inclination_rad, flight_path_angle_rad } => (
-            Box::new(
-                FourConstraint::new(radius_m / l, inclination_rad, flight_path_angle_rad, north_p)
-                    .map_err(target_err)?,
-            ),
-            radius_m,
-            speed_m_s,
-        ),
-        TargetSpec::EndoFive { radius_m, speed_m_s, inclination_rad, raan_rad } => {
-            let h = dcm_p_eci.apply(&orbit_normal_eci(inclination_rad, raan_rad));
-            (
-                Box::new(FiveConstraint::new(radius_m / l, h).map_err(target_err)?),
-                radius_m,
-                speed_m_s,
-            )
-        }
-        _ => {
-            return Err(SetupError::UnsupportedTarget {
-                file: file.clone(),
-                mode: mission.target.mode_name(),
-                what: "the endo guidance flies EndoFour and EndoFive targets (§6.1)".into(),
-            });
-        }
-    };
+    let (terminal, radius_m, speed_m_s): (EndoTerminal, f64, f64) =
+        match endo_target.unwrap_or(mission.target) {
+            TargetSpec::EndoFour { radius_m, speed_m_s, inclination_rad, flight_path_angle_rad } => {
+                (
+                    Box::new(
+                        FourConstraint::new(
+                            radius_m / l,
+                            inclination_rad,
+                            flight_path_angle_rad,
+                            north_p,
+                        )
+                        .map_err(target_err)?,
+                    ),
+                    radius_m,
+                    speed_m_s,
+                )
+            }
+            TargetSpec::EndoFive { radius_m, speed_m_s, inclination_rad, raan_rad } => {
+                let h = dcm_p_eci.apply(&orbit_normal_eci(inclination_rad, raan_rad));
+                (
+                    Box::new(FiveConstraint::new(radius_m / l, h).map_err(target_err)?),
+                    radius_m,
+                    speed_m_s,
+                )
+            }
+            _ => {
+                return Err(SetupError::UnsupportedTarget {
+                    file: file.clone(),
+                    mode: mission.target.mode_name(),
+                    what: "the endo guidance flies EndoFour and EndoFive targets (§6.1)".into(),
+                });
+            }
+        };
     let target_energy_nd = target_energy_nd(radius_m / l, speed_m_s / scales.speed_m_s());
     let guidance_wind: Arc<dyn WindField> = match &wind {
         Some(w) => Arc::new(ProfileWind {
@@ -561,6 +586,7 @@ fn endo_phase(mission: &MissionConfig) -> Result<PhaseParams, SetupError> {
     Ok(PhaseParams {
         engine: engine.clone(),
         engine_count: group.count,
+        solids: Vec::new(),
         aero: aero.clone(),
         initial_mass_kg: mission.initial_mass_kg,
         burn_time_s: None,

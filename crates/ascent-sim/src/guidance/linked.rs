@@ -1,0 +1,410 @@
+//! # Closed-loop guidance from lift-off to orbit: [`LinkedGuidance`] (report §10, §12)
+//!
+//! Two phases of the library's one closed-loop state machine ([`ascent_link::ClosedLoop`]),
+//! switched on the vehicle's stage:
+//! - **atmospheric** ([`LinkedPhase`], through the burnout of the junction stage K): the vertical
+//!   rise, then every 1 Hz cycle solves the §10 linked problem from the current state
+//!   ([`ascent_link::link`]: endo on [t, τ₁] with p(τ₁) = p̂, exo from τ₁ to insertion, eqs.
+//!   1–3, App. C eq. 16), warm-started from the previous cycle's linked solution
+//!   ([`ascent_link::LinkStart::Previous`]: its endo part re-meshed, its exo part warming the
+//!   first exo solve). The first cycle (and a cold retry) starts the fixed point from the endo
+//!   solver's own optimum to orbit with every stage as a phase ([`crate::setup::linked`]); a
+//!   cold retry mid-flight first tries the last good linked solution's endo part. The vehicle
+//!   flies the endo part's 1_b at its nodes (with the |qα| load-relief limiter,
+//!   [`AttitudeLaw::NodesLimited`]), with the current stage's throttle law. In the last
+//!   [`LinkedGuidanceOptions::junction_hold_s`] before τ₁ the last solution is held (the
+//!   policy's terminal hold, with τ₁ as the end: a fixed-final-time endo problem on a
+//!   vanishing interval says nothing new).
+//! - **exo** (after staging at τ₁): the exo guidance of [`crate::guidance::ExoGuidance`] with
+//!   the stages after K ([`ExoPhase::with_stage_offset`]), in ECI, cold-started at its first
+//!   cycle from the junction state (the same extremal as the linked exo part: the attitude
+//!   jump at the hand-over is measured, [`LinkedGuidance::handover`]).
+//!
+//! Both phases' cycles are recorded in order ([`LinkedGuidance::cycles`]) and counted together
+//! ([`LinkedGuidance::stats`]).
+
+use ascent_endo::{InitialState as EndoInitial, Solution, Start, solve_free_final_time};
+use ascent_exo::ArcSpec;
+use ascent_link::{
+    ClosedLoop, CyclePolicy, LinkError, LinkOptions, LinkStart, LinkTermination, LinkedSolution,
+    PhaseSolver, SolveCounters, link,
+};
+use nalgebra::Vector3;
+
+use super::endo::{AttitudeLaw, endo_command, vertical_command};
+use super::{CycleInput, CycleRecord, ExoGuidanceOptions, ExoPhase, GuidanceStats};
+use crate::flight::{Command, Guidance, GuidanceFailure, NavState, VehicleStatus};
+use crate::setup::{LinkedSetup, Terminal};
+use crate::setup::endo::COLD_FINAL_TIME_OFFSETS_S;
+
+/// Default hold before the junction: the last linked solution is flown for the last this many
+/// seconds before τ₁, s (module doc).
+pub const DEFAULT_JUNCTION_HOLD_S: f64 = 2.0;
+
+/// Default window before the junction in which a failed linked solve starts the hold, s.
+pub const DEFAULT_JUNCTION_WINDOW_S: f64 = 10.0;
+
+/// Default intervals of the endo part of the linked problem.
+pub const DEFAULT_LINKED_ENDO_INTERVALS: usize = 40;
+
+/// Options of [`LinkedGuidance`].
+#[derive(Debug, Clone)]
+pub struct LinkedGuidanceOptions {
+    /// Hold before τ₁, s. `finite, >= 0`.
+    pub junction_hold_s: f64,
+    /// Window before τ₁ in which a failed solve starts the hold, s. `>= junction_hold_s`.
+    pub junction_window_s: f64,
+    /// Attitude law of the atmospheric part.
+    pub attitude: AttitudeLaw,
+    /// Intervals of the endo part on [t, τ₁].
+    pub endo_intervals: usize,
+    /// Intervals of the endo-only cold start (pad to orbit, every stage).
+    pub cold_intervals: usize,
+    /// Fixed-point options (τ₁ and the intervals are set every cycle).
+    pub link: LinkOptions,
+    /// The exo guidance after τ₁.
+    pub exo: ExoGuidanceOptions,
+}
+
+impl LinkedGuidanceOptions {
+    /// [`DEFAULT_JUNCTION_HOLD_S`], [`DEFAULT_JUNCTION_WINDOW_S`], the endo guidance's default
+    /// attitude law, [`DEFAULT_LINKED_ENDO_INTERVALS`], the link crate's options
+    /// ([`LinkOptions::auto`]) and the exo closed-loop presets.
+    pub fn standard() -> Self {
+        Self {
+            junction_hold_s: DEFAULT_JUNCTION_HOLD_S,
+            junction_window_s: DEFAULT_JUNCTION_WINDOW_S,
+            attitude: super::endo::DEFAULT_ENDO_ATTITUDE,
+            endo_intervals: DEFAULT_LINKED_ENDO_INTERVALS,
+            cold_intervals: 60,
+            link: LinkOptions::auto(0.0),
+            exo: ExoGuidanceOptions::standard(),
+        }
+    }
+}
+
+/// One cycle's linked problem.
+#[derive(Debug)]
+pub struct LinkedProblem {
+    model: ascent_endo::EndoModel,
+    init: EndoInitial,
+    tau1_s: f64,
+    arcs: Vec<ArcSpec>,
+}
+
+/// The atmospheric phase of a linked mission: the [`PhaseSolver`] of `ascent-link` (module
+/// doc).
+pub struct LinkedPhase {
+    setup: LinkedSetup,
+    options: LinkedGuidanceOptions,
+    /// τ₁ of the last cycle (kept when a new one differs by round-off).
+    last_tau1_s: Option<f64>,
+    /// The vehicle's stage at the last call (its throttle law is flown).
+    stage_index: usize,
+}
+
+impl std::fmt::Debug for LinkedPhase {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LinkedPhase")
+            .field("setup", &self.setup)
+            .field("options", &self.options)
+            .finish_non_exhaustive()
+    }
+}
+
+fn link_failure(e: LinkError) -> GuidanceFailure {
+    GuidanceFailure::Solver { solver: "ascent-link", message: e.to_string() }
+}
+
+impl LinkedPhase {
+    /// The phase for the mission set up in `setup`.
+    pub fn new(setup: LinkedSetup, options: LinkedGuidanceOptions) -> Self {
+        Self { setup, options, last_tau1_s: None, stage_index: 0 }
+    }
+
+    /// The setup.
+    pub fn setup(&self) -> &LinkedSetup {
+        &self.setup
+    }
+
+    fn link_options(&self, tau1_s: f64) -> LinkOptions {
+        LinkOptions {
+            junction_time_s: tau1_s,
+            endo_intervals: self.options.endo_intervals,
+            ..self.options.link.clone()
+        }
+    }
+
+    fn run(&self, p: &LinkedProblem, start: LinkStart<'_>) -> Result<LinkedSolution, GuidanceFailure> {
+        let sol = link(
+            &p.model,
+            &p.init,
+            start,
+            &p.arcs,
+            &*self.setup.link_terminal,
+            &self.link_options(p.tau1_s),
+        )
+        .map_err(link_failure)?;
+        if sol.termination != LinkTermination::Converged {
+            let last = sol.history.last();
+            return Err(GuidanceFailure::NotConverged {
+                n_iterations: sol.history.len(),
+                residual_norm: last.map_or(f64::NAN, |h| h.position_change_m),
+            });
+        }
+        Ok(sol)
+    }
+
+    /// The endo solver's optimum from the current state to orbit with every stage as a phase
+    /// (the cold start's trajectory, module doc).
+    fn endo_only(
+        &self,
+        t_s: f64,
+        nav: &NavState,
+        status: &VehicleStatus,
+        init: &EndoInitial,
+    ) -> Result<Solution, GuidanceFailure> {
+        let last = self.setup.stages.len() - 1;
+        let (model, burnout_s) = self.setup.model(t_s, nav.mass_kg, status, last)?;
+        let e = &self.setup.endo;
+        let guess = e.vacuum_guess();
+        let opts = e.final_time_options(self.options.cold_intervals);
+        let mut last_error = None;
+        for dt in COLD_FINAL_TIME_OFFSETS_S {
+            let tf = burnout_s + dt;
+            if tf <= t_s {
+                continue;
+            }
+            match solve_free_final_time(
+                &model,
+                init,
+                &*e.terminal,
+                e.target_energy_nd,
+                tf,
+                Start::Cold(&guess),
+                &opts,
+            ) {
+                Ok(s) => return Ok(s),
+                Err(err) => last_error = Some(err),
+            }
+        }
+        Err(GuidanceFailure::Solver {
+            solver: "ascent-endo",
+            message: last_error.map_or("no final-time guess after t".into(), |e| e.to_string()),
+        })
+    }
+}
+
+impl PhaseSolver for LinkedPhase {
+    type Input<'a> = CycleInput<'a>;
+    type Problem = LinkedProblem;
+    type Solution = LinkedSolution;
+
+    fn before_cycle(
+        &mut self,
+        t_s: f64,
+        input: &CycleInput<'_>,
+    ) -> Option<Result<Command, GuidanceFailure>> {
+        self.stage_index = input.status.stage_index;
+        if t_s < self.setup.endo.vertical_rise_s - 1e-9 {
+            let law = self.setup.throttle_law(input.status.stage_index);
+            return Some(Ok(vertical_command(input.nav, law)));
+        }
+        None
+    }
+
+    fn problem(
+        &mut self,
+        t_s: f64,
+        input: &CycleInput<'_>,
+    ) -> Result<LinkedProblem, GuidanceFailure> {
+        let nav = input.nav;
+        let k = self.setup.junction_stage;
+        let (model, mut tau1_s) = self.setup.model(t_s, nav.mass_kg, input.status, k)?;
+        if let Some(prev) = self.last_tau1_s
+            && (prev - tau1_s).abs() < 1e-6
+        {
+            tau1_s = prev;
+        }
+        self.last_tau1_s = Some(tau1_s);
+        let init = self.setup.endo.initial_state(t_s, &nav.r_eci_m, &nav.v_eci_m_s);
+        let arcs = self.setup.exo_arcs(&model, tau1_s);
+        Ok(LinkedProblem { model, init, tau1_s, arcs })
+    }
+
+    fn solve_warm(
+        &mut self,
+        _t_s: f64,
+        _input: &CycleInput<'_>,
+        problem: &LinkedProblem,
+        last: &LinkedSolution,
+    ) -> Result<LinkedSolution, GuidanceFailure> {
+        self.run(problem, LinkStart::Previous(last))
+    }
+
+    fn solve_cold(
+        &mut self,
+        t_s: f64,
+        input: &CycleInput<'_>,
+        problem: &LinkedProblem,
+        last: Option<&LinkedSolution>,
+    ) -> Result<LinkedSolution, GuidanceFailure> {
+        if let Some(prev) = last
+            && let Ok(s) = self.run(problem, LinkStart::Trajectory(&prev.endo))
+        {
+            return Ok(s);
+        }
+        let endo = self.endo_only(t_s, input.nav, input.status, &problem.init)?;
+        self.run(problem, LinkStart::Trajectory(&endo))
+    }
+
+    fn command(
+        &self,
+        sol: &LinkedSolution,
+        t_s: f64,
+        hold: bool,
+    ) -> Result<Command, GuidanceFailure> {
+        let attitude = if hold { AttitudeLaw::Nodes } else { self.options.attitude };
+        let law = self.setup.throttle_law(self.stage_index);
+        endo_command(&self.setup.endo, &sol.endo, t_s, attitude, law, None)
+    }
+
+    fn cutoff_s(&self, sol: &LinkedSolution) -> f64 {
+        sol.final_time_s()
+    }
+
+    fn time_to_go_s(
+        &self,
+        sol: &LinkedSolution,
+        t_s: f64,
+        _input: &CycleInput<'_>,
+    ) -> Option<f64> {
+        Some(sol.junction_time_s - t_s)
+    }
+
+    fn counters(&self, sol: &LinkedSolution) -> SolveCounters {
+        SolveCounters {
+            n_iterations: sol.history.len(),
+            residual_norm: sol.endo.newton.residual_norm,
+        }
+    }
+}
+
+/// The hand-over from the atmospheric to the exo phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Handover {
+    /// Instant of the exo phase's first cycle, s since lift-off.
+    pub t_s: f64,
+    /// Angle between the last atmospheric command and the first exo command at that instant,
+    /// rad.
+    pub attitude_jump_rad: f64,
+}
+
+/// The closed-loop guidance of a linked mission (module doc).
+pub struct LinkedGuidance {
+    atmospheric: ClosedLoop<LinkedPhase>,
+    exo: ClosedLoop<ExoPhase>,
+    junction_stage: usize,
+    last_command: Option<Command>,
+    handover: Option<Handover>,
+}
+
+impl std::fmt::Debug for LinkedGuidance {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LinkedGuidance")
+            .field("atmospheric", self.atmospheric.stats())
+            .field("exo", self.exo.stats())
+            .field("handover", &self.handover)
+            .finish_non_exhaustive()
+    }
+}
+
+impl LinkedGuidance {
+    /// The guidance of the linked mission set up in `setup` ([`crate::setup::linked_setup`]),
+    /// with `eci_terminal` the insertion conditions in ECI of its exo phase
+    /// ([`crate::setup::linked::eci_terminal`]).
+    pub fn new(setup: LinkedSetup, eci_terminal: Terminal, options: LinkedGuidanceOptions) -> Self {
+        let k = setup.junction_stage;
+        let exo_phase = ExoPhase::new(setup.exo_vehicle.clone(), eci_terminal, options.exo)
+            .with_stage_offset(k + 1);
+        let exo = ClosedLoop::new(exo_phase, options.exo.policy());
+        let policy = CyclePolicy {
+            terminal_hold_s: options.junction_hold_s,
+            terminal_window_s: options.junction_window_s.max(options.junction_hold_s),
+            warm_after_failure: true,
+        };
+        let atmospheric = ClosedLoop::new(LinkedPhase::new(setup, options), policy);
+        Self { atmospheric, exo, junction_stage: k, last_command: None, handover: None }
+    }
+
+    /// Counters of both phases together.
+    pub fn stats(&self) -> GuidanceStats {
+        let mut s = GuidanceStats::default();
+        for rec in self.cycles() {
+            s.count(&rec);
+        }
+        s
+    }
+
+    /// Every guidance cycle of both phases, in time order.
+    pub fn cycles(&self) -> Vec<CycleRecord> {
+        let mut c = self.atmospheric.cycles().to_vec();
+        c.extend_from_slice(self.exo.cycles());
+        c
+    }
+
+    /// Cycles of the atmospheric (linked) phase.
+    pub fn atmospheric_cycles(&self) -> &[CycleRecord] {
+        self.atmospheric.cycles()
+    }
+
+    /// The last good linked solution.
+    pub fn last_linked_solution(&self) -> Option<&LinkedSolution> {
+        self.atmospheric.last_solution()
+    }
+
+    /// The hand-over to the exo phase (`None` before it).
+    pub fn handover(&self) -> Option<Handover> {
+        self.handover
+    }
+
+    /// The setup.
+    pub fn setup(&self) -> &LinkedSetup {
+        self.atmospheric.phase().setup()
+    }
+}
+
+impl Guidance for LinkedGuidance {
+    fn update(
+        &mut self,
+        t_s: f64,
+        nav: &NavState,
+        status: &VehicleStatus,
+    ) -> Result<Command, GuidanceFailure> {
+        let input = CycleInput { nav, status };
+        let exo_phase = status.stage_index > self.junction_stage;
+        let cmd = if exo_phase {
+            let cmd = self.exo.update(t_s, &input)?;
+            if self.handover.is_none() {
+                let before = self.last_command.as_ref().and_then(|c| c.direction.direction_at(t_s));
+                let after = cmd.direction.direction_at(t_s);
+                let jump = match (before, after) {
+                    (Some(a), Some(b)) => angle(&a, &b),
+                    _ => f64::NAN,
+                };
+                self.handover = Some(Handover { t_s, attitude_jump_rad: jump });
+            }
+            cmd
+        } else {
+            self.atmospheric.update(t_s, &input)?
+        };
+        self.last_command = Some(cmd.clone());
+        Ok(cmd)
+    }
+}
+
+fn angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    let c = a.dot(b) / (a.norm() * b.norm());
+    c.clamp(-1.0, 1.0).acos()
+}
+

@@ -1,0 +1,96 @@
+//! The linked branch of [`super::fly`]: the closed-loop flight of a mission from lift-off to
+//! orbit through staging (report §10, §12): the vertical rise, the linked guidance to the
+//! junction τ₁ ([`crate::guidance::LinkedGuidance`]), staging, the exo guidance to insertion;
+//! 100 Hz RK4 through US-76 with the vehicle's aerodynamics and, optionally, the `actual`
+//! profile of a wind pair whose `guidance` profile the guidance is told. Altitude over the
+//! launch-site sphere and inverse-square gravity, as the guidance models them
+//! ([`crate::setup::linked`]).
+
+use std::time::Instant;
+
+use super::RunError;
+use super::fly::{FlyOptions, FlyReport, PathLimits, flown_arcs, last_solve_converged, sim_options};
+use super::fly_endo::{endo_environment, endo_flight_spec};
+use super::insertion::{Insertion, insertion_errors};
+use crate::config::MissionConfig;
+use crate::flight::{FlightOutcome, SimTime, simulate};
+use crate::guidance::linked::{LinkedGuidance, LinkedGuidanceOptions};
+use crate::setup::{FlownWind, linked, linked_setup};
+
+/// The closed-loop flight of a linked mission with the wind pair given directly (`None`:
+/// calm), the linked branch of [`super::fly_with_wind`] (module doc).
+///
+/// # Errors
+/// As [`super::fly`].
+pub(super) fn fly_linked(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    wind: Option<FlownWind>,
+) -> Result<FlyReport, RunError> {
+    options.validate()?;
+    let wall = Instant::now();
+    let wind_pair = wind.as_ref().map(|w| w.index);
+    let perfect_wind_knowledge = wind.as_ref().is_some_and(|w| w.pair.guidance == w.pair.actual);
+    let setup = linked_setup(mission, wind)?;
+    let eci_terminal = linked::eci_terminal(mission)?;
+    let file = mission.file.clone();
+    if options.j2 {
+        return Err(RunError::InvalidOption {
+            quantity: "j2 (linked missions fly inverse-square gravity, as their guidance models)",
+            value: 1.0,
+            allowed: "false",
+        });
+    }
+    let environment = endo_environment(&setup.endo);
+    let (sim, _) = sim_options(mission, options, SimTime::ZERO)?;
+    let limits = PathLimits {
+        q_alpha_max_pa_rad: setup.endo.q_alpha_limit_pa_rad,
+        q_max_pa: setup.endo.throttle_law.q_feedback.map(|q| q.q_max_pa),
+        accel_max_m_s2: setup.endo.throttle_law.accel_limit_m_s2,
+    };
+    let spec = endo_flight_spec(mission, &environment, &setup.endo, sim);
+    let mut guidance_options = LinkedGuidanceOptions::standard();
+    guidance_options.attitude = options.endo_attitude;
+    if let Some(n) = options.endo_nodes {
+        guidance_options.endo_intervals = n;
+    }
+    let n_stages = setup.stages.len();
+    let mut guidance = LinkedGuidance::new(setup, eci_terminal, guidance_options);
+    let result = simulate(
+        &spec,
+        &mut super::progress::Progress::new(&mut guidance, &mission.name, options.progress),
+    )
+    .map_err(|source| RunError::Flight { file: file.clone(), source })?;
+    let inserted = result.outcome == FlightOutcome::Inserted;
+    let cycles = guidance.cycles();
+    let last_solve_ok = last_solve_converged(&cycles);
+    let fs = result.final_state;
+    let insertion = Insertion::from_state(fs.r_eci_m, fs.v_eci_m_s);
+    Ok(FlyReport {
+        mission_name: mission.name.clone(),
+        mission_file: mission.file.clone(),
+        target_mode: mission.target.mode_name(),
+        outcome: result.outcome,
+        inserted,
+        converged: inserted && last_solve_ok,
+        final_state: fs,
+        insertion_error: insertion_errors(&mission.target, &insertion),
+        insertion,
+        final_mass_kg: fs.mass_kg,
+        arcs: flown_arcs(&result.events, &vec![false; n_stages]),
+        guidance: guidance.stats(),
+        cycles,
+        counters: result.counters,
+        events: result.events,
+        peaks: result.peaks,
+        limits,
+        wind_pair,
+        perfect_wind_knowledge,
+        wind_estimate: false,
+        atmospheric: true,
+        trajectory: result.trajectory,
+        wall_time_s: wall.elapsed().as_secs_f64(),
+        verdict: crate::feasibility::Verdict::unchecked(),
+    }
+    .with_verdict(mission))
+}
