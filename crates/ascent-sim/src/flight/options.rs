@@ -177,6 +177,13 @@ pub struct SimOptions {
     /// finite, > 0 if given
     /// ```
     pub wall_limit_s: Option<f64>,
+    /// Hold the vehicle down on the pad until its thrust exceeds its weight (the stack rides
+    /// the Earth's rotation while propellant burns), then release it: the lift-off of a solid
+    /// motor whose thrust starts at 0 N at ignition (report-notes.md, "Lift-off of a solid
+    /// motor"). Checked at the start of every integration step; a vehicle with thrust above
+    /// weight at ignition is released at once. Time (and the vertical rise) counts from
+    /// ignition.
+    pub hold_down: bool,
 }
 
 impl SimOptions {
@@ -192,6 +199,7 @@ impl SimOptions {
             max_consecutive_failures: None,
             min_airspeed_m_s: 0.1,
             wall_limit_s: None,
+            hold_down: false,
         }
     }
 

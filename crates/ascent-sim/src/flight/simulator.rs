@@ -32,6 +32,7 @@ use super::stage_run::StageRun;
 use super::time::SimTime;
 use ascent_frames::OrbitalElements;
 use ascent_frames::geodesy::earth_rotation_eci_rad_s;
+use ascent_frames::wgs84::MU_M3_S2;
 use ascent_link::command::Command;
 use ascent_link::command::DirectionLaw;
 use ascent_link::throttle::ThrottleInputs;
@@ -99,6 +100,8 @@ struct Sim<'a> {
     consecutive_failures: u32,
     outcome: Option<FlightOutcome>,
     wall_start: std::time::Instant,
+    /// Held down on the pad ([`SimOptions::hold_down`]) until thrust exceeds weight.
+    held: bool,
 }
 
 impl<'a> Sim<'a> {
@@ -137,6 +140,7 @@ impl<'a> Sim<'a> {
             cutoff_at: None,
             ignition_request: None,
             last_u,
+            held: spec.options.hold_down,
             next_guidance: init.time,
             next_sample: init.time,
             counters: FlightCounters::default(),
@@ -676,7 +680,21 @@ impl<'a> Sim<'a> {
             min_airspeed_m_s: self.spec.options.min_airspeed_m_s,
         };
         let x0 = self.x;
-        let mut x1 = rk4_step(&seg, t_a_s, &x0, t_b.seconds_since(t_a));
+        if self.held {
+            // Released at the first step whose start has thrust above weight (central gravity).
+            let e = seg.evaluate(t_a_s, &x0.r, &x0.v, false);
+            let weight_n = self.mass_kg() * MU_M3_S2 / x0.r.norm_squared();
+            self.held = e.thrust_newton <= weight_n;
+        }
+        let mut x1 = if self.held {
+            // On the pad: carried by the Earth's rotation.
+            let omega = earth_rotation_eci_rad_s();
+            let rot = nalgebra::Rotation3::from_scaled_axis(omega * t_b.seconds_since(t_a));
+            let r = rot * x0.r;
+            Kinematics { r, v: omega.cross(&r) }
+        } else {
+            rk4_step(&seg, t_a_s, &x0, t_b.seconds_since(t_a))
+        };
         let mut n_evals = 4_u64;
         // Ground impact: the first tick below the impact altitude, by bisection on the step.
         let impact_alt = self.spec.options.impact_altitude_m;

@@ -372,6 +372,7 @@ pub(super) fn sim_options(
         max_consecutive_failures: options.max_consecutive_failures,
         min_airspeed_m_s: 0.1,
         wall_limit_s: options.max_wall_s,
+        hold_down: false,
     };
     Ok((sim, period_s))
 }

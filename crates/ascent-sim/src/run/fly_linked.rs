@@ -42,7 +42,8 @@ pub(super) fn fly_linked(
         });
     }
     let environment = endo_environment(&setup.endo);
-    let (sim, _) = sim_options(mission, options, SimTime::ZERO)?;
+    let (mut sim, _) = sim_options(mission, options, SimTime::ZERO)?;
+    sim.hold_down = true;
     let limits = PathLimits {
         q_alpha_max_pa_rad: setup.endo.q_alpha_limit_pa_rad,
         q_max_pa: setup.endo.throttle_law.q_feedback.map(|q| q.q_max_pa),

@@ -130,6 +130,7 @@ pub fn plan_endo_with(
     let file = mission.file.clone();
     let environment = super::fly_endo::endo_environment(&setup);
     let (mut sim, _) = sim_options(mission, options, SimTime::ZERO)?;
+    sim.hold_down = true;
     let rise = SimTime::from_seconds(setup.vertical_rise_s).unwrap_or(SimTime::ZERO);
     sim.time_limit = rise.max(SimTime::from_ticks(1));
     let spec = super::fly_endo::endo_flight_spec(mission, &environment, &setup, sim);
