@@ -547,7 +547,8 @@ pub mod linked;
 pub mod sensed_wind;
 
 pub use endo::{
-    EndoSetup, EndoTerminal, FlownWind, MeshSpec, MissionKind, endo_setup, is_endo_mission,
+    EndoSetup, EndoTerminal, FlownWind, MeshSpec, MissionKind, endo_setup, has_atmosphere,
+    is_endo_mission,
     mission_kind,
 };
 pub use linked::{LinkedSetup, StagePhase, linked_setup};

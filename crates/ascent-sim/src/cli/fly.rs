@@ -212,7 +212,7 @@ fn refuse_unused_options(
     mission: &crate::config::MissionConfig,
 ) -> Result<(), CliOutput> {
     let usage = |m: String| Err(CliOutput::error(m, EXIT_USAGE));
-    let endo = crate::setup::is_endo_mission(mission);
+    let endo = crate::setup::has_atmosphere(mission);
     if !endo {
         let endo_only = [
             (args.wind_pair.is_some(), "--wind-pair"),

@@ -60,6 +60,8 @@ pub struct LinkedGuidanceOptions {
     pub endo_intervals: usize,
     /// Intervals of the endo-only cold start (pad to orbit, every stage).
     pub cold_intervals: usize,
+    /// Retries of a failed fixed point on meshes with one more interval each.
+    pub mesh_retries: usize,
     /// Fixed-point options (τ₁ and the intervals are set every cycle).
     pub link: LinkOptions,
     /// The exo guidance after τ₁.
@@ -77,6 +79,7 @@ impl LinkedGuidanceOptions {
             attitude: super::endo::DEFAULT_ENDO_ATTITUDE,
             endo_intervals: DEFAULT_LINKED_ENDO_INTERVALS,
             cold_intervals: 60,
+            mesh_retries: ascent_endo::presets::CLOSED_LOOP_MESH_RETRIES,
             link: LinkOptions::auto(0.0),
             exo: ExoGuidanceOptions::standard(),
         }
@@ -127,22 +130,53 @@ impl LinkedPhase {
         &self.setup
     }
 
-    fn link_options(&self, tau1_s: f64) -> LinkOptions {
+    /// The fixed-point options of a cycle: τ₁, `endo_intervals`, and the endo Newton settings
+    /// of the endo closed loop ([`ascent_endo::presets::closed_loop_final_time_options`]:
+    /// its tolerances, the FD Jacobian with a wind).
+    fn link_options(&self, tau1_s: f64, endo_intervals: usize) -> LinkOptions {
+        let preset = ascent_endo::presets::closed_loop_final_time_options(
+            endo_intervals,
+            self.setup.endo.wind.is_some(),
+        );
         LinkOptions {
             junction_time_s: tau1_s,
-            endo_intervals: self.options.endo_intervals,
+            endo_intervals,
+            endo_newton: preset.continuation.newton,
             ..self.options.link.clone()
         }
     }
 
-    fn run(&self, p: &LinkedProblem, start: LinkStart<'_>) -> Result<LinkedSolution, GuidanceFailure> {
+    /// The fixed point from `start`, retried on meshes with one more interval each
+    /// ([`LinkedGuidanceOptions::mesh_retries`]: a shifted mesh moves the nodes off the
+    /// thrust curve's corners and the costate peaks that stall a Newton run).
+    fn run(
+        &self,
+        p: &LinkedProblem,
+        start: LinkStart<'_>,
+    ) -> Result<LinkedSolution, GuidanceFailure> {
+        let mut last = None;
+        for k in 0..=self.options.mesh_retries {
+            match self.run_once(p, start, self.options.endo_intervals + k) {
+                Ok(s) => return Ok(s),
+                Err(e) => last = Some(e),
+            }
+        }
+        Err(last.unwrap_or(GuidanceFailure::UnsupportedState { quantity: "mesh retries", value: 0.0 }))
+    }
+
+    fn run_once(
+        &self,
+        p: &LinkedProblem,
+        start: LinkStart<'_>,
+        endo_intervals: usize,
+    ) -> Result<LinkedSolution, GuidanceFailure> {
         let sol = link(
             &p.model,
             &p.init,
             start,
             &p.arcs,
             &*self.setup.link_terminal,
-            &self.link_options(p.tau1_s),
+            &self.link_options(p.tau1_s, endo_intervals),
         )
         .map_err(link_failure)?;
         if sol.termination != LinkTermination::Converged {

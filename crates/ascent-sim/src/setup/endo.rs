@@ -395,6 +395,12 @@ pub fn mission_kind(mission: &MissionConfig) -> MissionKind {
     }
 }
 
+/// Whether a mission flies through the atmosphere (endo only or linked): winds, the
+/// attitude law and the endo mesh apply to it.
+pub fn has_atmosphere(mission: &MissionConfig) -> bool {
+    mission_kind(mission) != MissionKind::ExoOnly
+}
+
 /// Whether a mission is flown by the endo guidance (an `EndoOnly` phase split).
 pub fn is_endo_mission(mission: &MissionConfig) -> bool {
     mission_kind(mission) == MissionKind::EndoOnly
