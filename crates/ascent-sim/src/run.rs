@@ -41,7 +41,7 @@ use std::path::PathBuf;
 
 pub use fly::{
     DEFAULT_CLI_MAX_WALL_S, DEFAULT_MAX_CONSECUTIVE_FAILURES, FlownArc, FlyOptions, FlyReport,
-    PathLimits, last_solve_converged,
+    LinkedPhases, PathLimits, last_solve_converged,
 };
 pub use fly_endo::resolve_wind;
 pub use insertion::{Insertion, InsertionErrors, insertion_errors};

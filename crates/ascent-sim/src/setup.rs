@@ -548,8 +548,7 @@ pub mod sensed_wind;
 
 pub use endo::{
     EndoSetup, EndoTerminal, FlownWind, MeshSpec, MissionKind, endo_setup, has_atmosphere,
-    is_endo_mission,
-    mission_kind,
+    is_endo_mission, mission_kind,
 };
 pub use linked::{LinkedSetup, StagePhase, linked_setup};
 

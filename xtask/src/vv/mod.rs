@@ -6,9 +6,11 @@
 //! cargo xtask vv endo [--check]
 //! cargo xtask vv endo-export [--out FILE] [--no-fd]
 //! cargo xtask vv link [--check]
+//! cargo xtask vv ascent [--check]
 //! cargo xtask bench [NAME]
 //! ```
 
+mod ascent;
 pub mod bench;
 mod cases;
 mod closed_loop;
@@ -53,7 +55,10 @@ tables:
   endo-export [--out FILE] [--no-fd]
                   the endo problems as JSON for xtask/crosscheck/endo_x33.py
   link [--check]  the §10 endo-exo link on the X-33 surrogate vs the endo-only extremals
-                  (docs/vv/link.md, docs/vv/link.json)";
+                  (docs/vv/link.md, docs/vv/link.json)
+  ascent [--check]
+                  the §12 nominal RLV and Ares I flights from the pad to orbit in closed
+                  loop, calm and through wind pairs (docs/vv/ascent.md, docs/vv/ascent.json)";
 
 /// Dispatches `cargo xtask vv <table> …`.
 pub fn run(args: &[String]) -> anyhow::Result<()> {
@@ -63,6 +68,7 @@ pub fn run(args: &[String]) -> anyhow::Result<()> {
         Some("endo") => endo::run(&args[1..]),
         Some("endo-export") => endo_export::run(&args[1..]),
         Some("link") => link::run(&args[1..]),
+        Some("ascent") => ascent::run(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())

@@ -34,8 +34,8 @@ use nalgebra::Vector3;
 use super::endo::{AttitudeLaw, endo_command, vertical_command};
 use super::{CycleInput, CycleRecord, ExoGuidanceOptions, ExoPhase, GuidanceStats};
 use crate::flight::{Command, Guidance, GuidanceFailure, NavState, VehicleStatus};
-use crate::setup::{LinkedSetup, Terminal};
 use crate::setup::endo::COLD_FINAL_TIME_OFFSETS_S;
+use crate::setup::{LinkedSetup, Terminal};
 
 /// Default hold before the junction: the last linked solution is flown for the last this many
 /// seconds before τ₁, s (module doc).
@@ -161,7 +161,8 @@ impl LinkedPhase {
                 Err(e) => last = Some(e),
             }
         }
-        Err(last.unwrap_or(GuidanceFailure::UnsupportedState { quantity: "mesh retries", value: 0.0 }))
+        Err(last
+            .unwrap_or(GuidanceFailure::UnsupportedState { quantity: "mesh retries", value: 0.0 }))
     }
 
     fn run_once(
@@ -307,12 +308,7 @@ impl PhaseSolver for LinkedPhase {
         sol.final_time_s()
     }
 
-    fn time_to_go_s(
-        &self,
-        sol: &LinkedSolution,
-        t_s: f64,
-        _input: &CycleInput<'_>,
-    ) -> Option<f64> {
+    fn time_to_go_s(&self, sol: &LinkedSolution, t_s: f64, _input: &CycleInput<'_>) -> Option<f64> {
         Some(sol.junction_time_s - t_s)
     }
 
@@ -330,8 +326,14 @@ pub struct Handover {
     /// Instant of the exo phase's first cycle, s since lift-off.
     pub t_s: f64,
     /// Angle between the last atmospheric command and the first exo command at that instant,
-    /// rad.
+    /// rad. With a solid motor that tails off to 0 N at τ₁ this is the optimal control's own
+    /// jump at staging (the endo 1_b balances aerodynamics once the thrust is gone, the exo
+    /// thrust follows the primer), not a guidance discontinuity.
     pub attitude_jump_rad: f64,
+    /// Angle between the first exo command and the direction the last linked solution's exo
+    /// part planned for that instant, rad: the continuity of the guidance across the
+    /// hand-over.
+    pub plan_continuity_rad: f64,
 }
 
 /// The closed-loop guidance of a linked mission (module doc).
@@ -341,6 +343,7 @@ pub struct LinkedGuidance {
     junction_stage: usize,
     last_command: Option<Command>,
     handover: Option<Handover>,
+    first_final_mass_kg: Option<f64>,
 }
 
 impl std::fmt::Debug for LinkedGuidance {
@@ -368,7 +371,14 @@ impl LinkedGuidance {
             warm_after_failure: true,
         };
         let atmospheric = ClosedLoop::new(LinkedPhase::new(setup, options), policy);
-        Self { atmospheric, exo, junction_stage: k, last_command: None, handover: None }
+        Self {
+            atmospheric,
+            exo,
+            junction_stage: k,
+            last_command: None,
+            handover: None,
+            first_final_mass_kg: None,
+        }
     }
 
     /// Counters of both phases together.
@@ -395,6 +405,12 @@ impl LinkedGuidance {
     /// The last good linked solution.
     pub fn last_linked_solution(&self) -> Option<&LinkedSolution> {
         self.atmospheric.last_solution()
+    }
+
+    /// Final mass of the first linked solution (the open-loop optimum from the state after
+    /// the vertical rise), kg.
+    pub fn first_linked_final_mass_kg(&self) -> Option<f64> {
+        self.first_final_mass_kg
     }
 
     /// The hand-over to the exo phase (`None` before it).
@@ -426,11 +442,30 @@ impl Guidance for LinkedGuidance {
                     (Some(a), Some(b)) => angle(&a, &b),
                     _ => f64::NAN,
                 };
-                self.handover = Some(Handover { t_s, attitude_jump_rad: jump });
+                let back = self.atmospheric.phase().setup().endo.dcm_p_eci.transpose();
+                let planned = self
+                    .atmospheric
+                    .last_solution()
+                    .and_then(|s| s.exo.thrust_direction(t_s - s.junction_time_s))
+                    .map(|u| back.apply(&u));
+                let continuity = match (planned, after) {
+                    (Some(a), Some(b)) => angle(&a, &b),
+                    _ => f64::NAN,
+                };
+                self.handover = Some(Handover {
+                    t_s,
+                    attitude_jump_rad: jump,
+                    plan_continuity_rad: continuity,
+                });
             }
             cmd
         } else {
-            self.atmospheric.update(t_s, &input)?
+            let cmd = self.atmospheric.update(t_s, &input)?;
+            if self.first_final_mass_kg.is_none() {
+                self.first_final_mass_kg =
+                    self.atmospheric.last_solution().map(LinkedSolution::final_mass_kg);
+            }
+            cmd
         };
         self.last_command = Some(cmd.clone());
         Ok(cmd)
@@ -441,4 +476,3 @@ fn angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
     let c = a.dot(b) / (a.norm() * b.norm());
     c.clamp(-1.0, 1.0).acos()
 }
-

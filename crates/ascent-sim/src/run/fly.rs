@@ -219,6 +219,30 @@ pub struct FlyReport {
     /// surface, the target reached within [`crate::feasibility::InsertionTolerance::standard`]
     /// ([`crate::feasibility`]).
     pub verdict: crate::feasibility::Verdict,
+    /// The phases of a linked mission (`None` for an exo-only or endo-only one).
+    pub linked: Option<LinkedPhases>,
+}
+
+/// The two guidance phases of a linked flight (report §10, §12).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkedPhases {
+    /// The junction τ₁ of the last linked solution, s since lift-off.
+    pub junction_time_s: f64,
+    /// First cycle of the exo phase, s since lift-off (`None`: never reached).
+    pub handover_s: Option<f64>,
+    /// Angle between the last atmospheric command and the first exo command at the hand-over,
+    /// rad (NaN when either has no direction then).
+    pub handover_attitude_jump_rad: f64,
+    /// Angle between the first exo command and the direction the last linked solution planned
+    /// for that instant, rad ([`crate::guidance::linked::Handover::plan_continuity_rad`]).
+    pub handover_plan_continuity_rad: f64,
+    /// Guidance cycles of the atmospheric (linked) phase.
+    pub atmospheric_cycles: usize,
+    /// Failed cycles of the atmospheric phase.
+    pub atmospheric_failures: usize,
+    /// Final mass of the first linked solution (the open-loop optimum from the state after
+    /// the vertical rise), kg.
+    pub first_linked_final_mass_kg: Option<f64>,
 }
 
 impl FlyReport {
@@ -342,6 +366,7 @@ pub(super) fn fly_exo(
         trajectory: result.trajectory,
         wall_time_s: wall.elapsed().as_secs_f64(),
         verdict: crate::feasibility::Verdict::unchecked(),
+        linked: None,
     }
     .with_verdict(mission))
 }

@@ -162,6 +162,7 @@ pub(super) fn fly_endo(
         trajectory: result.trajectory,
         wall_time_s: wall.elapsed().as_secs_f64(),
         verdict: crate::feasibility::Verdict::unchecked(),
+        linked: None,
     }
     .with_verdict(mission))
 }

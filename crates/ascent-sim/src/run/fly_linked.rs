@@ -9,7 +9,9 @@
 use std::time::Instant;
 
 use super::RunError;
-use super::fly::{FlyOptions, FlyReport, PathLimits, flown_arcs, last_solve_converged, sim_options};
+use super::fly::{
+    FlyOptions, FlyReport, LinkedPhases, PathLimits, flown_arcs, last_solve_converged, sim_options,
+};
 use super::fly_endo::{endo_environment, endo_flight_spec};
 use super::insertion::{Insertion, insertion_errors};
 use crate::config::MissionConfig;
@@ -66,6 +68,20 @@ pub(super) fn fly_linked(
     let cycles = guidance.cycles();
     let last_solve_ok = last_solve_converged(&cycles);
     let fs = result.final_state;
+    let atmospheric = guidance.atmospheric_cycles();
+    let handover = guidance.handover();
+    let linked = LinkedPhases {
+        junction_time_s: guidance.last_linked_solution().map_or(f64::NAN, |s| s.junction_time_s),
+        handover_s: handover.map(|h| h.t_s),
+        handover_attitude_jump_rad: handover.map_or(f64::NAN, |h| h.attitude_jump_rad),
+        handover_plan_continuity_rad: handover.map_or(f64::NAN, |h| h.plan_continuity_rad),
+        atmospheric_cycles: atmospheric.len(),
+        atmospheric_failures: atmospheric
+            .iter()
+            .filter(|c| c.kind == ascent_link::CycleKind::Failed)
+            .count(),
+        first_linked_final_mass_kg: guidance.first_linked_final_mass_kg(),
+    };
     let insertion = Insertion::from_state(fs.r_eci_m, fs.v_eci_m_s);
     Ok(FlyReport {
         mission_name: mission.name.clone(),
@@ -92,6 +108,7 @@ pub(super) fn fly_linked(
         trajectory: result.trajectory,
         wall_time_s: wall.elapsed().as_secs_f64(),
         verdict: crate::feasibility::Verdict::unchecked(),
+        linked: Some(linked),
     }
     .with_verdict(mission))
 }

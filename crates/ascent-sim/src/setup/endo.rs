@@ -461,39 +461,33 @@ pub(crate) fn endo_setup_with(
         source,
     };
     let l = scales.length_m();
-    let (terminal, radius_m, speed_m_s): (EndoTerminal, f64, f64) =
-        match endo_target.unwrap_or(mission.target) {
-            TargetSpec::EndoFour { radius_m, speed_m_s, inclination_rad, flight_path_angle_rad } => {
-                (
-                    Box::new(
-                        FourConstraint::new(
-                            radius_m / l,
-                            inclination_rad,
-                            flight_path_angle_rad,
-                            north_p,
-                        )
-                        .map_err(target_err)?,
-                    ),
-                    radius_m,
-                    speed_m_s,
-                )
-            }
-            TargetSpec::EndoFive { radius_m, speed_m_s, inclination_rad, raan_rad } => {
-                let h = dcm_p_eci.apply(&orbit_normal_eci(inclination_rad, raan_rad));
-                (
-                    Box::new(FiveConstraint::new(radius_m / l, h).map_err(target_err)?),
-                    radius_m,
-                    speed_m_s,
-                )
-            }
-            _ => {
-                return Err(SetupError::UnsupportedTarget {
-                    file: file.clone(),
-                    mode: mission.target.mode_name(),
-                    what: "the endo guidance flies EndoFour and EndoFive targets (§6.1)".into(),
-                });
-            }
-        };
+    let (terminal, radius_m, speed_m_s): (EndoTerminal, f64, f64) = match endo_target
+        .unwrap_or(mission.target)
+    {
+        TargetSpec::EndoFour { radius_m, speed_m_s, inclination_rad, flight_path_angle_rad } => (
+            Box::new(
+                FourConstraint::new(radius_m / l, inclination_rad, flight_path_angle_rad, north_p)
+                    .map_err(target_err)?,
+            ),
+            radius_m,
+            speed_m_s,
+        ),
+        TargetSpec::EndoFive { radius_m, speed_m_s, inclination_rad, raan_rad } => {
+            let h = dcm_p_eci.apply(&orbit_normal_eci(inclination_rad, raan_rad));
+            (
+                Box::new(FiveConstraint::new(radius_m / l, h).map_err(target_err)?),
+                radius_m,
+                speed_m_s,
+            )
+        }
+        _ => {
+            return Err(SetupError::UnsupportedTarget {
+                file: file.clone(),
+                mode: mission.target.mode_name(),
+                what: "the endo guidance flies EndoFour and EndoFive targets (§6.1)".into(),
+            });
+        }
+    };
     let target_energy_nd = target_energy_nd(radius_m / l, speed_m_s / scales.speed_m_s());
     let guidance_wind: Arc<dyn WindField> = match &wind {
         Some(w) => Arc::new(ProfileWind {

@@ -37,9 +37,7 @@ use ascent_models::propulsion::{Engine, EngineParams, Propulsion};
 use ascent_modes::EciAxes;
 
 use super::endo::endo_setup_with;
-use super::{
-    ExoVehicle, FlownWind, SetupError, Terminal, exo_vehicle_from, terminal_conditions,
-};
+use super::{ExoVehicle, FlownWind, SetupError, Terminal, exo_vehicle_from, terminal_conditions};
 use crate::config::settings::SwitchDto;
 use crate::config::{MissionConfig, TargetSpec};
 use crate::flight::{FlightPhase, GuidanceFailure, QFeedback, ThrottleLaw, VehicleStatus};
@@ -212,11 +210,12 @@ pub fn linked_setup(
         )));
     }
     let stages = (0..n).map(|k| stage_phase(mission, k)).collect::<Result<Vec<_>, _>>()?;
-    let proxy = endo_proxy_target(&mission.target).ok_or_else(|| SetupError::UnsupportedTarget {
-        file: file.clone(),
-        mode: mission.target.mode_name(),
-        what: "the cold start needs a radius, a speed and an inclination at insertion".into(),
-    })?;
+    let proxy =
+        endo_proxy_target(&mission.target).ok_or_else(|| SetupError::UnsupportedTarget {
+            file: file.clone(),
+            mode: mission.target.mode_name(),
+            what: "the cold start needs a radius, a speed and an inclination at insertion".into(),
+        })?;
     let first = PhaseParams { burn_time_s: None, ..stages[0].params.clone() };
     let endo = endo_setup_with(mission, wind, first, Some(proxy))?;
     let axes = EciAxes::from_dcm(&endo.dcm_p_eci.matrix()).map_err(|source| {
@@ -262,7 +261,8 @@ pub fn endo_proxy_target(target: &TargetSpec) -> Option<TargetSpec> {
             }
         }
         TargetSpec::Mode41 { semi_major_axis_m: a, eccentricity: e, inclination_rad, raan_rad }
-        | TargetSpec::Mode51 { semi_major_axis_m: a, eccentricity: e, inclination_rad, raan_rad } => {
+        | TargetSpec::Mode51 { semi_major_axis_m: a, eccentricity: e, inclination_rad, raan_rad } =>
+        {
             let (radius_m, speed_m_s) = at_perigee(a, e);
             TargetSpec::EndoFive { radius_m, speed_m_s, inclination_rad, raan_rad }
         }
@@ -382,4 +382,3 @@ fn no_liquid_engine(g0_m_s2: f64) -> Result<Engine, SetupError> {
     })
     .map_err(|e| SetupError::Endo { file: std::path::PathBuf::new(), message: e.to_string() })
 }
-
