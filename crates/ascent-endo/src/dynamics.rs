@@ -720,4 +720,63 @@ mod tests {
             prev = m;
         }
     }
+
+    fn solid_curve() -> ThrustCurve {
+        use ascent_models::propulsion::{CurveInterpolation, CurveMassFlow, ThrustCurveParams};
+        ThrustCurve::new(ThrustCurveParams {
+            times_s: vec![0.0, 1.0, 50.0, 100.0],
+            vacuum_thrust_newton: vec![0.0, 2.0e6, 1.5e6, 0.0],
+            mass_flow: CurveMassFlow::ConstantIsp { vacuum_isp_s: 260.0 },
+            nozzle_exit_area_m2: 2.0,
+            g0_m_s2: 9.80665,
+            interpolation: CurveInterpolation::Linear,
+        })
+        .unwrap()
+    }
+
+    /// A solids-only phase started 20 s after the motors' ignition: thrust, exit area and mass
+    /// follow the curve from that point (module doc "Solid motors").
+    #[test]
+    fn solid_phase_follows_its_thrust_curve() {
+        let base = phase(None);
+        let curve = solid_curve();
+        let p = Phase::new(PhaseParams {
+            engine_count: 0,
+            solids: vec![SolidGroup {
+                curve: curve.clone(),
+                count: 2,
+                time_since_ignition_s: 20.0,
+            }],
+            ..base.params().clone()
+        })
+        .unwrap();
+        assert!(p.has_solids());
+        assert_eq!(p.nozzle_exit_area_m2(), 4.0);
+        for tau in [0.0, 5.0, 30.0, 79.9] {
+            let t = 20.0 + tau;
+            assert_eq!(p.vacuum_thrust_at(tau, 1.0), 2.0 * curve.vacuum_thrust_newton(t));
+            let burned = 2.0
+                * (curve.propellant_burned_until_kg(t) - curve.propellant_burned_until_kg(20.0));
+            let (m, eta) = p.mass_and_throttle(tau);
+            assert!((m - (60_000.0 - burned)).abs() < 1e-6, "tau {tau}: {m}");
+            assert_eq!(eta, 1.0);
+        }
+    }
+
+    /// Solids take no acceleration limit, and a phase burns something.
+    #[test]
+    fn solid_phase_parameters_are_validated() {
+        let base = phase(None).params().clone();
+        let solids =
+            vec![SolidGroup { curve: solid_curve(), count: 1, time_since_ignition_s: 0.0 }];
+        let limited = PhaseParams {
+            solids: solids.clone(),
+            acceleration_limit_m_s2: Some(30.0),
+            ..base.clone()
+        };
+        assert!(Phase::new(limited).is_err());
+        assert!(Phase::new(PhaseParams { engine_count: 0, ..base.clone() }).is_err());
+        let late = vec![SolidGroup { time_since_ignition_s: -1.0, ..solids[0].clone() }];
+        assert!(Phase::new(PhaseParams { solids: late, ..base }).is_err());
+    }
 }

@@ -35,6 +35,8 @@ mod progress;
 #[cfg(test)]
 mod endo_tests;
 #[cfg(test)]
+mod linked_tests;
+#[cfg(test)]
 mod tests;
 
 use std::path::PathBuf;

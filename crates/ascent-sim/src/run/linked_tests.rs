@@ -1,0 +1,49 @@
+//! Tests of the closed-loop flights from lift-off to orbit through staging (report §10, §12).
+
+use super::*;
+use crate::config::load_mission_file;
+use std::path::PathBuf;
+
+fn mission(name: &str) -> crate::config::MissionConfig {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/missions").join(name);
+    load_mission_file(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// Ares I from the pad: the SRB's trace starts at 0 N, so the stack is held down until thrust
+/// exceeds weight and never goes below the pad; the linked guidance flies the SRB with the
+/// |α_t q| ≤ 500 psf-deg limit, stages at the SRB burnout and the exo guidance inserts on the
+/// Table 18 conditions with no failed cycle, seamlessly across the hand-over.
+#[test]
+fn ares_i_flies_from_the_pad_to_orbit_through_staging() {
+    let m = mission("ares-i-nominal.ron");
+    assert_eq!(crate::setup::mission_kind(&m), crate::setup::MissionKind::Linked);
+    let r = fly(&m, &FlyOptions::standard()).unwrap();
+    assert!(r.inserted && r.verdict.feasible(), "{:?} {:?}", r.outcome, r.verdict);
+    assert_eq!(r.guidance.n_failures, 0);
+    let e = &r.insertion_error;
+    assert!(e.dr_m.unwrap().abs() < 1.0 && e.dv_m_s.unwrap().abs() < 0.1, "{e:?}");
+    assert!(e.dfpa_rad.unwrap().abs().to_degrees() < 0.01, "{e:?}");
+    assert!(e.di_rad.unwrap().abs().to_degrees() < 1e-3, "{e:?}");
+    let limit = r.limits.q_alpha_max_pa_rad.unwrap();
+    assert!(r.peaks.max_q_alpha_pa_rad <= limit * 1.001, "{}", r.peaks.max_q_alpha_pa_rad);
+    let linked = r.linked.unwrap();
+    assert!((linked.junction_time_s - 125.0).abs() < 1e-6, "{}", linked.junction_time_s);
+    assert!(linked.handover_plan_continuity_rad.to_degrees() < 0.05, "{linked:?}");
+    // Two stages flown: the SRB to its burnout, then the J-2X to cut-off.
+    assert_eq!(r.arcs.len(), 2, "{:?}", r.arcs);
+    let lowest = r.trajectory.samples.iter().map(|s| s.geodetic_alt_m).fold(f64::MAX, f64::min);
+    let pad = r.trajectory.samples[0].geodetic_alt_m;
+    assert!(lowest >= pad - 1e-3, "sank below the pad: {lowest} < {pad}");
+}
+
+/// The same mission without the constraint flies a higher |α_t q| and delivers more mass: the
+/// constraint's penalty is positive and small (report §12.2.2: ≈ 0.9 %).
+#[test]
+fn ares_i_constraint_costs_a_little_mass() {
+    let c = fly(&mission("ares-i-nominal.ron"), &FlyOptions::standard()).unwrap();
+    let u = fly(&mission("ares-i-unconstrained.ron"), &FlyOptions::standard()).unwrap();
+    assert!(c.inserted && u.inserted);
+    let penalty = (u.final_mass_kg - c.final_mass_kg) / u.final_mass_kg;
+    assert!(penalty > 0.0 && penalty < 0.02, "penalty {penalty}");
+    assert!(u.peaks.max_q_alpha_pa_rad > 5.0 * c.peaks.max_q_alpha_pa_rad);
+}
