@@ -1,7 +1,19 @@
 //! The zero-sideslip body frame of §4.3: given the body axis 1_b and the Earth-relative velocity
 //! V_r, the plane of symmetry contains both, and the frame follows from the signed angle of
-//! attack α (eqs. (5)–(9)); plus the "heads-up" lateral axis of eq. (4) and the total angle of
+//! attack α (eqs. (5)–(9)); plus the "heads-up" lateral axis of eq. (4), the heads-up /
+//! heads-down roll convention of the body frame ([`RollConvention`]) and the total angle of
 //! attack.
+//!
+//! # Heads-up and heads-down (§4.3 eq. (4))
+//! §4.3 builds 1_z (and with it the plane of symmetry) so that the vehicle flies a 0°
+//! ("heads-up") or 180° ("heads-down", the Shuttle) bank angle: heads-up takes
+//! 1_y = 1_b × r/‖1_b × r‖ (eq. (4)), so that for a vehicle pitched over downrange 1_z points
+//! towards the Earth and 1_n = −1_z away from it; heads-down takes the opposite lateral axis,
+//! 1_y = −1_b × r/‖1_b × r‖, the same frame rolled by 180° about 1_b (1_z away from the Earth).
+//! [`RollConvention::reference_y_axis`] is that axis; passed as the reference y_ref of
+//! [`ZeroSideslipFrame::new`] it gives the zero-sideslip frame of the chosen convention, and
+//! [`RollConvention::orient`] turns a heads-up zero-sideslip frame into it (1_y, 1_z and the
+//! sign of α flip; 1_b, |α| and the direction of the normal force N·sgn(α)·1_n do not).
 //!
 //! # Sign of α and continuity (eq. (9))
 //! With c = 1_Vr × 1_b, |c| = |sin α| (eq. (7)). The lateral axis is 1_y = c/sin α (eq. (9)),
@@ -103,6 +115,58 @@ pub fn heads_up_y_axis(x_b: &Vector3<f64>, r: &Vector3<f64>) -> Result<Vector3<f
         });
     }
     Ok(c.normalize())
+}
+
+/// The roll convention of the body frame, §4.3 eq. (4): which side of the plane of symmetry is
+/// "up" (module doc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RollConvention {
+    /// 0° bank: 1_y = 1_b × r/‖1_b × r‖ (eq. (4)); 1_z towards the Earth once pitched over.
+    #[default]
+    HeadsUp,
+    /// 180° bank: 1_y = −1_b × r/‖1_b × r‖; 1_z away from the Earth (the Shuttle, §4.3).
+    HeadsDown,
+}
+
+impl RollConvention {
+    /// +1 for heads-up, −1 for heads-down: the factor on the eq. (4) lateral axis.
+    pub fn sign(self) -> f64 {
+        match self {
+            Self::HeadsUp => 1.0,
+            Self::HeadsDown => -1.0,
+        }
+    }
+
+    /// The bank angle of the convention about 1_b relative to heads-up, rad (0 or π).
+    pub fn bank_rad(self) -> f64 {
+        match self {
+            Self::HeadsUp => 0.0,
+            Self::HeadsDown => core::f64::consts::PI,
+        }
+    }
+
+    /// The reference lateral axis of the convention, ±[`heads_up_y_axis`] (eq. (4)), in the
+    /// frame of `x_b` and `r`. Errors as [`heads_up_y_axis`] (1_b parallel to r, zero input).
+    pub fn reference_y_axis(
+        self,
+        x_b: &Vector3<f64>,
+        r: &Vector3<f64>,
+    ) -> Result<Vector3<f64>, FrameError> {
+        Ok(heads_up_y_axis(x_b, r)? * self.sign())
+    }
+
+    /// A zero-sideslip frame built with a heads-up reference, in this convention: unchanged for
+    /// heads-up; for heads-down rolled by 180° about 1_b (1_y → −1_y, 1_z → −1_z, α → −α).
+    /// The geometry the forces depend on (1_b, |α|, sgn(α)·1_n) is the same either way.
+    pub fn orient(self, frame: ZeroSideslipFrame) -> ZeroSideslipFrame {
+        match self {
+            Self::HeadsUp => frame,
+            Self::HeadsDown => ZeroSideslipFrame {
+                alpha_rad: -frame.alpha_rad,
+                axes: BodyAxes { x_b: frame.axes.x_b, y_b: -frame.axes.y_b, z_b: -frame.axes.z_b },
+            },
+        }
+    }
 }
 
 /// Total angle of attack α_t = acos(1_b·1_Vr) ∈ [0, π], rad (§4.3 eq. (7)), with the cosine
@@ -225,6 +289,40 @@ mod tests {
         assert!(heads_up_y_axis(&Vector3::x(), &(Vector3::x() * 7e6)).is_err());
         let hu = heads_up_y_axis(&Vector3::z(), &(Vector3::x() * 7e6)).unwrap();
         assert!((hu - Vector3::y()).norm() < 1e-15);
+    }
+
+    #[test]
+    fn heads_down_is_heads_up_rolled_by_180_deg() {
+        // Pitched over due east at the equator (x = up, y = east, z = north): heads-up 1_z
+        // points down (towards the Earth), heads-down up.
+        let r = Vector3::x() * 6.4e6;
+        let b = Vector3::new(0.5, 0.75_f64.sqrt(), 0.0); // 60° below the vertical, eastwards
+        let up = RollConvention::HeadsUp.reference_y_axis(&b, &r).unwrap();
+        let down = RollConvention::HeadsDown.reference_y_axis(&b, &r).unwrap();
+        assert!((up - heads_up_y_axis(&b, &r).unwrap()).norm() < 1e-15);
+        assert!((up + down).norm() < 1e-15);
+        // Heads-up: 1_y to the right looking east = south (−z), 1_z = 1_b × 1_y below 1_b.
+        assert!((up + Vector3::z()).norm() < 1e-15);
+        let z_up = b.cross(&up);
+        let z_down = b.cross(&down);
+        assert!(z_up.dot(&r) < 0.0 && z_down.dot(&r) > 0.0);
+        assert_eq!(RollConvention::default(), RollConvention::HeadsUp);
+        assert_eq!(RollConvention::HeadsDown.bank_rad(), core::f64::consts::PI);
+        // orient() of the heads-up frame = the frame built with the heads-down reference.
+        let v = Vector3::new(0.45, 0.8, 0.1) * 900.0;
+        let hu = ZeroSideslipFrame::new(&b, &v, &up).unwrap();
+        let hd = ZeroSideslipFrame::new(&b, &v, &down).unwrap();
+        let oriented = RollConvention::HeadsDown.orient(hu);
+        assert!(hu.alpha_rad.abs() > 0.01);
+        assert!((oriented.alpha_rad - hd.alpha_rad).abs() < 1e-15);
+        assert!((oriented.axes.y_b - hd.axes.y_b).norm() < 1e-15);
+        assert!((oriented.axes.z_b - hd.axes.z_b).norm() < 1e-15);
+        // The normal-force direction sgn(α)·1_n is the same in both conventions.
+        let n_hu = hu.n_b() * hu.alpha_rad.signum();
+        let n_hd = oriented.n_b() * oriented.alpha_rad.signum();
+        assert!((n_hu - n_hd).norm() < 1e-15);
+        assert_eq!(RollConvention::HeadsUp.orient(hu), hu);
+        assert!(RollConvention::HeadsDown.reference_y_axis(&r, &r).is_err());
     }
 
     proptest! {

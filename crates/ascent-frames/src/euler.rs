@@ -25,11 +25,30 @@
 //! cos ψ < [`GIMBAL_LOCK_TOL`] we set θ = 0 and put the whole rotation into φ.
 //!
 //! # Yaw–pitch–roll (3-2-1) relative to NED
+//! The report plots the Euler angles of the RLV and Ares I (Figs. 33–34, 42, 46–47) "with
+//! respect to the North-East-Down (NED) coordinate system at the launch site, in the standard
+//! yaw-pitch-roll rotation sequence" (§12.2.1), besides the plumbline 2-3-1 angles of §3.5
+//! eq. (8). The NED frame is [`crate::Ned`], inertial and frozen at lift-off like the
+//! plumbline frame; its "down" is the **geodetic** one (the ellipsoid normal at the pad,
+//! [`crate::LaunchSite::dcm_ned_eci`]), so a body axis along the pad's plumb line reads
+//! θ = 90° exactly (the plumbline X_P, the geocentric radial, reads 90° − (Φ_d − Φ_c), 89.84°
+//! at KSC).
+//!
 //! C_NB = R_z(ψ) R_y(θ) R_x(φ) (body → NED), the aerospace standard: heading ψ from north
-//! towards east, pitch θ up from the horizontal, bank φ. Ranges ψ, φ ∈ (−π, π], θ ∈ [−π/2, π/2];
-//! at gimbal lock (cos θ < [`GIMBAL_LOCK_TOL`]) φ = 0.
+//! towards east, pitch θ up from the horizontal, bank φ. With 1_b = (n, e, d) in NED and
+//! C_NB's third row (C₂₀, C₂₁, C₂₂):
+//! ```text
+//! ψ = atan2(e, n)                 ∈ (−π, π]     (0 = north, π/2 = east)
+//! θ = atan2(−d, √(n² + e²))       ∈ [−π/2, π/2] (π/2 = nose straight up)
+//! φ = atan2(C₂₁, C₂₂)             ∈ (−π, π]     (0 = wings level, 1_z down)
+//! ```
+//! At gimbal lock (cos θ < [`GIMBAL_LOCK_TOL`], a vertical body axis: the pad and the vertical
+//! rise) ψ and φ are not separable; then φ = 0 and ψ is the heading of 1_z (for θ = +π/2) —
+//! the whole rotation about the vertical goes into ψ. ψ and θ depend on 1_b only
+//! ([`YawPitchRoll::yaw_pitch_of_axis_rad`]); φ needs the whole body frame (in 3-DOF, its
+//! roll convention, [`crate::RollConvention`]).
 
-use crate::dcm::{Body, Dcm, Ned, Plumbline, rot_x, rot_y, rot_z};
+use crate::dcm::{Body, Dcm, Eci, Ned, Plumbline, rot_x, rot_y, rot_z};
 use crate::error::{FrameError, finite, finite_vec};
 use nalgebra::Vector3;
 
@@ -186,6 +205,26 @@ impl YawPitchRoll {
             roll_rad: m[(2, 1)].atan2(m[(2, 2)]),
         }
     }
+
+    /// The angles w.r.t. the NED frame `dcm_ned_eci` (e.g. [`crate::LaunchSite::dcm_ned_eci`])
+    /// of body axes given in ECI components: C_NB = C_NE · [1_b 1_y 1_z]_ECI. The axes must be
+    /// orthonormal and right-handed (e.g. a [`crate::ZeroSideslipFrame`]'s); not checked.
+    pub fn from_body_axes_eci(dcm_ned_eci: &Dcm<Ned, Eci>, axes_eci: &BodyAxes) -> Self {
+        Self::from_dcm_ned_body(&(*dcm_ned_eci * axes_eci.to_dcm::<Eci>()))
+    }
+
+    /// Yaw ψ and pitch θ, rad, of a body axis 1_b given in NED components (any length; the
+    /// angles need no roll): ψ = atan2(e, n), θ = atan2(−d, √(n² + e²)) (module doc). A
+    /// vertical axis gives ψ = 0 (the heading is undefined there); a zero axis gives (0, 0).
+    pub fn yaw_pitch_of_axis_rad(x_b_ned: &Vector3<f64>) -> (f64, f64) {
+        let horizontal = x_b_ned.x.hypot(x_b_ned.y);
+        let yaw_rad = if horizontal > GIMBAL_LOCK_TOL * x_b_ned.norm() {
+            x_b_ned.y.atan2(x_b_ned.x)
+        } else {
+            0.0
+        };
+        (yaw_rad, (-x_b_ned.z).atan2(horizontal))
+    }
 }
 
 #[cfg(test)]
@@ -266,7 +305,80 @@ mod tests {
         assert!(nose.y > 0.98 && nose.z < 0.0 && nose.x.abs() < 1e-12);
     }
 
+    /// The pad of LC-39B (geodetic 28.627°, −80.621°), ECI X through Greenwich at lift-off.
+    fn pad() -> crate::LaunchSite {
+        crate::LaunchSite::from_geodetic(
+            28.627_222_f64.to_radians(),
+            -80.620_833_f64.to_radians(),
+            0.0,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn ned_known_attitudes_at_the_pad() {
+        let site = pad();
+        let c_ne = site.dcm_ned_eci();
+        let c_en = c_ne.transpose();
+        let (north, east, down) =
+            (c_en.apply(&Vector3::x()), c_en.apply(&Vector3::y()), c_en.apply(&Vector3::z()));
+        // A vertical body axis (along the geodetic up) reads pitch 90°, in either API.
+        let (_, pitch) = YawPitchRoll::yaw_pitch_of_axis_rad(&c_ne.apply(&-down));
+        assert!((pitch - FRAC_PI_2).abs() < 1e-12, "pitch {pitch}");
+        let vertical = BodyAxes { x_b: -down, y_b: east, z_b: (-down).cross(&east) };
+        let a = YawPitchRoll::from_body_axes_eci(&c_ne, &vertical);
+        assert!((a.pitch_rad - FRAC_PI_2).abs() < 1e-7 && a.roll_rad == 0.0);
+        // Gimbal lock: ψ is the heading of 1_z (here 1_z = up × east = north, so ψ = 0).
+        assert!((vertical.z_b - north).norm() < 1e-12);
+        assert!(a.yaw_rad.abs() < 1e-7, "yaw {}", a.yaw_rad);
+        // The geocentric radial (the plumbline X_P) is 89.84° up at KSC: NED is geodetic.
+        let radial = site.position_eci_m(0.0).normalize();
+        let (yaw_r, pitch_r) = YawPitchRoll::yaw_pitch_of_axis_rad(&c_ne.apply(&radial));
+        let tilt = site.geodetic_latitude_rad() - site.geocentric_latitude_rad();
+        assert!((pitch_r - (FRAC_PI_2 - tilt)).abs() < 1e-9, "{pitch_r} {tilt}");
+        assert!(tilt.to_degrees() > 0.15 && tilt.to_degrees() < 0.18);
+        assert!((yaw_r.abs() - PI).abs() < 1e-9, "the radial leans south: yaw {yaw_r}");
+        // A horizontal body axis due east, wings level (1_y south, 1_z down): ψ = 90°, θ = φ = 0.
+        let east_level = BodyAxes { x_b: east, y_b: -north, z_b: east.cross(&-north) };
+        assert!((east_level.z_b - down).norm() < 1e-12);
+        let a = YawPitchRoll::from_body_axes_eci(&c_ne, &east_level);
+        assert!((a.yaw_rad - FRAC_PI_2).abs() < 1e-12);
+        assert!(a.pitch_rad.abs() < 1e-12 && a.roll_rad.abs() < 1e-12);
+        let (yaw, pitch) = YawPitchRoll::yaw_pitch_of_axis_rad(&c_ne.apply(&east));
+        assert!((yaw - FRAC_PI_2).abs() < 1e-12 && pitch.abs() < 1e-12);
+        // Rolled heads-down (1_y north, 1_z up): the same ψ, θ and φ = 180°.
+        let east_inverted = BodyAxes { x_b: east, y_b: north, z_b: east.cross(&north) };
+        let a = YawPitchRoll::from_body_axes_eci(&c_ne, &east_inverted);
+        assert!((a.yaw_rad - FRAC_PI_2).abs() < 1e-12 && a.pitch_rad.abs() < 1e-12);
+        assert!((a.roll_rad.abs() - PI).abs() < 1e-12, "roll {}", a.roll_rad);
+        // 30° up towards the north-east: ψ = 45°, θ = 30°.
+        let ne = (north + east).normalize();
+        let x = ne * 30_f64.to_radians().cos() - down * 30_f64.to_radians().sin();
+        let (yaw, pitch) = YawPitchRoll::yaw_pitch_of_axis_rad(&c_ne.apply(&(x * 3.0)));
+        assert!((yaw - 45_f64.to_radians()).abs() < 1e-12);
+        assert!((pitch - 30_f64.to_radians()).abs() < 1e-12);
+        assert_eq!(YawPitchRoll::yaw_pitch_of_axis_rad(&Vector3::zeros()), (0.0, 0.0));
+    }
+
     proptest! {
+        #[test]
+        fn prop_ned_angles_round_trip_through_eci(
+            yaw in -PI + 1e-3..PI, pitch in -1.5..1.5f64, roll in -PI + 1e-3..PI,
+            lat in -1.4..1.4f64, lon in -PI..PI,
+        ) {
+            // angles → C_NB → body axes in ECI → angles, at any site.
+            let site = crate::LaunchSite::from_geodetic(lat, lon, 0.0).unwrap();
+            let c_ne = site.dcm_ned_eci();
+            let a = YawPitchRoll { yaw_rad: yaw, pitch_rad: pitch, roll_rad: roll };
+            let axes_eci = BodyAxes::from_dcm(&(c_ne.transpose() * a.dcm_ned_body()));
+            let back = YawPitchRoll::from_body_axes_eci(&c_ne, &axes_eci);
+            prop_assert!((back.yaw_rad - yaw).abs() < ANGLE_TOL_RAD);
+            prop_assert!((back.pitch_rad - pitch).abs() < ANGLE_TOL_RAD);
+            prop_assert!((back.roll_rad - roll).abs() < ANGLE_TOL_RAD);
+            let (y2, p2) = YawPitchRoll::yaw_pitch_of_axis_rad(&c_ne.apply(&axes_eci.x_b));
+            prop_assert!((y2 - yaw).abs() < ANGLE_TOL_RAD && (p2 - pitch).abs() < ANGLE_TOL_RAD);
+        }
+
         #[test]
         fn prop_pitch_yaw_roll_round_trip(
             pitch in -PI + 1e-3..PI, yaw in -1.5..1.5f64, roll in -PI + 1e-3..PI,

@@ -51,9 +51,10 @@
 //! - [`launch`]: [`LaunchSite`], launch azimuth (eq. (1), descending branch corrected),
 //!   [`t_ep`], NED, 1_NG ([`north_pole_in`]), ω̄_E ([`earth_rotation_in`]), 1_HE
 //!   ([`orbit_normal_eci`]).
-//! - [`euler`]: [`PitchYawRoll`] (T_BP, eqs. (4)–(8)), [`YawPitchRoll`] (3-2-1 w.r.t. NED),
-//!   [`BodyAxes`].
-//! - [`body`]: [`ZeroSideslipFrame`] (§4.3 eqs. (5)–(9)), heads-up axis (eq. (4)), total α.
+//! - [`euler`]: [`PitchYawRoll`] (T_BP, eqs. (4)–(8)), [`YawPitchRoll`] (3-2-1 w.r.t. the
+//!   geodetic launch-site NED, from a body → NED DCM or from body axes in ECI), [`BodyAxes`].
+//! - [`body`]: [`ZeroSideslipFrame`] (§4.3 eqs. (5)–(9)), the heads-up axis (eq. (4)) and the
+//!   heads-up / heads-down [`RollConvention`], total α.
 //! - [`geodesy`]: latitude conversion (eq. (2)), geodetic ↔ ECEF, ECEF ↔ ECI.
 //! - [`elements`]: [`OrbitalElements`] ↔ [`CartesianState`].
 //! - [`spherical`]: [`SphericalState`] ↔ ECI (inertial and Earth-relative flavours).
@@ -85,7 +86,7 @@ pub mod scales;
 pub mod spherical;
 pub mod wgs84;
 
-pub use body::{ZeroSideslipFrame, heads_up_y_axis, total_angle_of_attack_rad};
+pub use body::{RollConvention, ZeroSideslipFrame, heads_up_y_axis, total_angle_of_attack_rad};
 pub use dcm::{Body, Dcm, Ecef, Eci, Ned, Plumbline};
 pub use elements::{CartesianState, OrbitalElements, flight_path_angle_rad};
 pub use error::FrameError;
