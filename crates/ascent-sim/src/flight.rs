@@ -69,7 +69,9 @@
 //! let env = Environment::with_atmosphere(Box::new(Us76::new()));
 //! let spec = FlightSpec { vehicle: &vehicle, environment: &env,
 //!                         initial: InitialState::on_pad(&site), options: SimOptions::standard(),
-//!                         frames: Some(LaunchFrames { site, azimuth_rad }), initial_command: None };
+//!                         frames: Some(LaunchFrames { site, azimuth_rad,
+//!                                                     body_frame: RollConvention::HeadsUp }),
+//!                         initial_command: None };
 //! let result = simulate(&spec, &mut my_guidance)?;
 //! match result.outcome { FlightOutcome::Inserted => …, _ => … }
 //! ```

@@ -37,6 +37,8 @@
 //!     Column::new(names::SPEED_M_S, "m/s", t.iter().map(|x| 20.0 * x).collect()),
 //!     Column::new(names::PITCH_DEG, "deg", t.iter().map(|x| 90.0 - x).collect()),
 //!     Column::new(names::YAW_DEG, "deg", vec![0.0; 50]),
+//!     Column::new(names::NED_PITCH_DEG, "deg", t.iter().map(|x| 90.0 - x).collect()),
+//!     Column::new(names::NED_YAW_DEG, "deg", vec![90.0; 50]),
 //! ])
 //! .unwrap();
 //! let options = FigureOptions::default();
@@ -58,10 +60,10 @@ pub use self::error::OutputError;
 pub use self::figures::{
     ACCEL_MIN_SPAN_G, ALTITUDE_MIN_SPAN_KM, ANGLE_MIN_SPAN_DEG, AccelQuantity, AltitudeReference,
     AtmosphericColumns, Enforcement, EventMarker, FigureOptions, G0_M_S2, HistogramOptions, Limit,
-    LimitLines, MarkerKind, OverlayOptions, PITCH_LABEL, Q_ALPHA_MIN_SPAN_PA_RAD, Q_MIN_SPAN_KPA,
-    ROLL_LABEL, ROLL_MASK_ALPHA_DEG, SPEED_MIN_SPAN_M_S, THROTTLE_MIN_SPAN, VacuumColumns,
-    YAW_LABEL, atmospheric_ascent_figures, histogram, histogram_bins, monte_carlo_overlay,
-    vacuum_ascent_figure,
+    LimitLines, MarkerKind, NED_PITCH_LABEL, NED_YAW_LABEL, OverlayOptions, PITCH_LABEL,
+    Q_ALPHA_MIN_SPAN_PA_RAD, Q_MIN_SPAN_KPA, ROLL_LABEL, ROLL_MASK_ALPHA_DEG, SPEED_MIN_SPAN_M_S,
+    THROTTLE_MIN_SPAN, VacuumColumns, YAW_LABEL, atmospheric_ascent_figures, histogram,
+    histogram_bins, monte_carlo_overlay, vacuum_ascent_figure,
 };
 pub use self::json::{
     ArcKind, ArcSummary, Command, DeltaVSummary, FlownSummary, InsertionError, InsertionSummary,

@@ -12,9 +12,9 @@ use super::initial::{InitialState, InitialStateDto, initial_state};
 use super::limits::MAX_MASS_KG;
 use super::monte_carlo::{MonteCarloDto, MonteCarloSettings, monte_carlo};
 use super::settings::{
-    AtmosphereDto, AtmosphereSettings, ConstraintsDto, GuidanceDto, GuidanceSettings,
-    PathConstraints, PhaseSettings, PhasesDto, WindSelection, WindsDto, atmosphere, constraints,
-    guidance, phases, winds,
+    AtmosphereDto, AtmosphereSettings, AttitudeDto, AttitudeSettings, ConstraintsDto, GuidanceDto,
+    GuidanceSettings, PathConstraints, PhaseSettings, PhasesDto, WindSelection, WindsDto,
+    atmosphere, attitude, constraints, guidance, phases, winds,
 };
 use super::site::{SiteConfig, load_site};
 use super::source::Source;
@@ -80,6 +80,9 @@ pub struct MissionDto {
     /// Monte Carlo block.
     #[serde(default)]
     pub monte_carlo: Option<MonteCarloDto>,
+    /// Attitude (body-frame roll convention).
+    #[serde(default)]
+    pub attitude: Option<AttitudeDto>,
     /// Whether the last stage's propellant load bounds its burn (default true). The exo V&V
     /// cases set false: "the X-37's propellant load does not bound the burn" (exo-test-state.md).
     #[serde(default)]
@@ -129,6 +132,8 @@ pub struct MissionConfig {
     pub atmosphere: AtmosphereSettings,
     /// Monte Carlo settings, if any.
     pub monte_carlo: Option<MonteCarloSettings>,
+    /// Attitude settings (the recorded body frame's roll convention).
+    pub attitude: AttitudeSettings,
     /// Whether the last stage's propellant bounds its burn.
     pub enforce_last_stage_propellant: bool,
     /// Fields the mission file left to defaults, as `field = value (why)`.
@@ -194,6 +199,7 @@ pub fn load_mission(src: &Source) -> Result<MissionConfig, ConfigError> {
     let atmosphere = atmosphere(src, dto.atmosphere.as_ref(), &mut defaults)?;
     let monte_carlo =
         dto.monte_carlo.as_ref().map(|m| monte_carlo(src, m, vehicle.n_stages())).transpose()?;
+    let attitude = attitude(dto.attitude.as_ref(), &mut defaults);
     if matches!(winds, WindSelection::RandomFromLibrary { .. }) && monte_carlo.is_none() {
         return Err(src.invalid(
             "winds",
@@ -240,6 +246,7 @@ pub fn load_mission(src: &Source) -> Result<MissionConfig, ConfigError> {
         winds,
         atmosphere,
         monte_carlo,
+        attitude,
         enforce_last_stage_propellant: enforce,
         defaults,
     })

@@ -47,7 +47,8 @@ pub use initial::{InitialState, VelocityFrame};
 pub use mission::{MissionConfig, load_mission};
 pub use monte_carlo::{Dispersion, DispersionParameter, DispersionScale, MonteCarloSettings};
 pub use settings::{
-    AtmosphereSettings, GuidanceSettings, PathConstraints, PhaseSettings, WindSelection,
+    AtmosphereSettings, AttitudeSettings, GuidanceSettings, PathConstraints, PhaseSettings,
+    WindSelection,
 };
 pub use site::{SiteConfig, load_site};
 pub use source::{SCHEMA_VERSION, Source};

@@ -33,6 +33,8 @@ const TYPES: &[TypeWords] = &[
     tw("ConstraintsDto", "a path-constraints block", "`(q_max_pa: ..., ...)`"),
     tw("PhasesDto", "a phases block", "`(endo_exo_switch: ...)`"),
     tw("AtmosphereDto", "an atmosphere block", "`(model: ..., dispersions: ...)`"),
+    tw("AttitudeDto", "an attitude block", "`(body_frame: ...)`"),
+    tw("BodyFrameDto", "a body-frame roll convention", "`HeadsUp` or `HeadsDown`"),
     tw("GeneratorDto", "a wind-generator block", "`(master_seed: ..., ksc_february: (...))`"),
     tw("WindPairDto", "a wind pair", "`(index: ..., guidance: (...), actual: (...))`"),
     tw("ProfileDto", "a wind profile", "`(east_m_s: [...], north_m_s: [...])`"),

@@ -1,7 +1,8 @@
 //! The settings blocks of a mission file — guidance, path constraints, phase split, winds,
-//! atmosphere — as written ([`GuidanceDto`], [`ConstraintsDto`], [`PhasesDto`], [`WindsDto`],
-//! [`AtmosphereDto`]) and validated ([`GuidanceSettings`], [`PathConstraints`],
-//! [`PhaseSettings`], [`WindSelection`], [`AtmosphereSettings`]). Every default is cited.
+//! atmosphere, attitude — as written ([`GuidanceDto`], [`ConstraintsDto`], [`PhasesDto`],
+//! [`WindsDto`], [`AtmosphereDto`], [`AttitudeDto`]) and validated ([`GuidanceSettings`],
+//! [`PathConstraints`], [`PhaseSettings`], [`WindSelection`], [`AtmosphereSettings`],
+//! [`AttitudeSettings`]). Every default is cited.
 
 use serde::Deserialize;
 
@@ -561,6 +562,52 @@ pub fn atmosphere(
         false
     });
     Ok(AtmosphereSettings { model, dispersions })
+}
+
+// ---------------------------------------------------------------- attitude
+
+/// The roll convention of the reported body frame as written (report §4.3 eq. (4)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+pub enum BodyFrameDto {
+    /// 0° bank: 1_y = 1_b × r/‖1_b × r‖ (the RLV, §12.1) — the default.
+    HeadsUp,
+    /// 180° bank: 1_y = −1_b × r/‖1_b × r‖ (the Shuttle, §4.3).
+    HeadsDown,
+}
+
+/// Attitude block as written.
+///
+/// ```text
+/// body_frame: HeadsUp (default) or HeadsDown (§4.3 eq. (4))
+/// ```
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AttitudeDto {
+    /// Roll convention of the body frame.
+    #[serde(default)]
+    pub body_frame: Option<BodyFrameDto>,
+}
+
+/// Validated attitude settings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct AttitudeSettings {
+    /// Roll convention of the body frame the simulator records (the Euler roll angles and the
+    /// sign of α). The flight is 3-DOF: the roll about 1_b does not change the trajectory.
+    pub body_frame: ascent_frames::RollConvention,
+}
+
+/// Validates the attitude block (`None` = block omitted: heads-up).
+pub fn attitude(dto: Option<&AttitudeDto>, defaults: &mut Vec<String>) -> AttitudeSettings {
+    use ascent_frames::RollConvention;
+    let body_frame = match dto.and_then(|d| d.body_frame) {
+        Some(BodyFrameDto::HeadsUp) => RollConvention::HeadsUp,
+        Some(BodyFrameDto::HeadsDown) => RollConvention::HeadsDown,
+        None => {
+            defaults.push("attitude.body_frame = HeadsUp (§4.3 eq. (4))".into());
+            RollConvention::HeadsUp
+        }
+    };
+    AttitudeSettings { body_frame }
 }
 
 impl std::fmt::Display for SwitchDto {

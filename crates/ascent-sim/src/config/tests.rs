@@ -338,3 +338,38 @@ fn the_locator_records_a_bounded_number_of_values() {
     assert!(map.location_of(&format!("x[{}]", n - 1)).is_none(), "past the cap: not located");
     assert_eq!(map.location_or_parent(&format!("x[{}]", n - 1)), map.location_of("x"));
 }
+
+/// The attitude block: omitted = heads-up (listed as a default); `HeadsDown` and `HeadsUp` as
+/// written; a misspelt convention or an unknown field is an error naming the field in words.
+#[test]
+fn the_attitude_block_defaults_to_heads_up_and_rejects_unknown_conventions() {
+    use ascent_frames::RollConvention;
+    let dir = TempDir::new("attitude");
+    let with = |block: &str| {
+        let p = dir.write(
+            "m.ron",
+            x33_mission(|t| {
+                t.replace("initial_state: OnPad", &format!("{block}\n    initial_state: OnPad"))
+            }),
+        );
+        load_mission_file(&p)
+    };
+    let m = with("").expect("no block");
+    assert_eq!(m.attitude.body_frame, RollConvention::HeadsUp);
+    assert!(m.defaults.iter().any(|d| d.starts_with("attitude.body_frame = HeadsUp")));
+    let m = with("attitude: (body_frame: HeadsDown),").expect("heads-down");
+    assert_eq!(m.attitude.body_frame, RollConvention::HeadsDown);
+    assert!(!m.defaults.iter().any(|d| d.starts_with("attitude.")));
+    let m = with("attitude: (body_frame: HeadsUp),").expect("heads-up");
+    assert_eq!(m.attitude.body_frame, RollConvention::HeadsUp);
+    assert_eq!(
+        with("attitude: (),").expect("empty block").attitude.body_frame,
+        RollConvention::HeadsUp
+    );
+    let msg = with("attitude: (body_frame: Inverted),").expect_err("unknown").to_string();
+    assert!(msg.contains(": attitude") && msg.contains("unknown variant `Inverted`"), "{msg}");
+    assert!(msg.contains("`HeadsUp`") && msg.contains("`HeadsDown`"), "{msg}");
+    assert!(!msg.contains("Dto"), "{msg}");
+    let msg = with("attitude: (roll_deg: 180.0),").expect_err("unknown field").to_string();
+    assert!(msg.contains("unknown field `roll_deg`") && msg.contains("attitude"), "{msg}");
+}

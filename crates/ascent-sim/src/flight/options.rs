@@ -4,7 +4,7 @@
 
 use super::outcome::FlightError;
 use super::time::SimTime;
-use ascent_frames::{Dcm, Eci, LaunchSite, Ned, Plumbline};
+use ascent_frames::{Dcm, Eci, LaunchSite, Ned, Plumbline, RollConvention};
 use ascent_link::command::Command;
 use ascent_models::aero::AeroDispersion;
 use ascent_models::atmosphere::Atmosphere;
@@ -84,13 +84,17 @@ impl Environment {
 }
 
 /// The launch site and azimuth that define the plumbline frame (§3.2, eq. (3)) and the NED frame
-/// (§3.3) used for the recorded Euler angles.
+/// (§3.3) used for the recorded Euler angles, and the roll convention of the recorded body
+/// frame (§4.3 eq. (4)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LaunchFrames {
     /// Launch site (ECI frozen at lift-off through its meridian's Greenwich reference, §3.1).
     pub site: LaunchSite,
     /// Launch azimuth, rad from north towards east.
     pub azimuth_rad: f64,
+    /// Heads-up or heads-down body frame of the recorded attitude (roll angles, sign of α).
+    /// The simulator is 3-DOF: the convention changes what is reported, never the trajectory.
+    pub body_frame: RollConvention,
 }
 
 impl LaunchFrames {

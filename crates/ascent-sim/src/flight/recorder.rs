@@ -4,11 +4,21 @@
 //! roll w.r.t. the plumbline frame (§3.5 eqs. (4)–(8)), yaw/pitch/roll w.r.t. NED, α, q, qα,
 //! Mach, axial acceleration, throttle and stage. File writers live in the CLI; [`Trajectory::
 //! to_csv_rows`] gives the numbers as rows.
+//!
+//! # The recorded body frame
+//! The simulator flies the zero-sideslip frame of §4.3 with the heads-up sign reference of
+//! eq. (4) (`super::dynamics`). A sample reports it in the roll convention of its
+//! [`LaunchFrames::body_frame`] ([`RollConvention::orient`]): heads-down rolls 1_y and 1_z by
+//! 180° about 1_b and flips the sign of α (and of q·α), so both roll angles read 180° from the
+//! heads-up ones and α > 0 keeps meaning "the relative wind on the +1_z side". The flight is
+//! 3-DOF (point mass): the roll only changes the reported attitude, never the forces (they
+//! depend on 1_b, |α| and sgn(α)·1_n) nor the trajectory. Without launch frames the sample is
+//! heads-up.
 
 use super::dynamics::PointEval;
 use super::options::LaunchFrames;
 use ascent_frames::euler::BodyAxes;
-use ascent_frames::{Eci, PitchYawRoll, YawPitchRoll};
+use ascent_frames::{Eci, PitchYawRoll, RollConvention, YawPitchRoll, ZeroSideslipFrame};
 use nalgebra::Vector3;
 
 /// One recorded instant.
@@ -42,11 +52,12 @@ pub struct TrajectorySample {
     pub pitch_yaw_roll: Option<PitchYawRoll>,
     /// Yaw–pitch–roll (3-2-1) of the body relative to the launch-site NED frame.
     pub yaw_pitch_roll_ned: Option<YawPitchRoll>,
-    /// Signed angle of attack α (zero-sideslip frame, heads-up sign reference), rad.
+    /// Signed angle of attack α of the zero-sideslip frame in the recorded roll convention
+    /// (heads-up: the sign reference of §4.3 eq. (4); heads-down: the opposite sign), rad.
     pub alpha_rad: f64,
     /// Dynamic pressure q = ½ρV_r², Pa (0 in vacuum).
     pub q_pa: f64,
-    /// q·α, Pa·rad (the §6.3 eq. (19) load indicator).
+    /// q·α with the recorded α, Pa·rad (the §6.3 eq. (19) load indicator).
     pub q_alpha_pa_rad: f64,
     /// Mach number (0 in vacuum).
     pub mach: f64,
@@ -173,16 +184,20 @@ pub(crate) fn sample(
     at_event: bool,
     frames: Option<&LaunchFrames>,
 ) -> TrajectorySample {
-    let axes = BodyAxes { x_b: e.u_b, y_b: e.y_b, z_b: e.u_b.cross(&e.y_b) };
-    let dcm_eci_body = axes.to_dcm::<Eci>();
+    let convention = frames.map_or(RollConvention::HeadsUp, |f| f.body_frame);
+    let flown = ZeroSideslipFrame {
+        alpha_rad: e.alpha_rad,
+        axes: BodyAxes { x_b: e.u_b, y_b: e.y_b, z_b: e.u_b.cross(&e.y_b) },
+    };
+    let reported = convention.orient(flown);
+    let dcm_eci_body = reported.axes.to_dcm::<Eci>();
     let (u_plumbline, pitch_yaw_roll, yaw_pitch_roll_ned) = match frames {
         Some(f) => {
             let dcm_p_body = f.dcm_p_eci() * dcm_eci_body;
-            let dcm_ned_body = f.dcm_ned_eci() * dcm_eci_body;
             (
                 Some(f.dcm_p_eci().apply(&e.u_b)),
                 Some(PitchYawRoll::from_t_bp(&dcm_p_body)),
-                Some(YawPitchRoll::from_dcm_ned_body(&dcm_ned_body)),
+                Some(YawPitchRoll::from_body_axes_eci(&f.dcm_ned_eci(), &reported.axes)),
             )
         }
         None => (None, None, None),
@@ -202,9 +217,9 @@ pub(crate) fn sample(
         u_plumbline,
         pitch_yaw_roll,
         yaw_pitch_roll_ned,
-        alpha_rad: e.alpha_rad,
+        alpha_rad: reported.alpha_rad,
         q_pa: e.q_pa,
-        q_alpha_pa_rad: e.q_pa * e.alpha_rad,
+        q_alpha_pa_rad: e.q_pa * reported.alpha_rad,
         mach: e.mach,
         airspeed_m_s: e.v_rel_m_s.norm(),
         axial_accel_m_s2: (e.thrust_newton - e.axial_newton) / e.mass_kg,

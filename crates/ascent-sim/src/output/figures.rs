@@ -15,7 +15,9 @@
 //! limit only the closed loop enforces (the q ≤ q_max throttle feedback, in a `plan`) a dotted
 //! grey line labelled "closed loop only". Axis labels name the altitude reference
 //! ([`AltitudeReference`]) and the Euler convention (pitch θ, yaw ψ, roll φ: the 2-3-1 Euler
-//! angles of the body axis in the launch plumbline frame, report §3.5 eq. (8)). Axes that
+//! angles of the body axis in the launch plumbline frame, report §3.5 eq. (8); the NED pitch
+//! and yaw panels: the 3-2-1 yaw ψ and pitch θ w.r.t. the geodetic launch-site NED frame, the
+//! angles of the report's Figs. 33–34, 42 and 46–47). Axes that
 //! would autoscale onto numerical noise get a minimum span (`*_MIN_SPAN_*`), and the roll angle
 //! is not drawn where it is undefined (|α| < [`ROLL_MASK_ALPHA_DEG`]).
 
@@ -62,6 +64,10 @@ pub const PITCH_LABEL: &str = "pitch θ, plumbline 2-3-1 Euler [deg]";
 pub const YAW_LABEL: &str = "yaw ψ, plumbline 2-3-1 Euler [deg]";
 /// Axis label of the roll angle.
 pub const ROLL_LABEL: &str = "roll φ, plumbline 2-3-1 Euler [deg]";
+/// Axis label of the NED pitch angle (3-2-1 w.r.t. the launch-site NED frame, §12.2.1).
+pub const NED_PITCH_LABEL: &str = "pitch θ, launch NED 3-2-1 Euler [deg]";
+/// Axis label of the NED yaw angle (heading from north towards east).
+pub const NED_YAW_LABEL: &str = "yaw ψ, launch NED 3-2-1 Euler [deg]";
 
 /// What an altitude column measures from (named on the axis).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -115,10 +121,17 @@ pub struct VacuumColumns {
     pub pitch_deg: String,
     /// Yaw angle, deg.
     pub yaw_deg: String,
+    /// NED 3-2-1 pitch and yaw, deg (`None`: no NED panels).
+    pub ned_pitch_yaw_deg: Option<(String, String)>,
+}
+
+/// The canonical NED pitch and yaw columns of [`names`].
+fn ned_columns() -> Option<(String, String)> {
+    Some((names::NED_PITCH_DEG.into(), names::NED_YAW_DEG.into()))
 }
 
 impl Default for VacuumColumns {
-    /// The canonical names of [`names`] (`alt_m`: above R₀).
+    /// The canonical names of [`names`] (`alt_m`: above R₀; the NED panels on).
     fn default() -> Self {
         Self {
             t_s: names::T_S.into(),
@@ -127,6 +140,7 @@ impl Default for VacuumColumns {
             speed_m_s: names::SPEED_M_S.into(),
             pitch_deg: names::PITCH_DEG.into(),
             yaw_deg: names::YAW_DEG.into(),
+            ned_pitch_yaw_deg: ned_columns(),
         }
     }
 }
@@ -160,6 +174,8 @@ pub struct AtmosphericColumns {
     pub yaw_deg: String,
     /// Roll angle, deg (`None`: not plotted); masked where |α| < [`ROLL_MASK_ALPHA_DEG`].
     pub roll_deg: Option<String>,
+    /// NED 3-2-1 pitch and yaw, deg (`None`: no NED panels).
+    pub ned_pitch_yaw_deg: Option<(String, String)>,
 }
 
 impl Default for AtmosphericColumns {
@@ -180,6 +196,7 @@ impl Default for AtmosphericColumns {
             pitch_deg: names::PITCH_DEG.into(),
             yaw_deg: names::YAW_DEG.into(),
             roll_deg: Some(names::ROLL_DEG.into()),
+            ned_pitch_yaw_deg: ned_columns(),
         }
     }
 }
@@ -407,16 +424,18 @@ fn case_panel(
     Ok(panel)
 }
 
-/// A panel against time with the event markers of `options`.
-/// The pitch and yaw panels of the body axis (plumbline 2-3-1 Euler angles, §3.5 eq. (8)).
+/// The Euler-angle panels of the body axis: pitch and yaw in the plumbline frame (2-3-1,
+/// §3.5 eq. (8)), and, with `ned`, pitch and yaw w.r.t. the launch-site NED frame (3-2-1,
+/// §12.2.1), as (plumbline panels, NED panels).
 fn euler_panels(
     tables: &[&Table],
     labels: &[&str],
     t: &str,
     (pitch, yaw): (&str, &str),
+    ned: Option<&(String, String)>,
     time: &str,
     options: &FigureOptions,
-) -> Result<Vec<Panel>, OutputError> {
+) -> Result<(Vec<Panel>, Vec<Panel>), OutputError> {
     let angle = |column: &str, title: &str, y_label: &str| {
         time_panel(
             tables,
@@ -427,12 +446,21 @@ fn euler_panels(
             options,
         )
     };
-    Ok(vec![
+    let plumbline = vec![
         angle(pitch, "Pitch of the body axis (§3.5 eq. (8))", PITCH_LABEL)?,
         angle(yaw, "Yaw of the body axis (§3.5 eq. (8))", YAW_LABEL)?,
-    ])
+    ];
+    let ned = match ned {
+        Some((pitch, yaw)) => vec![
+            angle(pitch, "Pitch w.r.t. the launch NED frame (3-2-1)", NED_PITCH_LABEL)?,
+            angle(yaw, "Yaw w.r.t. the launch NED frame (3-2-1)", NED_YAW_LABEL)?,
+        ],
+        None => Vec::new(),
+    };
+    Ok((plumbline, ned))
 }
 
+/// A panel against time with the event markers of `options`.
 fn time_panel(
     tables: &[&Table],
     labels: &[&str],
@@ -473,9 +501,10 @@ fn limit_line(y: f64, text: &str, enforcement: Enforcement) -> LimitLine {
     }
 }
 
-/// Report Figs. 16–17: altitude, speed, pitch and yaw against time in a 2 × 2 grid, one line
-/// per table (e.g. one per mission case), legend from `labels` (empty: no legend), title and
-/// event markers from `options`.
+/// Report Figs. 16–17: altitude, speed, pitch and yaw against time in a 2 × 2 grid, then the
+/// NED pitch and yaw (Figs. 33–34, 47) as a third row when `columns` names them; one line per
+/// table (e.g. one per mission case), legend from `labels` (empty: no legend), title and event
+/// markers from `options`.
 pub fn vacuum_ascent_figure(
     tables: &[&Table],
     columns: &VacuumColumns,
@@ -514,14 +543,17 @@ pub fn vacuum_ascent_figure(
             options,
         )?,
     ];
-    panels.extend(euler_panels(
+    let (plumbline, ned) = euler_panels(
         tables,
         labels,
         t,
         (&columns.pitch_deg, &columns.yaw_deg),
+        columns.ned_pitch_yaw_deg.as_ref(),
         time,
         options,
-    )?);
+    )?;
+    panels.extend(plumbline);
+    panels.extend(ned);
     Ok(Figure::new(&options.title_or("Vacuum ascent"), panels, 2))
 }
 
@@ -539,7 +571,8 @@ fn min_finite(tables: &[&Table], name: &str) -> Result<f64, OutputError> {
 /// Report Figs. 7–13 for atmospheric flights, as `(file stem, figure)` pairs in this order:
 /// `altitude_velocity` (Fig. 10), `alpha` (Fig. 8/12), `q_alpha` with ± limit (Fig. 9/12),
 /// `q` with limit (Fig. 11), `throttle` (throttle and acceleration in g with its limit, Fig.
-/// 11), `euler` (pitch, yaw, roll, Fig. 13; roll masked where |α| < [`ROLL_MASK_ALPHA_DEG`]).
+/// 11), `euler` (pitch, yaw, roll, Fig. 13; roll masked where |α| < [`ROLL_MASK_ALPHA_DEG`];
+/// with the NED columns a second row of NED pitch and yaw, Figs. 42 and 46).
 /// One line per table, legend from `labels`; title, event markers (on the time axes) and limit
 /// lines from `options`.
 pub fn atmospheric_ascent_figures(
@@ -670,8 +703,15 @@ pub fn atmospheric_ascent_figures(
     }
     out.push(("throttle".to_owned(), figure(throttle_panels)));
 
-    let mut euler =
-        euler_panels(tables, labels, t, (&columns.pitch_deg, &columns.yaw_deg), time, options)?;
+    let (mut euler, ned) = euler_panels(
+        tables,
+        labels,
+        t,
+        (&columns.pitch_deg, &columns.yaw_deg),
+        columns.ned_pitch_yaw_deg.as_ref(),
+        time,
+        options,
+    )?;
     if let Some(roll) = &columns.roll_deg {
         let roll_title = format!("Roll (not drawn where |α| < {ROLL_MASK_ALPHA_DEG}°: undefined)");
         let mut panel = time_panel(
@@ -694,7 +734,9 @@ pub fn atmospheric_ascent_figures(
         euler.push(panel);
     }
     let euler_title = options.title_or("Euler angles");
+    // One row of plumbline angles; the NED angles below them.
     let n = euler.len();
+    euler.extend(ned);
     out.push(("euler".to_owned(), Figure::new(&euler_title, euler, n)));
     Ok(out)
 }
@@ -865,6 +907,8 @@ mod tests {
             col(names::SPEED_M_S, "m/s", &|x| scale * 7800.0 * (x / 400.0).powf(1.3)),
             col(names::PITCH_DEG, "deg", &|x| 90.0 - 80.0 * (x / 400.0).sqrt()),
             col(names::YAW_DEG, "deg", &|x| 0.3 * scale * (x / 60.0).sin()),
+            col(names::NED_PITCH_DEG, "deg", &|x| 80.0 * (1.0 - (x / 400.0).sqrt()) + 0.2),
+            col(names::NED_YAW_DEG, "deg", &|x| 45.0 + 0.3 * scale * (x / 60.0).sin()),
             col(names::ROLL_DEG, "deg", &|x| if x < 100.0 { 2.0 * x / 100.0 } else { 2.0 }),
             col(names::ALPHA_DEG, "deg", &|x| 3.0 * scale * (-(x - 60.0).powi(2) / 400.0).exp()),
             col(names::Q_PA, "Pa", &|x| 35_000.0 * scale * (-(x - 70.0).powi(2) / 900.0).exp()),
@@ -878,7 +922,7 @@ mod tests {
     }
 
     #[test]
-    fn vacuum_figure_has_four_panels_and_legend() {
+    fn vacuum_figure_has_six_panels_and_legend() {
         let a = synthetic(300, 1.0);
         let b = synthetic(300, 0.9);
         let fig = vacuum_ascent_figure(
@@ -888,13 +932,27 @@ mod tests {
             &opts(),
         )
         .unwrap();
-        assert_eq!(fig.panels.len(), 4);
+        assert_eq!(fig.panels.len(), 6);
         let svg = fig.to_svg_string();
         check_well_formed(&svg).unwrap();
-        assert_eq!(svg.matches("<polyline").count(), 8);
+        assert_eq!(svg.matches("<polyline").count(), 12);
         assert!(svg.contains(">case 10</text>"));
         assert!(svg.contains("altitude |r| − R₀ [km]"), "the altitude reference is on the axis");
         assert!(svg.contains(PITCH_LABEL) && svg.contains(YAW_LABEL), "the Euler convention too");
+        assert!(svg.contains(NED_PITCH_LABEL) && svg.contains(NED_YAW_LABEL), "and the NED one");
+        // The NED panels plot the NED columns (the yaw about 45°).
+        assert_eq!(fig.panels[5].series[0].y, a.values(names::NED_YAW_DEG).unwrap());
+        // Without NED columns: the 2 × 2 grid of Figs. 16–17, and a missing NED column is an
+        // error when they are asked for.
+        let plain = VacuumColumns { ned_pitch_yaw_deg: None, ..VacuumColumns::default() };
+        assert_eq!(vacuum_ascent_figure(&[&a], &plain, &[], &opts()).unwrap().panels.len(), 4);
+        let mut cols = a.clone().into_columns();
+        cols.retain(|c| c.name != names::NED_YAW_DEG);
+        let without = Table::new(cols).unwrap();
+        match vacuum_ascent_figure(&[&without], &VacuumColumns::default(), &[], &opts()) {
+            Err(OutputError::MissingColumn { name, .. }) => assert_eq!(name, names::NED_YAW_DEG),
+            other => panic!("expected a missing NED column, got {other:?}"),
+        }
     }
 
     #[test]
@@ -966,7 +1024,8 @@ mod tests {
             Column::new(names::YAW_DEG, "deg", noise.clone()),
         ])
         .unwrap();
-        let fig = vacuum_ascent_figure(&[&table], &VacuumColumns::default(), &[], &opts()).unwrap();
+        let plain = VacuumColumns { ned_pitch_yaw_deg: None, ..VacuumColumns::default() };
+        let fig = vacuum_ascent_figure(&[&table], &plain, &[], &opts()).unwrap();
         let minima =
             [ALTITUDE_MIN_SPAN_KM, SPEED_MIN_SPAN_M_S, ANGLE_MIN_SPAN_DEG, ANGLE_MIN_SPAN_DEG];
         for (panel, min) in fig.panels.iter().zip(minima) {
@@ -1032,6 +1091,7 @@ mod tests {
         // Two pieces in the SVG (before and after the zero crossing), nothing in the rise.
         let svg = euler.to_svg_string();
         let roll_group = &svg[svg.find("<g id=\"panel2\">").unwrap()..];
+        let roll_group = &roll_group[..roll_group.find("<g id=\"panel3\">").unwrap()];
         assert_eq!(roll_group.matches("<polyline").count(), 2);
         // The axis is fitted to the drawn samples: |roll| ≤ 2/0.5 = 4°.
         let (lo, hi) = euler.panels[2].layout(480.0, 320.0).y_range;

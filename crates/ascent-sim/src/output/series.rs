@@ -50,8 +50,21 @@ pub mod names {
     pub const PITCH_DEG: &str = "pitch_deg";
     /// Yaw ψ of the body axis: the second 2-3-1 Euler angle (§3.5 eq. (8)), deg.
     pub const YAW_DEG: &str = "yaw_deg";
-    /// Roll φ: the third 2-3-1 Euler angle (§3.5 eq. (8)), deg.
+    /// Roll φ: the third 2-3-1 Euler angle (§3.5 eq. (8)), deg, in the roll convention of the
+    /// mission's `attitude.body_frame` (heads-up or heads-down, §4.3 eq. (4)).
     pub const ROLL_DEG: &str = "roll_deg";
+    /// Yaw ψ of the body axis w.r.t. the launch-site NED frame: the first 3-2-1 Euler angle,
+    /// heading from north towards east in (−180°, 180°] (the report's Figs. 34, 42, 46–47;
+    /// `ascent_frames::YawPitchRoll`). NED is the geodetic one at the pad, inertial and frozen
+    /// at lift-off like the plumbline frame. deg.
+    pub const NED_YAW_DEG: &str = "ned_yaw_deg";
+    /// Pitch θ of the body axis above the launch-site horizontal: the second 3-2-1 Euler angle
+    /// w.r.t. NED, in [−90°, 90°] (90° = along the pad's plumb line; Figs. 33, 42, 46–47), deg.
+    pub const NED_PITCH_DEG: &str = "ned_pitch_deg";
+    /// Roll (bank) φ: the third 3-2-1 Euler angle w.r.t. NED, in (−180°, 180°] (0 = heads-up
+    /// wings level), deg; needs the whole body frame, so it is written where the roll is
+    /// (flights, with the roll convention of the mission's `attitude.body_frame`).
+    pub const NED_ROLL_DEG: &str = "ned_roll_deg";
     /// Angle of attack α (total angle of attack where sideslip is non-zero), deg.
     pub const ALPHA_DEG: &str = "alpha_deg";
     /// Dynamic pressure q, Pa.

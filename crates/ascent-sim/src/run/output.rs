@@ -1,6 +1,7 @@
 //! Output of [`super::PlanReport`], [`super::EndoPlanReport`] and [`super::FlyReport`]: the
 //! `--json` [`RunSummary`], the trajectory [`Table`] (time, ECI state, altitude, speed, γ, mass,
-//! thrust direction, pitch and yaw; the atmospheric columns of endo flights), the figures of a
+//! thrust direction, pitch and yaw in the plumbline frame; the NED pitch and yaw of flights and
+//! endo plans; the atmospheric columns of endo flights), the figures of a
 //! report ([`RunFigures`]: which set, its title naming the outcome, event markers, the path
 //! limits and whether the run enforced them) and [`write_outputs`] (CSV + SVG).
 //!
@@ -51,6 +52,8 @@ fn arc_kind(k: ArcKind) -> output::ArcKind {
 /// The atmospheric quantities of a flown sample (endo flights, report Figs. 7–13).
 struct AtmoRow {
     roll_rad: f64,
+    /// NED 3-2-1 roll, rad.
+    ned_roll_rad: f64,
     alpha_rad: f64,
     q_pa: f64,
     q_alpha_pa_rad: f64,
@@ -69,6 +72,8 @@ struct Row {
     u: Vector3<f64>,
     pitch_rad: f64,
     yaw_rad: f64,
+    /// NED 3-2-1 (yaw, pitch), rad (`None`: the table has no NED columns).
+    ned_yaw_pitch_rad: Option<(f64, f64)>,
     stage: f64,
     throttle: f64,
     geodetic_alt_m: f64,
@@ -80,6 +85,7 @@ fn table(rows: &[Row]) -> Result<Table, OutputError> {
     if rows.iter().all(|r| r.atmo.is_some()) {
         let nan = AtmoRow {
             roll_rad: f64::NAN,
+            ned_roll_rad: f64::NAN,
             alpha_rad: f64::NAN,
             q_pa: f64::NAN,
             q_alpha_pa_rad: f64::NAN,
@@ -94,6 +100,7 @@ fn table(rows: &[Row]) -> Result<Table, OutputError> {
         };
         for c in [
             col(names::ROLL_DEG, "deg", &|x| x.roll_rad.to_degrees()),
+            col(names::NED_ROLL_DEG, "deg", &|x| x.ned_roll_rad.to_degrees()),
             col(names::ALPHA_DEG, "deg", &|x| x.alpha_rad.to_degrees()),
             col(names::Q_PA, "Pa", &|x| x.q_pa),
             col(names::Q_ALPHA_PA_RAD, "Pa rad", &|x| x.q_alpha_pa_rad),
@@ -130,7 +137,7 @@ fn base_table(rows: &[Row]) -> Result<Table, OutputError> {
     let col = |name: &str, unit: &str, f: &dyn Fn(&Row) -> f64| {
         Column::new(name, unit, rows.iter().map(f).collect())
     };
-    Table::new(vec![
+    let mut t = Table::new(vec![
         col(names::T_S, "s", &|r| r.t_s),
         col(names::R_ECI_X_M, "m", &|r| r.r.x),
         col(names::R_ECI_Y_M, "m", &|r| r.r.y),
@@ -149,7 +156,13 @@ fn base_table(rows: &[Row]) -> Result<Table, OutputError> {
         col(names::YAW_DEG, "deg", &|r| r.yaw_rad.to_degrees()),
         col(names::THROTTLE, "-", &|r| r.throttle),
         col(names::STAGE, "-", &|r| r.stage),
-    ])
+    ])?;
+    if rows.iter().all(|r| r.ned_yaw_pitch_rad.is_some()) {
+        let ned = |r: &Row| r.ned_yaw_pitch_rad.unwrap_or((f64::NAN, f64::NAN));
+        t.push_column(col(names::NED_YAW_DEG, "deg", &|r| ned(r).0.to_degrees()))?;
+        t.push_column(col(names::NED_PITCH_DEG, "deg", &|r| ned(r).1.to_degrees()))?;
+    }
+    Ok(t)
 }
 
 impl PlanReport {
@@ -192,6 +205,7 @@ impl PlanReport {
                 u: p.u_eci,
                 pitch_rad: p.pitch_rad,
                 yaw_rad: p.yaw_rad,
+                ned_yaw_pitch_rad: None,
                 stage: self.arcs.get(p.arc).and_then(|a| a.stage).map_or(f64::NAN, |s| s as f64),
                 throttle: if p.burning { 1.0 } else { 0.0 },
                 geodetic_alt_m: geodetic_alt_m(&p.r_eci_m, p.t_s),
@@ -259,6 +273,7 @@ impl FlyReport {
                 };
                 let atmo = self.atmospheric.then(|| AtmoRow {
                     roll_rad: s.pitch_yaw_roll.map_or(f64::NAN, |a| a.roll_rad),
+                    ned_roll_rad: s.yaw_pitch_roll_ned.map_or(f64::NAN, |a| a.roll_rad),
                     alpha_rad: s.alpha_rad,
                     q_pa: s.q_pa,
                     q_alpha_pa_rad: s.q_alpha_pa_rad,
@@ -275,6 +290,10 @@ impl FlyReport {
                     u: s.u_eci,
                     pitch_rad,
                     yaw_rad,
+                    ned_yaw_pitch_rad: Some(
+                        s.yaw_pitch_roll_ned
+                            .map_or((f64::NAN, f64::NAN), |a| (a.yaw_rad, a.pitch_rad)),
+                    ),
                     stage: s.stage_index as f64,
                     throttle: s.throttle,
                     geodetic_alt_m: s.geodetic_alt_m,
@@ -511,8 +530,9 @@ fn not_inserted_cause(outcome: FlightOutcome) -> String {
 }
 
 impl PlanReport {
-    /// The figures of [`PlanReport::table`]: Figs. 16–17, titled with the solver's outcome,
-    /// markers at the arc boundaries.
+    /// The figures of [`PlanReport::table`]: Figs. 16–17 (no NED panels: the plan's samples
+    /// carry the plumbline angles only), titled with the solver's outcome, markers at the arc
+    /// boundaries.
     pub fn figures(&self) -> RunFigures {
         let outcome = if self.termination == ascent_exo::Termination::Converged {
             format!("converged, insertion at t = {:.1} s", self.insertion_time_s)
@@ -524,7 +544,10 @@ impl PlanReport {
             )
         };
         RunFigures {
-            set: FigureSet::Vacuum(VacuumColumns::default()),
+            set: FigureSet::Vacuum(VacuumColumns {
+                ned_pitch_yaw_deg: None,
+                ..VacuumColumns::default()
+            }),
             options: FigureOptions {
                 title: format!("{} — plan (open loop): {outcome}", self.mission_name),
                 events: plan_markers(&self.arcs),
@@ -754,6 +777,11 @@ mod tests {
         let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
         assert_eq!(&header[..18], &table.names()[..18]);
         assert!(header.contains(&names::ALT_M) && header.last() == Some(&GEODETIC_ALT_M));
+        // The NED angles of the flight: heading near the launch azimuth once pitched over.
+        let yaw = table.values(names::NED_YAW_DEG).unwrap();
+        let pitch = table.values(names::NED_PITCH_DEG).unwrap();
+        assert!(yaw.iter().chain(pitch).all(|v| v.is_finite()));
+        assert!(pitch.iter().all(|p| p.abs() <= 90.0));
         let svg = std::fs::read_to_string(&files[1]).unwrap();
         assert!(svg.contains(title.as_str()) && svg.contains("altitude |r| − R₀ [km]"));
         assert!(!svg.contains("fill-opacity=\"0.85\" stroke=\"#999999\""), "no legend");

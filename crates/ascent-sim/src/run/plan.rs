@@ -109,7 +109,8 @@ pub struct PlanReport {
 
 /// The launch frames of the recorded Euler angles: the mission's site at its inertial
 /// longitude at lift-off (Earth rotation angle θ₀ added, §3.1) and the launch azimuth of the
-/// target inclination (§3.2 eq. (1)), or due east when the target leaves i free.
+/// target inclination (§3.2 eq. (1)), or due east when the target leaves i free; the body
+/// frame in the mission's roll convention (`attitude.body_frame`).
 pub(crate) fn launch_frames(mission: &MissionConfig) -> Option<LaunchFrames> {
     let site = &mission.site.site;
     let rot =
@@ -120,7 +121,7 @@ pub(crate) fn launch_frames(mission: &MissionConfig) -> Option<LaunchFrames> {
         .inclination_rad()
         .and_then(|i| inertial.launch_azimuth_rad(i, mission.launch_branch).ok())
         .unwrap_or(std::f64::consts::FRAC_PI_2);
-    Some(LaunchFrames { site: inertial, azimuth_rad })
+    Some(LaunchFrames { site: inertial, azimuth_rad, body_frame: mission.attitude.body_frame })
 }
 
 /// Pitch and yaw of a direction in the plumbline frame, §3.5 eq. (8) (they depend on 1_b only).

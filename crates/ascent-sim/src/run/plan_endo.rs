@@ -280,7 +280,8 @@ impl EndoPlanReport {
 
     /// The solution's nodes as a table with the columns of the atmospheric figures (`alpha_deg`,
     /// `q_pa`, `q_alpha_pa_rad`, `throttle`, `axial_accel_m_s2` = the thrust acceleration at the
-    /// nodes, Euler angles of 1_b in the plumbline frame with zero roll).
+    /// nodes, Euler angles of 1_b in the plumbline frame with zero roll, NED yaw and pitch of
+    /// 1_b).
     ///
     /// # Errors
     /// [`OutputError`] for inconsistent columns (not expected).
@@ -293,6 +294,11 @@ impl EndoPlanReport {
         let p_eci = self.frames.dcm_p_eci();
         let pitch_yaw: Vec<(f64, f64)> =
             u.iter().map(|x| super::plan::pitch_yaw_rad(Some(&p_eci), x)).collect();
+        let ned_eci = self.frames.dcm_ned_eci();
+        let ned: Vec<(f64, f64)> = u
+            .iter()
+            .map(|x| ascent_frames::YawPitchRoll::yaw_pitch_of_axis_rad(&ned_eci.apply(x)))
+            .collect();
         let r0 = ascent_models::earth::EQUATORIAL_RADIUS_M;
         let col = |name: &str, unit: &str, vals: Vec<f64>| Column::new(name, unit, vals);
         let geo: Vec<f64> = r
@@ -329,6 +335,8 @@ impl EndoPlanReport {
             col(names::U_ECI_Z, "-", u.iter().map(|x| x.z).collect()),
             col(names::PITCH_DEG, "deg", pitch_yaw.iter().map(|p| p.0.to_degrees()).collect()),
             col(names::YAW_DEG, "deg", pitch_yaw.iter().map(|p| p.1.to_degrees()).collect()),
+            col(names::NED_YAW_DEG, "deg", ned.iter().map(|p| p.0.to_degrees()).collect()),
+            col(names::NED_PITCH_DEG, "deg", ned.iter().map(|p| p.1.to_degrees()).collect()),
             col(names::THROTTLE, "-", nodes.iter().map(|n| n.throttle).collect()),
             col(names::STAGE, "-", vec![0.0; nodes.len()]),
             col(names::ROLL_DEG, "deg", vec![0.0; nodes.len()]),

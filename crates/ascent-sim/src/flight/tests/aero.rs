@@ -112,7 +112,11 @@ fn vertical_rise_through_us76_has_max_q_and_a_drag_loss() {
 }
 
 fn frames() -> LaunchFrames {
-    LaunchFrames { site: ksc(), azimuth_rad: 90_f64.to_radians() }
+    LaunchFrames {
+        site: ksc(),
+        azimuth_rad: 90_f64.to_radians(),
+        body_frame: ascent_frames::RollConvention::HeadsUp,
+    }
 }
 
 fn program() -> PitchProgram {
@@ -169,6 +173,67 @@ fn a_crosswind_changes_alpha_and_the_zero_sideslip_roll() {
         assert!((s.q_alpha_pa_rad - s.q_pa * s.alpha_rad).abs() <= 1e-9 * s.q_pa.max(1.0));
     }
     assert!(windy.peaks.max_q_alpha_pa_rad > 0.0);
+}
+
+/// Heads-down (§4.3 eq. (4)) is the heads-up body frame rolled by 180°: the same trajectory
+/// (3-DOF), the same pitch and yaw in both frames, both rolls 180° away, α and qα of opposite
+/// sign; in calm air pitched over due east the NED roll reads ≈ 0° heads-up and ≈ ±180°
+/// heads-down, and the NED yaw ≈ 90° (east).
+#[test]
+fn heads_down_rolls_the_recorded_body_frame_by_180_deg_and_nothing_else() {
+    use ascent_frames::RollConvention;
+    let wind = WindProfile::from_east_north(
+        vec![0.0, 2000.0, 5000.0, 15_000.0, 20_000.0, 30_000.0],
+        vec![0.0; 6],
+        vec![0.0, 10.0, 40.0, 40.0, 10.0, 0.0],
+    )
+    .unwrap();
+    let env =
+        Environment { wind: Some(wind), ..Environment::with_atmosphere(Box::new(Us76::new())) };
+    let v = sounding_rocket(true);
+    let down_frames = LaunchFrames { body_frame: RollConvention::HeadsDown, ..frames() };
+    let up = fly_from_pad(&v, &env, Some(frames()), &mut program());
+    let down = fly_from_pad(&v, &env, Some(down_frames), &mut program());
+    assert_eq!(up.trajectory.samples.len(), down.trajectory.samples.len());
+    assert_eq!(up.peaks, down.peaks);
+    let wrap = |a: f64| {
+        (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+    };
+    let mut n_checked = 0;
+    for (u, d) in up.trajectory.samples.iter().zip(&down.trajectory.samples) {
+        assert_eq!(
+            (u.t_s, u.r_eci_m, u.v_eci_m_s, u.mass_kg),
+            (d.t_s, d.r_eci_m, d.v_eci_m_s, d.mass_kg)
+        );
+        assert_eq!(u.alpha_rad, -d.alpha_rad, "t {}", u.t_s);
+        assert_eq!(u.q_alpha_pa_rad, -d.q_alpha_pa_rad);
+        let (pu, pd) = (u.pitch_yaw_roll.unwrap(), d.pitch_yaw_roll.unwrap());
+        let (nu, nd) = (u.yaw_pitch_roll_ned.unwrap(), d.yaw_pitch_roll_ned.unwrap());
+        if nu.pitch_rad.cos() < 1e-3 || pu.yaw_rad.cos() < 1e-3 {
+            continue; // gimbal lock: the vertical rise
+        }
+        assert!(
+            (pu.pitch_rad - pd.pitch_rad).abs() < 1e-9 && (pu.yaw_rad - pd.yaw_rad).abs() < 1e-9
+        );
+        assert!(
+            (nu.pitch_rad - nd.pitch_rad).abs() < 1e-9 && (nu.yaw_rad - nd.yaw_rad).abs() < 1e-9
+        );
+        assert!((wrap(pu.roll_rad - pd.roll_rad).abs() - std::f64::consts::PI).abs() < 1e-9);
+        assert!((wrap(nu.roll_rad - nd.roll_rad).abs() - std::f64::consts::PI).abs() < 1e-9);
+        n_checked += 1;
+    }
+    assert!(n_checked > 20, "{n_checked} samples past the vertical rise");
+    // Calm air, pitched over due east (the program's 70° hold at 40 s): NED yaw ≈ 90°.
+    let calm_env = Environment::with_atmosphere(Box::new(Us76::new()));
+    let calm_up = fly_from_pad(&v, &calm_env, Some(frames()), &mut program());
+    let calm_down = fly_from_pad(&v, &calm_env, Some(down_frames), &mut program());
+    let at = |r: &FlightResult, t: f64| *r.trajectory.samples.iter().find(|s| s.t_s == t).unwrap();
+    let (u, d) = (at(&calm_up, 40.0), at(&calm_down, 40.0));
+    let (nu, nd) = (u.yaw_pitch_roll_ned.unwrap(), d.yaw_pitch_roll_ned.unwrap());
+    assert!((nu.yaw_rad.to_degrees() - 90.0).abs() < 1.0, "NED yaw {}", nu.yaw_rad.to_degrees());
+    assert!(nu.pitch_rad > 0.0 && nu.pitch_rad < 89_f64.to_radians());
+    assert!(nu.roll_rad.abs() < 0.05, "heads-up NED roll {}", nu.roll_rad);
+    assert!((nd.roll_rad.abs() - std::f64::consts::PI).abs() < 0.05, "heads-down {}", nd.roll_rad);
 }
 
 #[test]
