@@ -41,7 +41,9 @@ pub use stage::{
     BoosterDrop, BoosterGroup, Coast, EngineGroup, Jettison, SOLID_PROPELLANT_MATCH_TOL, Stage,
     StageParams, StagingEvent,
 };
-pub use summary::{BoosterSummary, SEA_LEVEL_PRESSURE_PA, StageSummary, VehicleSummary};
+pub use summary::{
+    BoosterSummary, IGNITION_THRUST_WINDOW_S, SEA_LEVEL_PRESSURE_PA, StageSummary, VehicleSummary,
+};
 
 /// Aerodynamic data carried by a stage: reference area and coefficient model
 /// ([`crate::aero::AeroData`]).

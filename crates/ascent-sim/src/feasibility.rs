@@ -81,7 +81,9 @@ pub enum Unreachable {
     },
     /// Thrust below weight at lift-off.
     CannotLiftOff {
-        /// Sea-level thrust / weight at lift-off.
+        /// Sea-level thrust / weight at lift-off: the engine and booster groups of the first
+        /// stage that burn at lift-off, at the peak of their first second
+        /// (`ascent_models::vehicle` summary; air-lit groups and upper stages not counted).
         thrust_to_weight: f64,
     },
     /// An axial-acceleration limit at or below gravity: the throttle law can never lift the
@@ -123,7 +125,8 @@ impl fmt::Display for Unreachable {
             ),
             Self::CannotLiftOff { thrust_to_weight } => write!(
                 f,
-                "the vehicle cannot lift off: thrust/weight at lift-off is {thrust_to_weight:.3} (needs > 1)"
+                "the vehicle cannot lift off: sea-level thrust/weight at lift-off is {thrust_to_weight:.3} \
+                 (the groups burning at lift-off, peak of the first 1 s; needs > 1)"
             ),
             Self::AccelerationLimitBelowGravity { limit_m_s2, gravity_m_s2 } => write!(
                 f,
@@ -292,7 +295,10 @@ pub fn delta_v_available_m_s(mission: &MissionConfig) -> f64 {
     total
 }
 
-/// Sea-level thrust / weight at lift-off of the engines that burn at lift-off.
+/// Sea-level thrust / weight at lift-off of the engines that burn at lift-off: the first
+/// stage's ignition thrust (`ascent_models::vehicle::StageSummary`: the groups burning at
+/// ignition, the peak of the first second, so an air-lit strap-on and a solid's 0 N at
+/// ignition do not count and the upper stages never do) over the mission's lift-off weight.
 fn liftoff_thrust_to_weight(mission: &MissionConfig) -> Option<f64> {
     let summary = mission.model.summary();
     let s0 = summary.stages.first()?;

@@ -1,13 +1,32 @@
 //! Per-stage and vehicle summaries for `ascent check`: masses, nominal burn times, ideal Δv and
 //! thrust-to-weight at ignition, computed at the nominal throttle.
+//!
+//! # Thrust at ignition
+//! The ignition thrust of a stage (for stage 0: the lift-off thrust) counts only the engine and
+//! booster groups that burn at ignition, and is the **peak of the first
+//! [`IGNITION_THRUST_WINDOW_S`] = 1 s** after ignition of their summed thrust. A liquid group
+//! gives its nominal thrust; a solid motor its trace, so a trace that starts at 0 N at ignition
+//! (the Ares I SRB, `fixtures/vehicles/ares-i.ron`: 0 N at 0 s, 13.7 MN at 0.2 s) counts its
+//! thrust once it has built up, and a motor whose trace stays at 0 N through the first second (an
+//! air-lit strap-on: its trace starts later) counts nothing. Upper stages are separate stages:
+//! they never count in stage 0's figure. The peak rather than the thrust at release from a
+//! hold-down because at release thrust equals weight by definition (T/W = 1 says nothing).
 
 use super::stack::Vehicle;
 use super::stage::Stage;
 use crate::earth::G0_STANDARD_M_S2;
+use crate::propulsion::Propulsion;
 
 /// Sea-level ambient pressure for the sea-level thrust figures, Pa (USSA76 P₀,
 /// `environment-and-vehicles.md` §1.1).
 pub const SEA_LEVEL_PRESSURE_PA: f64 = 101_325.0;
+
+/// The window after ignition whose peak thrust is the ignition thrust, s (module doc).
+pub const IGNITION_THRUST_WINDOW_S: f64 = 1.0;
+
+/// Evenly spaced samples of the ignition window besides the traces' own breakpoints (a
+/// monotone-cubic trace can peak between them only within a step of 10 ms).
+const IGNITION_WINDOW_SAMPLES: usize = 100;
 
 /// Summary of one strap-on booster group.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,8 +67,8 @@ pub struct StageSummary {
     pub ideal_delta_v_m_s: f64,
     /// Δv / ln(m₀/m_f), m/s: the combined effective exhaust velocity.
     pub effective_exhaust_velocity_m_s: f64,
-    /// Vacuum thrust at ignition (core + boosters; motors at their first positive-thrust
-    /// point), N.
+    /// Vacuum thrust at ignition: the peak over the first [`IGNITION_THRUST_WINDOW_S`] of the
+    /// engine and booster groups burning then (module doc), N.
     pub vacuum_thrust_at_ignition_newton: f64,
     /// The same at sea-level pressure [`SEA_LEVEL_PRESSURE_PA`], N.
     pub sea_level_thrust_at_ignition_newton: f64,
@@ -76,18 +95,36 @@ pub struct VehicleSummary {
     pub stages: Vec<StageSummary>,
 }
 
+/// The peak over [0, [`IGNITION_THRUST_WINDOW_S`]] after stage ignition of the summed thrust
+/// of the stage's engine and booster groups, N (module doc): evaluated at the window's ends,
+/// at every trace breakpoint inside it and on a 10 ms grid.
 fn ignition_thrust_newton(stage: &Stage, ambient_pressure_pa: f64) -> f64 {
-    let groups = stage
+    let groups: Vec<_> = stage
         .engines()
         .iter()
         .map(|g| (g.count, &g.propulsion))
-        .chain(stage.boosters().iter().map(|b| (b.count, &b.propulsion)));
-    groups
-        .map(|(n, p)| {
-            f64::from(n)
-                * p.thrust_newton(p.ignition_time_s(), p.nominal_throttle(), ambient_pressure_pa)
+        .chain(stage.boosters().iter().map(|b| (b.count, &b.propulsion)))
+        .collect();
+    let total = |t: f64| -> f64 {
+        groups
+            .iter()
+            .map(|(n, p)| {
+                f64::from(*n) * p.thrust_newton(t, p.nominal_throttle(), ambient_pressure_pa)
+            })
+            .sum()
+    };
+    let grid = (0..=IGNITION_WINDOW_SAMPLES)
+        .map(|k| IGNITION_THRUST_WINDOW_S * k as f64 / IGNITION_WINDOW_SAMPLES as f64);
+    let knots = groups
+        .iter()
+        .filter_map(|(_, p)| match p {
+            Propulsion::Solid(c) => Some(c.times_s()),
+            Propulsion::Liquid(_) => None,
         })
-        .sum()
+        .flatten()
+        .copied()
+        .filter(|t| (0.0..=IGNITION_THRUST_WINDOW_S).contains(t));
+    grid.chain(knots).map(total).fold(0.0, f64::max)
 }
 
 fn stage_summary(stage: &Stage, mass_above_kg: f64) -> StageSummary {

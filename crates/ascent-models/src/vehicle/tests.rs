@@ -431,7 +431,12 @@ fn ares_summary_solid_stage_burns_its_curve() {
         "Δv = {}, by hand {dv}",
         st.ideal_delta_v_m_s
     );
-    // Ignition thrust at the end of the 0.2 s transient; sea level subtracts p0 A_e.
+    // The trace is 0 N at ignition: the ignition thrust is the peak of the first second (at
+    // 1 s on this rising trace, above the 0.2 s point); sea level subtracts p0 A_e.
+    let Propulsion::Solid(trace) = &v.stages()[0].engines()[0].propulsion else { panic!() };
+    assert_eq!(trace.vacuum_thrust_newton(0.0), 0.0);
+    assert!(trace.vacuum_thrust_newton(1.0) > trace.vacuum_thrust_newton(0.2));
+    assert!(rel(st.vacuum_thrust_at_ignition_newton, trace.vacuum_thrust_newton(1.0)) < 1e-12);
     let loss = SEA_LEVEL_PRESSURE_PA * 11.343;
     assert!(
         (st.vacuum_thrust_at_ignition_newton - st.sea_level_thrust_at_ignition_newton - loss).abs()
@@ -439,6 +444,56 @@ fn ares_summary_solid_stage_burns_its_curve() {
     );
     let j2x_mdot = 2_088_000.0 / (452.1 * G0_STANDARD_M_S2);
     assert!(rel(s.stages[1].burn_time_s, 163_530.0 / j2x_mdot) < EXACT_REL_TOL);
+}
+
+/// An air-lit strap-on group (its trace is 0 N until 30 s after stage ignition) and the upper
+/// stage do not count in the lift-off thrust; boosters lit at ignition do, at the peak of their
+/// first second.
+#[test]
+fn ignition_thrust_counts_only_the_groups_burning_at_ignition() {
+    let air_lit_motor = ThrustCurve::new(ThrustCurveParams {
+        times_s: vec![0.0, 30.0, 30.5, 38.0, 40.0],
+        vacuum_thrust_newton: vec![0.0, 0.0, 500_000.0, 400_000.0, 0.0],
+        mass_flow: CurveMassFlow::ConstantIsp { vacuum_isp_s: 250.0 },
+        nozzle_exit_area_m2: 0.5,
+        g0_m_s2: G0_STANDARD_M_S2,
+        interpolation: CurveInterpolation::Linear,
+    })
+    .unwrap();
+    let ground_lit = core_with_boosters(BoosterDrop::AtBurnout);
+    let mut air_lit = ground_lit.clone();
+    air_lit.boosters[0].name = "air-lit strap-on".to_owned();
+    air_lit.boosters[0].propellant_mass_kg = air_lit_motor.total_propellant_kg();
+    air_lit.boosters[0].propulsion = Propulsion::Solid(air_lit_motor);
+    let upper = stage(
+        "upper",
+        2_000.0,
+        10_000.0,
+        vec![group("upper", 1, liquid(300_000.0, 340.0, G0_STANDARD_M_S2))],
+    );
+    let build = |first: StageParams| {
+        Vehicle::new(VehicleParams {
+            name: "strap-on test".to_owned(),
+            stages: vec![Stage::new(first).unwrap(), Stage::new(upper.clone()).unwrap()],
+            payload_mass_kg: 1_000.0,
+        })
+        .unwrap()
+    };
+    let core_vac = 1_000_000.0;
+    // Air-lit: only the core at lift-off (neither the strap-ons nor the upper stage).
+    let s = build(air_lit).summary();
+    let st = &s.stages[0];
+    assert!(rel(st.vacuum_thrust_at_ignition_newton, core_vac) < 1e-12, "{st:?}");
+    let tw = core_vac / (st.ignition_mass_kg * G0_STANDARD_M_S2);
+    assert!(rel(st.vacuum_thrust_to_weight, tw) < 1e-12);
+    assert!(rel(s.stages[1].vacuum_thrust_at_ignition_newton, 300_000.0) < 1e-12);
+    // Lit at ignition: the small motor ramps 0 → 500 kN over 0.5 s, so 2 × 500 kN count.
+    let s = build(ground_lit).summary();
+    let want = core_vac + 2.0 * 500_000.0;
+    assert!(rel(s.stages[0].vacuum_thrust_at_ignition_newton, want) < 1e-12);
+    // Sea level: the core has no exit area, each motor loses p0 × 0.5 m².
+    let sl = want - 2.0 * SEA_LEVEL_PRESSURE_PA * 0.5;
+    assert!(rel(s.stages[0].sea_level_thrust_at_ignition_newton, sl) < 1e-12);
 }
 
 #[test]

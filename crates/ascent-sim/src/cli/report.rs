@@ -289,8 +289,11 @@ fn vehicle_sections(v: &VehicleConfig, model: &Vehicle) -> Vec<Section> {
         sec.row(
             "T/W at ignition",
             format!(
-                "{:.3} vacuum, {:.3} sea level",
-                ss.vacuum_thrust_to_weight, ss.sea_level_thrust_to_weight
+                "{:.3} vacuum, {:.3} sea level ({}: groups burning at ignition, peak of the first {} s)",
+                ss.vacuum_thrust_to_weight,
+                ss.sea_level_thrust_to_weight,
+                if k == 0 { "lift-off" } else { "stage ignition" },
+                ascent_models::vehicle::IGNITION_THRUST_WINDOW_S,
             ),
         );
         for g in st.engines() {

@@ -166,6 +166,89 @@ fn thrust_below_weight_and_a_sub_g_limit_cannot_lift_off() {
     );
 }
 
+/// The X-33 mission on a heavier stack whose core alone lifts `core_tw` × its weight, with
+/// a strap-on pair of 2 × 2 MN lit `ignition_s` after lift-off (0: at lift-off; later: air-lit,
+/// its trace 0 N until then).
+fn with_strap_ons(core_tw: f64, ignition_s: f64) -> MissionConfig {
+    use ascent_models::propulsion::{
+        CurveInterpolation, CurveMassFlow, Propulsion, ThrustCurve, ThrustCurveParams,
+    };
+    use ascent_models::vehicle::{BoosterDrop, BoosterGroup, Stage, Vehicle};
+    let mut m = mission("endo/x33-i51.6.ron");
+    let mut params = m.model.params().clone();
+    let mut s0 = params.stages[0].params().clone();
+    let (times_s, thrust) = if ignition_s > 0.0 {
+        (vec![0.0, ignition_s, ignition_s + 0.5, ignition_s + 60.0], vec![0.0, 0.0, 2e6, 0.0])
+    } else {
+        (vec![0.0, 0.5, 60.0], vec![0.0, 2e6, 0.0])
+    };
+    let motor = ThrustCurve::new(ThrustCurveParams {
+        times_s,
+        vacuum_thrust_newton: thrust,
+        mass_flow: CurveMassFlow::ConstantIsp { vacuum_isp_s: 260.0 },
+        nozzle_exit_area_m2: 0.0,
+        g0_m_s2: 9.80665,
+        interpolation: CurveInterpolation::Linear,
+    })
+    .unwrap();
+    s0.boosters = vec![BoosterGroup {
+        name: "strap-on".into(),
+        count: 2,
+        propellant_mass_kg: motor.total_propellant_kg(),
+        propulsion: Propulsion::Solid(motor),
+        inert_mass_kg: 5_000.0,
+        drop: BoosterDrop::AtBurnout,
+    }];
+    // Dry mass so that the core's sea-level thrust is core_tw × the lift-off weight.
+    let with_boosters = Vehicle::new({
+        let mut p = params.clone();
+        p.stages[0] = Stage::new(s0.clone()).unwrap();
+        p
+    })
+    .unwrap();
+    let core_sl = m.model.summary().stages[0].sea_level_thrust_at_ignition_newton;
+    let target_mass = core_sl / (core_tw * ascent_models::earth::G0_STANDARD_M_S2);
+    s0.dry_mass_kg += target_mass - with_boosters.liftoff_mass_kg();
+    params.stages[0] = Stage::new(s0).unwrap();
+    m.model = Vehicle::new(params).unwrap();
+    m.initial_mass_kg = m.model.liftoff_mass_kg();
+    assert!((m.initial_mass_kg - target_mass).abs() < 1e-6);
+    m
+}
+
+/// Strap-ons lit at lift-off count in the lift-off T/W; the same strap-ons lit in the air
+/// (30 s after lift-off) do not: a core with T/W 0.8 cannot lift off although core and
+/// strap-ons together would lift 0.8 + 4 MN/W.
+#[test]
+fn air_lit_strap_ons_do_not_count_at_lift_off() {
+    let cannot = |m: &MissionConfig| {
+        diagnose(m).unreachable.iter().find_map(|u| match u {
+            Unreachable::CannotLiftOff { thrust_to_weight } => Some(*thrust_to_weight),
+            _ => None,
+        })
+    };
+    let ground = with_strap_ons(0.8, 0.0);
+    let tw_ground = liftoff_thrust_to_weight(&ground).unwrap();
+    let weight = ground.initial_mass_kg * ascent_models::earth::G0_STANDARD_M_S2;
+    assert!((tw_ground - (0.8 + 4e6 / weight)).abs() < 1e-9, "{tw_ground}");
+    assert!(tw_ground > 1.0);
+    assert_eq!(cannot(&ground), None);
+    let air = with_strap_ons(0.8, 30.0);
+    let tw_air = liftoff_thrust_to_weight(&air).unwrap();
+    assert!((tw_air - 0.8).abs() < 1e-9, "air-lit strap-ons counted: {tw_air}");
+    assert!((cannot(&air).unwrap() - 0.8).abs() < 1e-9);
+    let text = Unreachable::CannotLiftOff { thrust_to_weight: tw_air }.to_string();
+    assert!(text.contains("0.800") && text.contains("peak of the first 1 s"), "{text}");
+    // The upper stage never counts: the X-33 mission's vehicle is one stage; Ares I's J-2X
+    // (2.1 MN) is not in its lift-off figure (the SRB's first-second peak over 0.9 Mt).
+    let ares = mission("ares-i-iss.ron");
+    let s = ares.model.summary();
+    let srb = s.stages[0].sea_level_thrust_at_ignition_newton;
+    let tw = liftoff_thrust_to_weight(&ares).unwrap();
+    let w = ares.initial_mass_kg * ascent_models::earth::G0_STANDARD_M_S2;
+    assert!((tw - srb / w).abs() < 1e-12 && tw > 1.0, "{tw}");
+}
+
 #[test]
 fn a_final_mass_below_the_empty_stack_is_a_violation() {
     let m = mission("exo/case-09.ron");
