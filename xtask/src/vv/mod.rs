@@ -5,10 +5,12 @@
 //! cargo xtask vv exo-robustness [--trials 1000] [--seed S] [--check]
 //! cargo xtask vv endo [--check]
 //! cargo xtask vv endo-export [--out FILE] [--no-fd]
+//! cargo xtask vv ascent-export [--out FILE]
 //! cargo xtask vv link [--check]
 //! cargo xtask bench [NAME]
 //! ```
 
+mod ascent_export;
 pub mod bench;
 mod cases;
 mod closed_loop;
@@ -52,6 +54,9 @@ tables:
                   optimum (docs/vv/endo.md, docs/vv/endo.json)
   endo-export [--out FILE] [--no-fd]
                   the endo problems as JSON for xtask/crosscheck/endo_x33.py
+  ascent-export [--out FILE]
+                  the §12 Ares I and RLV pad-to-orbit problems as JSON for
+                  xtask/crosscheck/ascent_collocation.py
   link [--check]  the §10 endo-exo link on the X-33 surrogate vs the endo-only extremals
                   (docs/vv/link.md, docs/vv/link.json)";
 
@@ -62,6 +67,7 @@ pub fn run(args: &[String]) -> anyhow::Result<()> {
         Some("exo-robustness") => robustness::run(&args[1..]),
         Some("endo") => endo::run(&args[1..]),
         Some("endo-export") => endo_export::run(&args[1..]),
+        Some("ascent-export") => ascent_export::run(&args[1..]),
         Some("link") => link::run(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
