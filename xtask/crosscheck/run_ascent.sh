@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Independent direct-collocation optimum of the report's §12 lift-off-to-orbit problems: Ares I
+# (§12.2, with and without the nominal |alpha_t q| <= 500 psf-deg limit) and the two-stage RLV
+# (§12.1), the open-loop optimum from the pad.
+#
+# Exports the two missions as the project's config loader builds them (`cargo xtask vv
+# ascent-export`), solves them with CasADi 3.8.2 + IPOPT (ascent_collocation.py; venv created on
+# demand as for run.sh), re-solves each on the doubled mesh, re-propagates the optimal control
+# with RK4, and writes docs/vv/ascent-crosscheck.json and docs/vv/ascent-crosscheck.md.
+# Not part of default CI. Run from anywhere:
+#
+#   xtask/crosscheck/run_ascent.sh
+#
+# Environment: CROSSCHECK_VENV, CROSSCHECK_PYTHON as for run.sh; CARGO_TARGET_DIR as usual.
+set -euo pipefail
+export PYTHONDONTWRITEBYTECODE=1
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+venv="${CROSSCHECK_VENV:-$root/target/crosscheck-venv}"
+python="${CROSSCHECK_PYTHON:-python3}"
+work="$root/target/crosscheck"
+
+if ! "$venv/bin/python" -c 'import casadi, numpy; assert casadi.__version__ == "3.8.2"' 2>/dev/null; then
+    echo "creating venv $venv" >&2
+    "$python" -m venv "$venv"
+    "$venv/bin/pip" install --quiet --disable-pip-version-check "casadi==3.8.2" numpy
+fi
+
+mkdir -p "$work" "$root/docs/vv"
+(cd "$root" && cargo xtask vv ascent-export --out "$work/ascent-model.json")
+start=$(date +%s)
+cd "$here"
+status=0
+"$venv/bin/python" ascent_collocation.py --model "$work/ascent-model.json" --out "$work/ascent-raw.json" \
+    --mesh-check --alt-guess | tee "$work/ascent-log.txt" || status=$?
+end=$(date +%s)
+"$venv/bin/python" ascent_report.py "$work/ascent-raw.json" "$work/ascent-model.json" \
+    "$root/docs/vv/ascent-crosscheck.json" "$root/docs/vv/ascent-crosscheck.md" --runtime-s "$((end - start))"
+echo "wrote docs/vv/ascent-crosscheck.json and docs/vv/ascent-crosscheck.md ($((end - start)) s)" >&2
+exit "$status"
