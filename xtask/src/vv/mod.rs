@@ -6,11 +6,13 @@
 //! cargo xtask vv endo [--check]
 //! cargo xtask vv endo-export [--out FILE] [--no-fd]
 //! cargo xtask vv ascent-export [--out FILE]
+//! cargo xtask vv ascent-fly [--replay FILE] [--out FILE]
 //! cargo xtask vv link [--check]
 //! cargo xtask bench [NAME]
 //! ```
 
 mod ascent_export;
+mod ascent_fly;
 pub mod bench;
 mod cases;
 mod closed_loop;
@@ -57,6 +59,8 @@ tables:
   ascent-export [--out FILE]
                   the §12 Ares I and RLV pad-to-orbit problems as JSON for
                   xtask/crosscheck/ascent_collocation.py
+  ascent-fly [--replay FILE] [--out FILE]
+                  flies the collocation's optimal attitude programs through the Rust simulator
   link [--check]  the §10 endo-exo link on the X-33 surrogate vs the endo-only extremals
                   (docs/vv/link.md, docs/vv/link.json)";
 
@@ -68,6 +72,7 @@ pub fn run(args: &[String]) -> anyhow::Result<()> {
         Some("endo") => endo::run(&args[1..]),
         Some("endo-export") => endo_export::run(&args[1..]),
         Some("ascent-export") => ascent_export::run(&args[1..]),
+        Some("ascent-fly") => ascent_fly::run(&args[1..]),
         Some("link") => link::run(&args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
