@@ -66,6 +66,9 @@ fn aero_json(aero: &AeroData) -> Value {
         c_ns.push(rn);
     }
     json!({"s_ref_m2": aero.reference_area_m2(), "mach": mach, "alpha_rad": alpha,
+           "definition": "c_a[i][j] = C_A(mach[i], |alpha[j]|); c_n_over_sin_alpha[i][j] = \
+               C_N(mach[i], |alpha[j]|) / sin|alpha[j]| (dC_N/dalpha at alpha = 0), so \
+               C_N = c_n_over_sin_alpha sin|alpha| (ascent_models::aero::AeroData::coefficients)",
            "c_a": c_a, "c_n_over_sin_alpha": c_ns})
 }
 
