@@ -702,6 +702,38 @@ def rk4_check(M, res, law="axis"):
     return miss
 
 
+def replay(M, res):
+    """The solution's inertial body axis at every node and midpoint (t, 1_b ECI), for flying it
+    through the Rust simulator (`cargo xtask vv ascent-fly`); at the phase joins the last sample
+    of a phase is moved 1 us earlier so that the polyline's times increase strictly."""
+    s0, s1 = M.stages
+    mesh = res["mesh"]
+    tau = res["tau_s"]
+    tn_all = [mesh["t0"], mesh["t1"], M.t_b1 + tau * mesh["s2"]]
+    rows = []
+    for k in range(3):
+        p = res["phases"][k]
+        stage = 0 if k < 2 else 1
+        mode = "rise" if k == 0 else "steer"
+        f = M.rhs_function(stage, mode)
+        tn = tn_all[k]
+        tm = 0.5 * (tn[:-1] + tn[1:])
+        pts = []
+        for j, t in enumerate(tn):
+            pts.append((t, p["X"][:, j], p["U"][:, j]))
+            if j < len(tm):
+                pts.append((tm[j], p["Xm"][:, j], p["Um"][:, j]))
+        for i, (t, x, u) in enumerate(pts):
+            m = M.m_liftoff - s0.burned_kg(t) if k < 2 else M.m_ig2 - s1.mdot_liquid * (t - M.t_b1)
+            tv = s0.tvac(t) if k < 2 else s1.tvac_liquid
+            b = np.array(f(x, u, m, tv)[3]).ravel()
+            tt = float(t) - (1e-6 if (i == len(pts) - 1 and k < 2) else 0.0)
+            rows.append([tt, float(b[0]), float(b[1]), float(b[2])])
+    xf = res["phases"][2]["X"][:, -1]
+    return {"t_f_s": res["t_f_s"], "m_f_kg": res["m_f_kg"], "samples": rows,
+            "r_f_m": list(xf[0:3] * M.LU), "v_f_m_s": list(xf[3:6] * M.VU)}
+
+
 def profile(M, res):
     """Node samples (t, altitude, V_r, q, alpha, q alpha, mass) for the report."""
     rows = []
@@ -735,12 +767,14 @@ def main():
     ap.add_argument("--h1", type=float, default=2.0, help="largest phase-1 interval, s")
     ap.add_argument("--n2", type=int, default=60, help="phase-2 intervals")
     ap.add_argument("--mesh-check", action="store_true")
+    ap.add_argument("--replay-out", help="write the optimal body-axis programs for `cargo xtask vv ascent-fly`")
     ap.add_argument("--alt-guess", action="store_true", help="re-solve from the other guess law too")
     ap.add_argument("--guess", choices=["gravity turn", "pitch program"], help="override GUESS_LAW")
     a = ap.parse_args()
     data = json.load(open(a.model))
     out = {"casadi": ca.__version__, "h1_s": a.h1, "n2": a.n2, "cases": {}}
     missions = {}
+    replays = {}
     for name in a.case or list(CASES):
         key, constrained = CASES[name]
         if key not in missions:
@@ -769,6 +803,7 @@ def main():
             entry["rk4_alpha_relative"] = rk4_check(M, res, law="alpha")
             print(f"{name}: RK4 miss {entry['rk4']}", flush=True)
             entry["profile"] = profile(M, res)
+            replays[name] = dict(replay(M, res), mission=key)
         if a.alt_guess:
             other = "pitch program" if guess["law"] == "gravity turn" else "gravity turn"
             alt = solve(M, constrained, a.h1, a.n2, initial_guess(M, a.h1, a.n2, other))
@@ -786,6 +821,8 @@ def main():
         entry["case_wall_s"] = time.time() - clock
         out["cases"][name] = entry
         json.dump(out, open(a.out, "w"), indent=1)
+        if a.replay_out:
+            json.dump({"schema": 1, "cases": replays}, open(a.replay_out, "w"))
     return 0 if all(c["converged"] for c in out["cases"].values()) else 1
 
 

@@ -74,10 +74,30 @@ def main():
     ap.add_argument("out_json")
     ap.add_argument("out_md")
     ap.add_argument("--runtime-s", type=float, default=float("nan"))
+    ap.add_argument("--fly", help="ascent-fly.json of `cargo xtask vv ascent-fly` (the Rust replay)")
     a = ap.parse_args()
     raw = json.load(open(a.raw))
     model = json.load(open(a.model))
     cases = {n: case_json(raw["cases"][n]) for n in CASE_ORDER if n in raw["cases"]}
+    fly = json.load(open(a.fly))["cases"] if a.fly else {}
+    mu = model["earth"]["mu_m3_s2"]
+    for n, c in cases.items():
+        if n in fly:
+            fr = fly[n]
+            tg = model["missions"][c["mission"]]["target"]
+            r, v = fr["r_eci_m"], fr["v_eci_m_s"]
+            rn = math.sqrt(sum(x * x for x in r))
+            vn = math.sqrt(sum(x * x for x in v))
+            rv = sum(x * y for x, y in zip(r, v))
+            h = [r[1] * v[2] - r[2] * v[1], r[2] * v[0] - r[0] * v[2], r[0] * v[1] - r[1] * v[0]]
+            hn = math.sqrt(sum(x * x for x in h))
+            fr["target_miss"] = {"d_r_m": rn - tg["r_m"], "d_v_m_s": vn - tg["v_m_s"],
+                                 "d_gamma_deg": math.degrees(math.asin(rv / (rn * vn)) - tg["gamma_rad"]),
+                                 "d_i_deg": math.degrees(math.acos(h[2] / hn) - tg["i_rad"])}
+            if tg["kind"] == "Mode51":
+                d = math.degrees(math.atan2(h[0], -h[1]) - tg["raan_rad"])
+                fr["target_miss"]["d_raan_deg"] = (d + 180.0) % 360.0 - 180.0
+            c["rust_replay"] = fr
     pen = None
     if "ares-i-unconstrained" in cases and "ares-i-qalpha" in cases:
         u, c = cases["ares-i-unconstrained"], cases["ares-i-qalpha"]
@@ -187,6 +207,31 @@ def main():
             L.append(f"- {n}: base guess {g.get('law')}; from the {ag['law']}: {ag['status']} ({ag['iterations']} it), "
                      f"m_f {ag['m_f_kg']:,.2f} kg (Δ {ag['d_m_f_kg']:+.3f} kg).")
     L.append("")
+    if fly:
+        L.append("### Model check: the optimal attitude programs flown by the Rust simulator\n")
+        L.append("`cargo xtask vv ascent-fly` (`xtask/src/vv/ascent_fly.rs`) flies each solution's body axis 1_b(t) "
+                 "(the polyline through its values at every node and midpoint, the rise included) open loop "
+                 "through `ascent_sim::flight::simulate` — the project's 100 Hz RK4 simulator with its own "
+                 "thrust, back-pressure, aerodynamics, US-76, mass and staging code — from the pad, η = 1, cut-off "
+                 "at the collocation's t_f (inverse-square gravity, calm, altitude over the pad sphere; the "
+                 "ground-impact altitude lowered to −100 m for the no-hold-down sink at ignition). The difference "
+                 "to the collocation's final state is the disagreement of the two implementations of the model "
+                 "plus the linear interpolation of 1_b between samples:\n")
+        L.append("| case | Rust outcome | Rust m_f (kg) | Δm_f vs collocation (kg) | final state vs collocation: position (m), velocity (m/s) | "
+                 "Rust miss: Δr (m), ΔV (m/s), Δγ (°), Δi (°) | Rust peak q (kPa), peak \\|q α\\| (N·rad/m²) |")
+        L.append("|---|---|---:|---:|---|---|---|")
+        for n, c in cases.items():
+            fr = c.get("rust_replay")
+            if not fr:
+                continue
+            tm = fr["target_miss"]
+            miss = (f"{tm['d_r_m']:+.2f}, {tm['d_v_m_s']:+.4f}, {tm['d_gamma_deg']:+.1e}, {tm['d_i_deg']:+.1e}"
+                    + (f", ΔΩ {tm['d_raan_deg']:+.1e}°" if "d_raan_deg" in tm else ""))
+            L.append(f"| {n} | {fr['outcome']} | {fr['mass_kg']:,.2f} | {fr['d_mass_kg']:+.3f} | "
+                     f"{fr['d_pos_vs_collocation_m']:.2f}, {fr['d_vel_vs_collocation_m_s']:.4f} | {miss} | "
+                     f"{fr['peak_q_pa'] / 1e3:.2f}, {fr['peak_q_alpha_pa_rad']:.1f} |")
+        L.append("")
+        L.append("(The simulator's peak \\|q α\\| is over the whole flight, the rise and the upper stage included.)\n")
     L.append("### Insertion states (collocation, base mesh)\n")
     L.append("| case | r (m) | V (m/s) | γ (°) | i (°) | Ω (°) | a (m) | e | perigee × apogee above R₀ (km) |")
     L.append("|---|---:|---:|---:|---:|---:|---:|---:|---|")
@@ -222,8 +267,10 @@ def main():
                  f"{100 * c['propellant_margin_kg'] / r['table20_mean_m_f_kg']:.1f} % more than the report's mean — "
                  "an open-loop optimum without winds against a closed loop with winds, so part of the gap is "
                  "the winds and the guidance, the rest the vehicle data we had to assume.")
-    L.append(f"- **RLV**: Table 15 target {REPORT['rlv']['table15']}; {REPORT['rlv']['note']}, so the RLV result is a "
-             "reference for the Rust linked guidance only.")
+    t15 = REPORT["rlv"]["table15"]
+    L.append(f"- **RLV**: Table 15 target i = {t15['i_deg']}°, e = {t15['e']}, altitude {t15['altitude_km']} km, "
+             f"ascending node {t15['raan_deg']}° (reached: see the insertion table); {REPORT['rlv']['note']}, so the "
+             "RLV result is a reference for the Rust linked guidance only.")
     L.append("- **Rust**: at this commit `ascent_sim::run` does not fly these linked lift-off-to-orbit missions "
              "(`setup::exo_setup` refuses an `OnPad` start and `setup::endo_setup` a multi-stage vehicle, "
              "`SetupError::NeedsEndoGuidance` / `EndoUnsupported`), so there is no Rust open-loop number to set "
@@ -305,7 +352,8 @@ def main():
         "cycle start; here it follows r/|r| continuously (≈ 6e-5 rad per second of Earth rotation apart at most).\n"
         "- Smooth B-splines through samples of US-76 (which has kinks at layer bases) and of the bicubic-PCHIP aero "
         "tables, instead of the exact Rust evaluations; the aero tables are clamped at their ends by the Rust "
-        "interpolant and the samples carry that.\n"
+        "interpolant and the samples carry that. The model check above (the Rust simulator flying the optimal "
+        "attitude programs) bounds the combined effect of these differences on the final state.\n"
         "- No wind, no dispersions, no navigation or actuator model; the |q α| limit is imposed pointwise at the "
         "collocation points only (it can be exceeded slightly between them), and only in the first stage.\n"
         "- The final mass is not bounded by the upper stage's load (see the propellant-left column).\n")
