@@ -87,6 +87,8 @@ pub struct AscentFlight {
     pub wall_s: f64,
     /// Guidance wall time over all cycles, s.
     pub guidance_wall_s: f64,
+    /// Median wall time of the warm linked (atmospheric) cycles (this machine), ms.
+    pub median_linked_cycle_ms: f64,
 }
 
 /// The committed record.
@@ -107,6 +109,15 @@ fn fly_case(name: &str, file: &str, pair: Option<usize>) -> anyhow::Result<Ascen
     let r: FlyReport = fly(&mission, &options).with_context(|| format!("flying {file}"))?;
     let wall_s = t.elapsed().as_secs_f64();
     let e = &r.insertion_error;
+    let junction = r.linked.map_or(f64::NAN, |l| l.junction_time_s);
+    let mut warm: Vec<f64> = r
+        .cycles
+        .iter()
+        .filter(|c| c.t_s < junction && c.kind == ascent_link::CycleKind::Warm)
+        .map(|c| c.wall_s * 1e3)
+        .collect();
+    warm.sort_by(f64::total_cmp);
+    let median_linked_cycle_ms = warm.get(warm.len() / 2).copied().unwrap_or(f64::NAN);
     let abs = |x: Option<f64>| x.map_or(f64::NAN, f64::abs);
     let linked = r.linked;
     let rise_s = match mission.initial_state {
@@ -152,6 +163,7 @@ fn fly_case(name: &str, file: &str, pair: Option<usize>) -> anyhow::Result<Ascen
         yaw_minus_azimuth_deg: (mean_yaw - azimuth).to_degrees(),
         wall_s,
         guidance_wall_s: r.guidance.wall_total_s,
+        median_linked_cycle_ms,
     })
 }
 
@@ -229,13 +241,13 @@ fn render(rec: &AscentRecord) -> String {
          - **Targets**: every flight inserts with zero failed cycles, |Δr| < 1 m, |ΔV| < 0.1 \
          m/s, |Δγ| < 0.01°, |Δi| < 1e-3°, peak α_t q within the mission's limit.\n\n",
     );
-    md.push_str("| flight | inserted | m_f (kg) | open-loop m_f (kg) | margin (kg) | t_f (s) | τ₁ (s) | hand-over jump (°) | vs linked plan (°) | \\|Δr\\| (m) | \\|ΔV\\| (m/s) | \\|Δγ\\| (°) | \\|Δi\\| (°) | cycles | failed | peak q (kPa) | peak α_t q (psf-deg) | limit | α at max q (°) | yaw − ψ_az (°) | wall (s) |\n");
+    md.push_str("| flight | inserted | m_f (kg) | open-loop m_f (kg) | margin (kg) | t_f (s) | τ₁ (s) | hand-over jump (°) | vs linked plan (°) | \\|Δr\\| (m) | \\|ΔV\\| (m/s) | \\|Δγ\\| (°) | \\|Δi\\| (°) | cycles | failed | peak q (kPa) | peak α_t q (psf-deg) | limit | α at max q (°) | yaw − ψ_az (°) | wall (s) | median warm linked cycle (ms) |\n");
     md.push_str(
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for f in &rec.flights {
         md.push_str(&format!(
-            "| {} | {} | {:.1} | {} | {:.1} | {:.2} | {:.2} | {:.3} | {:.3} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {} | {} | {:.1} | {:.0} | {} | {:.2} | {:+.2} | {:.2} |\n",
+            "| {} | {} | {:.1} | {} | {:.1} | {:.2} | {:.2} | {:.3} | {:.3} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {} | {} | {:.1} | {:.0} | {} | {:.2} | {:+.2} | {:.2} | {:.2} |\n",
             f.name,
             if f.feasible { "yes" } else { "**no**" },
             f.final_mass_kg,
@@ -257,6 +269,7 @@ fn render(rec: &AscentRecord) -> String {
             f.alpha_at_max_q_deg,
             f.yaw_minus_azimuth_deg,
             f.wall_s,
+            f.median_linked_cycle_ms,
         ));
     }
     let find = |n: &str| rec.flights.iter().find(|f| f.name.starts_with(n));
@@ -273,6 +286,7 @@ fn render(rec: &AscentRecord) -> String {
             c.alpha_at_max_q_deg,
         ));
     }
+    md.push_str(&collocation_section(rec));
     let misses: Vec<String> = rec
         .flights
         .iter()
@@ -286,6 +300,48 @@ fn render(rec: &AscentRecord) -> String {
         md.push('\n');
     }
     md.push_str(DISCUSSION);
+    md
+}
+
+/// The calm flights against the independent collocation optimum of the same model
+/// (`docs/vv/ascent-crosscheck.json`, `xtask/crosscheck/run_ascent.sh`; issue targets: linked
+/// open-loop m_f within 0.2 %, closed loop within 0.5 %). Empty when the file is absent.
+fn collocation_section(rec: &AscentRecord) -> String {
+    let path = super::workspace_root().join("docs/vv/ascent-crosscheck.json");
+    let Ok(text) = std::fs::read_to_string(&path) else { return String::new() };
+    let Ok(json) = serde_json::from_str::<serde_json::Value>(&text) else { return String::new() };
+    let mut md = String::from(
+        "\n## Against the independent collocation optimum\n\n`docs/vv/ascent-crosscheck.md`: \
+         CasADi/IPOPT Hermite–Simpson collocation of the same pad-to-orbit problem \
+         (inverse-square gravity and the atmosphere throughout, no code shared). Targets: linked \
+         open-loop final mass within 0.2 %, closed loop within 0.5 %.\n\n\
+         | flight | collocation m_f (kg) | linked open loop (kg) | Δ | closed loop (kg) | Δ |\n\
+         |---|---|---|---|---|---|\n",
+    );
+    let cases = [
+        ("RLV nominal", "rlv"),
+        ("Ares I nominal, α", "ares-i-qalpha"),
+        ("Ares I nominal, unc", "ares-i-unconstrained"),
+    ];
+    for (prefix, key) in cases {
+        let Some(f) = rec.flights.iter().find(|f| f.name.starts_with(prefix)) else { continue };
+        let Some(m) = json["cases"][key]["m_f_kg"].as_f64() else { continue };
+        let rel = |x: f64| format!("{:+.3} %", 100.0 * (x - m) / m);
+        md.push_str(&format!(
+            "| {} | {m:.1} | {} | {} | {:.1} | {} |\n",
+            f.name,
+            opt(f.open_loop_final_mass_kg, 1),
+            f.open_loop_final_mass_kg.map_or("—".into(), rel),
+            f.final_mass_kg,
+            rel(f.final_mass_kg),
+        ));
+    }
+    md.push_str(
+        "\nThe linked open loop is the first cycle's solution (after the vertical rise): its exo \
+         part flies linear gravity per burn (§7.3) and no drag, so its predicted m_f carries \
+         that model's error (largest for the RLV's 262 s upper-stage burn); the closed loop \
+         flies the full dynamics and corrects it every cycle.\n",
+    );
     md
 }
 
@@ -303,6 +359,15 @@ const DISCUSSION: &str = r#"
 - **Constraint penalty and peak α_t q.** With the surrogate aerodynamics the unconstrained
   optimum flies a higher peak α_t q than the report's ≈ 6000 psf-deg (report-notes.md predicts
   ≈ 10,000); the constrained-minus-unconstrained penalty is the comparable figure.
+- **Lift-off.** The simulator holds the stack on the pad until thrust exceeds weight (the
+  Ares I SRB trace starts at 0 N); the collocation lets it sink from ignition, which costs a
+  little propellant: part of why the closed-loop Ares I m_f can exceed the collocation
+  optimum by ≈ 14 kg.
+- **Wall times** are of this 2-core machine, release build, one thread; the whole Ares I flight
+  (≈ 0.6 s) against the issue's 1.5 s target, the warm linked cycle (median column) against
+  2 ms. They are informative only: `--check` never compares times. The warm linked cycle
+  misses the 2 ms target (median 2.6–3.1 ms calm, 4.2–4.7 ms with a wind, where the endo
+  part uses the FD Jacobian of the endo presets); a criterion bench of it is not written yet.
 - **Hand-over.** The exo guidance starts cold at its first cycle after staging, from the
   state there; it finds the extremal the linked exo part planned: "vs linked plan" is the
   angle between its first command and the direction the last linked solution planned for
@@ -315,9 +380,8 @@ const DISCUSSION: &str = r#"
 - **Yaw.** The report's Ares I yaw is "practically constant and only about 2.5 degrees
   different from the usual launch azimuth" (§12.2.2, Fig. 42); the column is the mean NED yaw
   over the first stage after 20 s minus asin(cos i / cos φ_c).
-- **Not in these flights**: the CasADi cross-check of the linked open-loop optimum
-  (`docs/vv/ascent-crosscheck.md` when generated), dispersions (the Monte Carlo issue), and the
-  report's Figs. 30–47 as overlay plots (`ascent fly --out DIR` writes each flight's figures).
+- **Not in these flights**: dispersions (the Monte Carlo issue), and the report's Figs. 30–47
+  as overlay plots (`ascent fly --out DIR` writes each flight's figures).
 "#;
 
 /// `cargo xtask vv ascent [--check]`.
