@@ -67,7 +67,7 @@ pub use self::figures::{
 };
 pub use self::json::{
     ArcKind, ArcSummary, Command, DeltaVSummary, FlownSummary, InsertionError, InsertionSummary,
-    McRunRow, McSummary, MetricStatistics, RunSummary, statistics, to_json_string,
+    McRunRow, McSummary, MetricStatistics, PhasesSummary, RunSummary, statistics, to_json_string,
 };
 pub use self::series::{Column, Table, TableBuilder, names};
 pub use self::svg::{

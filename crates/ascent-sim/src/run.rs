@@ -6,20 +6,23 @@
 //!   exo mission one cold `ascent-exo` solve (§7–8: arcs and durations, final mass, insertion
 //!   orbit, solver termination and counters, κ₀ of §8 Property 1, the trajectory sampled for
 //!   output, [`PlanReport`]); for an endo mission the vertical rise, then one cold `ascent-endo`
-//!   solve (§6.2, [`EndoPlanReport`]);
+//!   solve (§6.2, [`EndoPlanReport`]); for a linked mission the vertical rise, then the cold
+//!   linked solve of the closed loop's first cycle (§10, [`LinkedPlanReport`]). Each holds in
+//!   its guidance model only; the CLI flies it through the full dynamics to verify it;
 //! - [`fly`] / [`fly_with_wind`]: the closed loop — the 3-DOF simulator ([`crate::flight`]) at
 //!   the mission's integration rate (100 Hz), guided at the mission's guidance rate (1 Hz) by
 //!   the library's one cycle policy ([`ascent_link::ClosedLoop`]) flying the mission's phase
 //!   ([`crate::guidance::ExoGuidance`]: inverse-square gravity, J2 optional,
 //!   [`FlyOptions::j2`], §11; [`crate::guidance::EndoGuidance`]: lift-off, vertical rise, US-76,
-//!   winds, §6.3); insertion accuracy against the target, final mass, coast and burn durations
-//!   actually flown, guidance cycles and failures, the recorded trajectory ([`FlyReport`]).
+//!   winds, §6.3; [`crate::guidance::linked::LinkedGuidance`]: lift-off, vertical rise, the
+//!   linked cycles to the junction τ₁, staging, the exo guidance to cut-off, §10, §12);
+//!   insertion accuracy against the target, final mass, coast and burn durations actually
+//!   flown, guidance cycles and failures, the recorded trajectory ([`FlyReport`]; the phases
+//!   and the hand-over of a linked flight, [`LinkedPhases`]).
 //!
-//! A linked mission (an atmospheric phase that ends before orbit, §10) is refused by its
-//! set-up with [`crate::setup::SetupError::NeedsEndoGuidance`]. The reports convert into the
-//! output module's JSON summary ([`PlanReport::summary`], [`FlyReport::summary`]) and trajectory
-//! table ([`PlanReport::table`], [`FlyReport::table`]); [`write_outputs`] writes the CSV and the
-//! SVG figure (report Figs. 16–17) into a directory.
+//! The reports convert into the output module's JSON summary ([`PlanReport::summary`],
+//! [`FlyReport::summary`]) and trajectory table ([`PlanReport::table`], [`FlyReport::table`]);
+//! [`write_outputs`] writes the CSV and the SVG figures into a directory.
 //!
 //! Errors are [`RunError`]s naming the mission file; nothing here panics on any mission.
 
@@ -30,6 +33,7 @@ mod insertion;
 mod output;
 mod plan;
 mod plan_endo;
+mod plan_linked;
 mod progress;
 
 #[cfg(test)]
@@ -53,6 +57,7 @@ pub use output::{
 pub(crate) use plan::launch_frames;
 pub use plan::{PLAN_SAMPLE_PERIOD_S, PlanArc, PlanReport, PlanSample};
 pub use plan_endo::{EndoPlanOptions, EndoPlanReport, MAX_PLAN_NODES, final_mass_text};
+pub use plan_linked::LinkedPlanReport;
 
 use crate::config::MissionConfig;
 use crate::flight::FlightError;
@@ -65,6 +70,9 @@ pub enum MissionPlan {
     Exo(Box<PlanReport>),
     /// An endo-atmospheric mission: the vertical rise, then one cold `ascent-endo` solve.
     Endo(Box<EndoPlanReport>),
+    /// A linked mission: the vertical rise, then the cold linked solve (§10: endo to τ₁, exo
+    /// to insertion).
+    Linked(Box<LinkedPlanReport>),
 }
 
 impl MissionPlan {
@@ -72,7 +80,7 @@ impl MissionPlan {
     pub fn exo(self) -> Option<PlanReport> {
         match self {
             Self::Exo(r) => Some(*r),
-            Self::Endo(_) => None,
+            Self::Endo(_) | Self::Linked(_) => None,
         }
     }
 
@@ -80,19 +88,27 @@ impl MissionPlan {
     pub fn endo(self) -> Option<EndoPlanReport> {
         match self {
             Self::Endo(r) => Some(*r),
-            Self::Exo(_) => None,
+            Self::Exo(_) | Self::Linked(_) => None,
+        }
+    }
+
+    /// The linked plan (`None` for another mission kind).
+    pub fn linked(self) -> Option<LinkedPlanReport> {
+        match self {
+            Self::Linked(r) => Some(*r),
+            Self::Exo(_) | Self::Endo(_) => None,
         }
     }
 }
 
 /// The open-loop optimal trajectory of any mission: the exo plan of an exo-atmospheric
-/// mission, the endo plan of an endo-atmospheric one (`options.wind_pair` or the mission's
-/// `LibraryPair` selects the wind the endo planner is told; an exo plan uses no option); a
-/// linked mission returns the setup's [`SetupError::NeedsEndoGuidance`].
+/// mission, the endo plan of an endo-atmospheric one, the linked plan of a linked one
+/// (`options.wind_pair` or the mission's `LibraryPair` selects the wind the endo and linked
+/// planners are told; an exo plan uses no option).
 ///
 /// # Errors
 /// [`RunError::Setup`] for a mission the guidance cannot fly, [`RunError::Solve`] /
-/// [`RunError::EndoSolve`] when the solver fails, [`RunError::Flight`] if the vertical rise
+/// [`RunError::EndoSolve`] / [`RunError::LinkSolve`] when the solver fails, [`RunError::Flight`] if the vertical rise
 /// cannot be flown, [`RunError::InvalidOption`] / [`RunError::Wind`] for bad endo options.
 pub fn plan(mission: &MissionConfig, options: &FlyOptions) -> Result<MissionPlan, RunError> {
     plan_with(mission, options, &EndoPlanOptions::default())
@@ -111,9 +127,10 @@ pub fn plan_with(
     match mission_kind(mission) {
         MissionKind::EndoOnly => plan_endo::plan_endo_with(mission, options, endo)
             .map(|r| MissionPlan::Endo(Box::new(r))),
-        MissionKind::ExoOnly | MissionKind::Linked => {
-            plan::plan_exo(mission).map(|r| MissionPlan::Exo(Box::new(r)))
+        MissionKind::Linked => {
+            plan_linked::plan_linked(mission, options).map(|r| MissionPlan::Linked(Box::new(r)))
         }
+        MissionKind::ExoOnly => plan::plan_exo(mission).map(|r| MissionPlan::Exo(Box::new(r))),
     }
 }
 
@@ -121,8 +138,7 @@ pub fn plan_with(
 /// resolved from `options` (or the mission's `LibraryPair`), then [`fly_with_wind`].
 ///
 /// # Errors
-/// [`RunError::Setup`] for a mission the guidance cannot fly (a linked mission:
-/// [`SetupError::NeedsEndoGuidance`]), [`RunError::Flight`] when the simulation cannot start
+/// [`RunError::Setup`] for a mission the guidance cannot fly, [`RunError::Flight`] when the simulation cannot start
 /// (including a failed first guidance cycle) or diverges, [`RunError::InvalidOption`] for bad
 /// options, [`RunError::Wind`] for a wind pair that cannot be resolved.
 pub fn fly(mission: &MissionConfig, options: &FlyOptions) -> Result<FlyReport, RunError> {
@@ -225,6 +241,14 @@ pub enum RunError {
         file: PathBuf,
         /// The endo crate's error.
         source: ascent_endo::EndoError,
+    },
+    /// The linked open-loop solve (the first linked cycle after the vertical rise) failed.
+    #[error("{}: the linked solver failed from the state after the vertical rise: {message}", file.display())]
+    LinkSolve {
+        /// Mission file.
+        file: PathBuf,
+        /// Why, with the cycle's failure.
+        message: String,
     },
     /// Writing the outputs failed.
     #[error(transparent)]

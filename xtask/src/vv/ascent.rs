@@ -176,17 +176,18 @@ fn target_miss(f: &AscentFlight) -> Option<String> {
     if f.failed_cycles > 0 {
         m.push(format!("{} failed cycles", f.failed_cycles));
     }
-    // NaN compares false: a missing error is a miss.
-    if !(f.dr_m < 1.0) {
+    // A missing (NaN) error is a miss.
+    let within = |x: f64, limit: f64| x.partial_cmp(&limit) == Some(std::cmp::Ordering::Less);
+    if !within(f.dr_m, 1.0) {
         m.push(format!("|Δr| {:.3} m", f.dr_m));
     }
-    if !(f.dv_m_s < 0.1) {
+    if !within(f.dv_m_s, 0.1) {
         m.push(format!("|ΔV| {:.4} m/s", f.dv_m_s));
     }
-    if !(f.dfpa_deg < 0.01) {
+    if !within(f.dfpa_deg, 0.01) {
         m.push(format!("|Δγ| {:.5}°", f.dfpa_deg));
     }
-    if !(f.di_deg < 1e-3) {
+    if !within(f.di_deg, 1e-3) {
         m.push(format!("|Δi| {:.2e}°", f.di_deg));
     }
     if let Some(limit) = f.q_alpha_limit_psf_deg

@@ -162,19 +162,24 @@ pub fn check_files_with(files: &[PathBuf], solve: bool) -> Vec<FileOutcome> {
         .collect()
 }
 
-/// Solves the open-loop optimum of an exo- or endo-atmospheric mission whose pre-flight bounds
-/// pass, and records its physics verdict: a plan below the empty stack, below the surface or
-/// off the target proves the target out of reach for this vehicle in the guidance model (the
-/// optimum is the best the vehicle can do). Linked missions are not solved yet.
+/// Solves the open-loop optimum of a mission whose pre-flight bounds pass (exo, endo or
+/// linked), and records its physics verdict: a plan below the empty stack, below the surface
+/// or off the target proves the target out of reach for this vehicle in the guidance model
+/// (the optimum is the best the vehicle can do).
 fn plan_verdict(r: &mut super::report::Report, m: &crate::config::MissionConfig) {
-    use crate::config::settings::SwitchDto;
-    let kind = m.phases.endo_exo_switch;
-    if !r.unreachable.is_empty() || !matches!(kind, SwitchDto::EndoOnly | SwitchDto::ExoOnly) {
+    if !r.unreachable.is_empty() {
         return;
+    }
+    if matches!(m.winds, crate::config::settings::WindSelection::RandomFromLibrary { .. }) {
+        // A Monte Carlo mission draws its wind pair per run: its nominal plan is the calm one.
+        let mut calm = m.clone();
+        calm.winds = crate::config::settings::WindSelection::None;
+        return plan_verdict(r, &calm);
     }
     let verdict = crate::run::plan(m, &crate::run::FlyOptions::standard()).map(|p| match p {
         crate::run::MissionPlan::Exo(r) => r.verdict,
         crate::run::MissionPlan::Endo(r) => r.verdict,
+        crate::run::MissionPlan::Linked(r) => r.verdict,
     });
     let row = match verdict {
         Ok(v) if v.feasible() => format!(

@@ -141,6 +141,9 @@ pub fn fly_text(r: &FlyReport, files: &[String]) -> String {
         g.wall_total_s * 1e3,
         g.wall_max_s * 1e3
     );
+    if let Some(l) = &r.linked {
+        linked_text(&mut out, l, g);
+    }
     let _ = writeln!(
         out,
         "  simulator: {} steps, {} events, {:.2} s wall",
@@ -204,6 +207,40 @@ pub fn fly_text(r: &FlyReport, files: &[String]) -> String {
         let _ = writeln!(out, "  wrote {f}");
     }
     out
+}
+
+/// The phase lines of a linked flight: the atmospheric (linked, §10) phase to τ₁, the exo
+/// phase after it, and the hand-over between them.
+fn linked_text(out: &mut String, l: &crate::run::LinkedPhases, g: &crate::guidance::GuidanceStats) {
+    let _ = writeln!(
+        out,
+        "  phases:    linked (endo to τ₁ + exo, §10) to τ₁ = {:.3} s (burnout of stage {}): {} cycles ({} failed); exo after staging: {} cycles ({} failed)",
+        l.junction_time_s,
+        l.junction_stage,
+        l.atmospheric_cycles,
+        l.atmospheric_failures,
+        g.n_cycles.saturating_sub(l.atmospheric_cycles),
+        g.n_failures.saturating_sub(l.atmospheric_failures),
+    );
+    if let Some(m) = l.first_linked_final_mass_kg {
+        let _ = writeln!(
+            out,
+            "  first linked solution (open loop from the end of the vertical rise): final mass {m:.2} kg"
+        );
+    }
+    match l.handover_s {
+        Some(t) => {
+            let _ = writeln!(
+                out,
+                "  hand-over: t = {t:.3} s, first exo command vs the linked plan {:.4}°, command change {:.3}° (the optimal control's own change at staging)",
+                l.handover_plan_continuity_rad.to_degrees(),
+                l.handover_attitude_jump_rad.to_degrees(),
+            );
+        }
+        None => {
+            let _ = writeln!(out, "  hand-over: never reached (the flight ended before τ₁)");
+        }
+    }
 }
 
 /// Refuses options that would do nothing for this mission.

@@ -1,7 +1,9 @@
 //! `ascent plan MISSION.ron [--json] [--out DIR] [--wind-pair N [--wind-library FILE]]`: the
-//! open-loop optimal trajectory of a mission ([`crate::run::plan`]): exo-atmospheric or
-//! endo-atmospheric (report §6.2; `--out` writes the Figs. 7–13 set
-//! from the solution's nodes). Prints a human summary (default) or one JSON
+//! open-loop optimal trajectory of a mission ([`crate::run::plan`]): exo-atmospheric,
+//! endo-atmospheric (report §6.2; `--out` writes the Figs. 7–13 set from the solution's nodes)
+//! or linked from the pad to orbit (§10: the endo nodes to τ₁ and the exo arcs after it), then,
+//! unless `--no-fly`, the same mission flown in closed loop through the full dynamics to say
+//! what the plan gives there (each labelled). Prints a human summary (default) or one JSON
 //! object ([`crate::output::RunSummary`], `--json`); `--out DIR` writes the trajectory CSV and
 //! the altitude/speed/pitch/yaw SVG (report Figs. 16–17).
 //!
@@ -19,8 +21,8 @@ use crate::config::{MissionConfig, load_mission_file};
 use crate::feasibility::{Diagnosis, Verdict, Violation};
 use crate::output::{FlownSummary, RunSummary, to_json_string};
 use crate::run::{
-    EndoPlanReport, FlyOptions, Insertion, InsertionErrors, MissionPlan, PlanReport, RunError,
-    RunFigures, fly, write_outputs,
+    EndoPlanReport, FlyOptions, Insertion, InsertionErrors, LinkedPlanReport, MissionPlan,
+    PlanReport, RunError, RunFigures, fly, write_outputs,
 };
 
 /// Exit code when the mission is valid but the solve (plan) or the flight (fly) failed.
@@ -340,6 +342,77 @@ pub fn endo_plan_text(r: &EndoPlanReport, files: &[String]) -> String {
     out
 }
 
+/// The "wrote FILE" lines, last in the output.
+fn files_text(out: &mut String, files: &[String]) {
+    for f in files {
+        let _ = writeln!(out, "  wrote {f}");
+    }
+}
+
+/// The human summary of a linked plan (§10: endo to τ₁, exo to insertion).
+pub fn linked_plan_text(r: &LinkedPlanReport, files: &[String]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "plan {} ({})", r.mission_name, r.mission_file.display());
+    let _ = writeln!(out, "  target:    {}", r.target_mode);
+    let _ = writeln!(
+        out,
+        "  solver:    linked (§10), {} fixed-point iterations, endo FD on {} intervals to τ₁ (|defects| = {:.2e}), exo κ₀ = {:.4} ({}), {:.0} ms (the cold first cycle of the closed loop)",
+        r.link_iterations,
+        r.n_intervals,
+        r.endo_residual_norm,
+        r.kappa0,
+        if r.kappa0 > 0.0 { "extremal, §8 Property 1" } else { "NOT an extremal: κ₀ ≤ 0" },
+        r.wall_time_s * 1e3
+    );
+    let _ = writeln!(
+        out,
+        "  start:     t = {:.3} s after the vertical rise, mass {:.2} kg",
+        r.start_time_s, r.start_mass_kg
+    );
+    let _ = writeln!(out, "  arcs:");
+    for a in &r.arcs {
+        let stage = a.stage.map_or(String::from("       "), |s| format!("stage {s}"));
+        let part = if a.start_time_s < r.junction_time_s - 1e-6 { "endo" } else { "exo " };
+        let _ = writeln!(
+            out,
+            "    {part} {:<5} {stage}  t = {:>9.3} s  duration {:>9.3} s  mass {:>10.2} → {:>10.2} kg",
+            kind_word(a.kind),
+            a.start_time_s,
+            a.duration_s,
+            a.start_mass_kg,
+            a.end_mass_kg
+        );
+    }
+    let _ = writeln!(
+        out,
+        "  junction:  τ₁ = {:.3} s (burnout of stage {}), mass {:.2} kg before staging",
+        r.junction_time_s, r.junction_stage, r.junction_mass_kg
+    );
+    state_line(&mut out, "state at τ₁:", &r.junction);
+    let _ = writeln!(
+        out,
+        "  insertion at t = {:.3} s, final mass {:.2} kg (open loop, the guidance model: endo nodes, then linear-gravity exo arcs)",
+        r.insertion_time_s, r.final_mass_kg
+    );
+    let _ = writeln!(
+        out,
+        "  peaks at the endo nodes: q {:.1} Pa, |qα| {:.2} Pa·rad ({} nodes on the limit{}), thrust {:.3} g",
+        r.max_q_pa,
+        r.max_q_alpha_pa_rad,
+        r.n_q_alpha_limited,
+        r.limits.q_alpha_max_pa_rad.map_or_else(String::new, |l| format!(" {l:.2}")),
+        r.max_thrust_accel_m_s2 / 9.80665
+    );
+    if let Some(i) = r.wind_pair {
+        let _ = writeln!(out, "  wind:      guidance profile of pair {i}");
+    }
+    insertion_text(&mut out, &r.insertion, &r.insertion_error);
+    for f in files {
+        let _ = writeln!(out, "  wrote {f}");
+    }
+    out
+}
+
 /// The verification flight of a plan: the mission flown in closed loop through the full
 /// dynamics with the plan's environment (calm, or the wind pair's told profile flown as told).
 /// It gets what is left of the CLI's wall-clock limit after the solve (at least 2 s).
@@ -492,16 +565,51 @@ fn execute_endo(
         summary,
         code,
         |files| {
-            let mut t = endo_plan_text(&report, files);
+            let mut t = endo_plan_text(&report, &[]);
             verdict::delta_v_text(&mut t, diag);
             checked.text(&mut t);
+            files_text(&mut t, files);
             t
         },
     )
 }
 
-/// Refuses options that would do nothing for this mission.
-fn refuse_unused_options(args: &PlanArgs, endo: bool) -> Result<(), CliOutput> {
+fn execute_linked(
+    args: &PlanArgs,
+    mission: &MissionConfig,
+    diag: &Diagnosis,
+    report: LinkedPlanReport,
+) -> CliOutput {
+    let table = report.table();
+    let model = report.verdict.clone();
+    let checked = Checked::new(args, mission, model, report.wall_time_s);
+    let mut summary = report.summary();
+    summary.mission = Some(mission.name.clone());
+    summary.target = Some(mission.target.mode_name().into());
+    checked.apply(&mut summary, diag);
+    let code = checked.code();
+    emit(
+        &args.mission,
+        args.out.as_deref(),
+        args.json,
+        &report.mission_name,
+        table,
+        report.figures(),
+        summary,
+        code,
+        |files| {
+            let mut t = linked_plan_text(&report, &[]);
+            verdict::delta_v_text(&mut t, diag);
+            checked.text(&mut t);
+            files_text(&mut t, files);
+            t
+        },
+    )
+}
+
+/// Refuses options that would do nothing for this mission (`endo`: the mission has an
+/// atmospheric phase; `linked`: it ends before orbit, §10).
+fn refuse_unused_options(args: &PlanArgs, endo: bool, linked: bool) -> Result<(), CliOutput> {
     if !endo && (args.wind_pair.is_some() || args.wind_library.is_some()) {
         return Err(CliOutput::error(
             format!(
@@ -518,6 +626,13 @@ fn refuse_unused_options(args: &PlanArgs, endo: bool) -> Result<(), CliOutput> {
             super::EXIT_USAGE,
         ));
     }
+    if linked && args.accurate {
+        return Err(CliOutput::error(
+            "--accurate applies to endo-only missions (the Richardson extrapolation of one endo \
+             mesh); a linked mission's plan takes --nodes N for the intervals of its endo part",
+            super::EXIT_USAGE,
+        ));
+    }
     if args.wind_library.is_some() && args.wind_pair.is_none() {
         return Err(CliOutput::error("--wind-library needs --wind-pair N", super::EXIT_USAGE));
     }
@@ -530,23 +645,26 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
         Ok(m) => m,
         Err(out) => return out,
     };
-    let endo = crate::setup::is_endo_mission(&mission);
-    if let Err(out) = refuse_unused_options(args, endo) {
+    let endo = crate::setup::has_atmosphere(&mission);
+    let linked = endo && !crate::setup::is_endo_mission(&mission);
+    if let Err(out) = refuse_unused_options(args, endo, linked) {
         return out;
     }
     let diag = match verdict::before_run(&mission, args.out.as_deref(), "plan", args.json) {
         Ok(d) => d,
         Err(out) => return out,
     };
-    // Only an endo mission uses the options (an exo one refused them above).
+    // Only a mission with an atmosphere uses the options (an exo one refused them above).
     let options = FlyOptions {
         wind_pair: args.wind_pair,
         wind_library: args.wind_library.clone(),
+        endo_nodes: if linked { args.nodes } else { None },
         ..FlyOptions::standard()
     };
     let mesh = crate::run::EndoPlanOptions { nodes: args.nodes, accurate: args.accurate };
     let report = match crate::run::plan_with(&mission, &options, &mesh) {
         Ok(MissionPlan::Endo(r)) => return execute_endo(args, &mission, &diag, *r),
+        Ok(MissionPlan::Linked(r)) => return execute_linked(args, &mission, &diag, *r),
         Ok(MissionPlan::Exo(r)) => *r,
         Err(e) => return verdict::run_failure(&mission, &e, &diag),
     };
@@ -567,9 +685,10 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
         summary,
         code,
         |files| {
-            let mut t = plan_text(&report, files);
+            let mut t = plan_text(&report, &[]);
             verdict::delta_v_text(&mut t, &diag);
             checked.text(&mut t);
+            files_text(&mut t, files);
             t
         },
     )

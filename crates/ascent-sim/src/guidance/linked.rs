@@ -104,6 +104,23 @@ pub struct LinkedPhase {
     last_tau1_s: Option<f64>,
     /// The vehicle's stage at the last call (its throttle law is flown).
     stage_index: usize,
+    /// The stage burns of the last cycle's endo part.
+    stage_spans: Vec<StageSpan>,
+}
+
+/// One stage's burn inside the endo part of a linked problem, [t₀, τ₁] cut at the stagings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StageSpan {
+    /// The stage (index of the mission's stages).
+    pub stage: usize,
+    /// Start, s since lift-off.
+    pub start_s: f64,
+    /// End (a staging instant or τ₁), s since lift-off.
+    pub end_s: f64,
+    /// Mass at the start (after any jettison), kg.
+    pub start_mass_kg: f64,
+    /// Mass at the end (before staging), kg.
+    pub end_mass_kg: f64,
 }
 
 impl std::fmt::Debug for LinkedPhase {
@@ -122,12 +139,17 @@ fn link_failure(e: LinkError) -> GuidanceFailure {
 impl LinkedPhase {
     /// The phase for the mission set up in `setup`.
     pub fn new(setup: LinkedSetup, options: LinkedGuidanceOptions) -> Self {
-        Self { setup, options, last_tau1_s: None, stage_index: 0 }
+        Self { setup, options, last_tau1_s: None, stage_index: 0, stage_spans: Vec::new() }
     }
 
     /// The setup.
     pub fn setup(&self) -> &LinkedSetup {
         &self.setup
+    }
+
+    /// The stage burns of the last cycle's endo part, in flight order.
+    pub fn stage_spans(&self) -> &[StageSpan] {
+        &self.stage_spans
     }
 
     /// The fixed-point options of a cycle: τ₁, `endo_intervals`, and the endo Newton settings
@@ -262,6 +284,7 @@ impl PhaseSolver for LinkedPhase {
             tau1_s = prev;
         }
         self.last_tau1_s = Some(tau1_s);
+        self.stage_spans = stage_spans(&model, t_s, nav.mass_kg, input.status.stage_index, tau1_s);
         let init = self.setup.endo.initial_state(t_s, &nav.r_eci_m, &nav.v_eci_m_s);
         let arcs = self.setup.exo_arcs(&model, tau1_s);
         Ok(LinkedProblem { model, init, tau1_s, arcs })
@@ -343,7 +366,21 @@ pub struct LinkedGuidance {
     junction_stage: usize,
     last_command: Option<Command>,
     handover: Option<Handover>,
-    first_final_mass_kg: Option<f64>,
+    first: Option<FirstLinkedSolution>,
+}
+
+/// The first linked solution of a flight: the open-loop optimum from the state at the end of
+/// the vertical rise (what `ascent plan` reports for a linked mission).
+#[derive(Debug, Clone)]
+pub struct FirstLinkedSolution {
+    /// Instant of its cycle, s since lift-off.
+    pub t_s: f64,
+    /// The solution (plumbline frame of the launch).
+    pub solution: LinkedSolution,
+    /// The stage burns of its endo part.
+    pub stage_spans: Vec<StageSpan>,
+    /// Wall-clock time of its cycle (a cold start), s.
+    pub wall_s: f64,
 }
 
 impl std::fmt::Debug for LinkedGuidance {
@@ -377,7 +414,7 @@ impl LinkedGuidance {
             junction_stage: k,
             last_command: None,
             handover: None,
-            first_final_mass_kg: None,
+            first: None,
         }
     }
 
@@ -410,7 +447,12 @@ impl LinkedGuidance {
     /// Final mass of the first linked solution (the open-loop optimum from the state after
     /// the vertical rise), kg.
     pub fn first_linked_final_mass_kg(&self) -> Option<f64> {
-        self.first_final_mass_kg
+        self.first.as_ref().map(|f| f.solution.final_mass_kg())
+    }
+
+    /// The first linked solution of the flight.
+    pub fn first_linked_solution(&self) -> Option<&FirstLinkedSolution> {
+        self.first.as_ref()
     }
 
     /// The hand-over to the exo phase (`None` before it).
@@ -461,15 +503,51 @@ impl Guidance for LinkedGuidance {
             cmd
         } else {
             let cmd = self.atmospheric.update(t_s, &input)?;
-            if self.first_final_mass_kg.is_none() {
-                self.first_final_mass_kg =
-                    self.atmospheric.last_solution().map(LinkedSolution::final_mass_kg);
+            if self.first.is_none()
+                && let Some(solution) = self.atmospheric.last_solution()
+            {
+                self.first = Some(FirstLinkedSolution {
+                    t_s,
+                    solution: solution.clone(),
+                    stage_spans: self.atmospheric.phase().stage_spans().to_vec(),
+                    wall_s: self.atmospheric.cycles().last().map_or(f64::NAN, |c| c.wall_s),
+                });
             }
             cmd
         };
         self.last_command = Some(cmd.clone());
         Ok(cmd)
     }
+}
+
+/// The stage burns of an endo model from `t0_s` (mass `mass_kg`, stage `first_stage`) to τ₁:
+/// a staging instant belongs to the phase that ends there, the next phase starts at its own
+/// initial mass.
+fn stage_spans(
+    model: &ascent_endo::EndoModel,
+    t0_s: f64,
+    mass_kg: f64,
+    first_stage: usize,
+    tau1_s: f64,
+) -> Vec<StageSpan> {
+    let mut bounds = vec![t0_s];
+    bounds.extend(model.staging_times_s().into_iter().filter(|t| *t > t0_s && *t < tau1_s - 1e-9));
+    bounds.push(tau1_s);
+    bounds
+        .windows(2)
+        .enumerate()
+        .map(|(j, w)| StageSpan {
+            stage: first_stage + j,
+            start_s: w[0],
+            end_s: w[1],
+            start_mass_kg: if j == 0 {
+                mass_kg
+            } else {
+                model.phases().get(j).map_or(f64::NAN, |p| p.params().initial_mass_kg)
+            },
+            end_mass_kg: model.mass_throttle(w[1]).0,
+        })
+        .collect()
 }
 
 fn angle(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {

@@ -216,6 +216,10 @@ pub struct RunSummary {
     /// Achieved minus targeted insertion conditions.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub insertion_error: Option<InsertionError>,
+    /// The guidance phases of a linked mission (lift-off to orbit through the junction τ₁,
+    /// report §10, §12); absent for exo-only and endo-only missions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phases: Option<PhasesSummary>,
     /// Files written (with `--out`), as given paths.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub files: Vec<String>,
@@ -260,9 +264,60 @@ impl RunSummary {
             wind_setting: None,
             wind_estimate: None,
             insertion_error: None,
+            phases: None,
             files: Vec::new(),
         }
     }
+}
+
+/// The two guidance phases of a linked mission (report §10, §12): the atmospheric phase,
+/// whose every cycle solves the linked problem (endo to τ₁, exo to insertion), and the exo
+/// phase after staging at τ₁.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PhasesSummary {
+    /// K: the junction τ₁ is the burnout of stage K (0-based).
+    pub junction_stage: usize,
+    /// τ₁, s since lift-off (fly: of the last linked solution).
+    pub junction_time_s: f64,
+    /// Plan: the state at τ₁ of the linked solution (the endo part's last node).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub junction_state: Option<InsertionSummary>,
+    /// Plan: the mass at τ₁ before staging, kg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub junction_mass_kg: Option<f64>,
+    /// Plan: fixed-point iterations of the link (§10: endo solve, exo solve, junction update).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link_iterations: Option<usize>,
+    /// Plan: intervals of the endo part's mesh on [t₀, τ₁].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub endo_intervals: Option<usize>,
+    /// Fly: guidance cycles of the atmospheric (linked) phase.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub atmospheric_cycles: Option<usize>,
+    /// Fly: failed cycles of the atmospheric phase.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub atmospheric_failed_cycles: Option<usize>,
+    /// Fly: guidance cycles of the exo phase.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exo_cycles: Option<usize>,
+    /// Fly: failed cycles of the exo phase.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exo_failed_cycles: Option<usize>,
+    /// Fly: the first cycle of the exo phase, s since lift-off (absent: never reached).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub handover_t_s: Option<f64>,
+    /// Fly: angle between the first exo command and the direction the last linked solution's
+    /// exo part planned for that instant, deg (the guidance's continuity across the hand-over).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub handover_plan_continuity_deg: Option<f64>,
+    /// Fly: angle between the last atmospheric command and the first exo command, deg (with
+    /// a solid motor tailing off at τ₁ this is the optimal control's own jump at staging).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub handover_attitude_jump_deg: Option<f64>,
+    /// Fly: final mass of the first linked solution (the open-loop optimum from the state
+    /// after the vertical rise), kg.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub first_linked_final_mass_kg: Option<f64>,
 }
 
 /// The Δv bounds of `ascent_sim::feasibility` (m/s).

@@ -275,3 +275,32 @@ fn diag_wind_flight() {
     .unwrap();
     print(&r);
 }
+
+/// An endo mission in the exponential atmosphere of `ascent-models`: the guidance models it
+/// (ρ(10 km) = ρ₀ e^(−h/H)), the simulator flies the same one, and the closed loop reaches the
+/// target with no failed cycle; the thinner upper air than US-76's at these ρ₀, H changes the
+/// delivered mass.
+#[test]
+fn exponential_atmosphere_is_modelled_and_flown() {
+    use crate::config::settings::AtmosphereModelDto;
+    use ascent_models::atmosphere::Atmosphere;
+    let us76 = mission("endo/x33-i51.6.ron");
+    let mut m = us76.clone();
+    m.atmosphere.model =
+        AtmosphereModelDto::Exponential { density_sea_level_kg_m3: 1.225, scale_height_m: 7200.0 };
+    let setup = crate::setup::endo_setup(&m, None).unwrap();
+    let rho = setup.atmosphere.sample(10_000.0).density_kg_m3;
+    assert!((rho - 1.225 * (-10_000.0_f64 / 7200.0).exp()).abs() < 1e-12, "{rho}");
+    let r = fly(&m, &FlyOptions::standard()).unwrap();
+    assert!(r.inserted && r.verdict.feasible(), "{:?} {:?}", r.outcome, r.verdict);
+    assert_eq!(r.guidance.n_failures, 0);
+    let e = &r.insertion_error;
+    assert!(e.dr_m.unwrap().abs() < DR_TOL_M && e.dv_m_s.unwrap().abs() < DV_TOL_M_S, "{e:?}");
+    let base = fly(&us76, &FlyOptions::standard()).unwrap();
+    assert!(
+        (r.final_mass_kg - base.final_mass_kg).abs() > 1.0,
+        "{} {}",
+        r.final_mass_kg,
+        base.final_mass_kg
+    );
+}

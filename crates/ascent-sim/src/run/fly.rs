@@ -226,6 +226,8 @@ pub struct FlyReport {
 /// The two guidance phases of a linked flight (report §10, §12).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LinkedPhases {
+    /// K: the junction τ₁ is the burnout of stage K.
+    pub junction_stage: usize,
     /// The junction τ₁ of the last linked solution, s since lift-off.
     pub junction_time_s: f64,
     /// First cycle of the exo phase, s since lift-off (`None`: never reached).
@@ -243,6 +245,29 @@ pub struct LinkedPhases {
     /// Final mass of the first linked solution (the open-loop optimum from the state after
     /// the vertical rise), kg.
     pub first_linked_final_mass_kg: Option<f64>,
+}
+
+impl LinkedPhases {
+    /// The `--json` form, with the exo phase's cycles taken from the flight's totals `all`.
+    pub fn summary(&self, all: &GuidanceStats) -> crate::output::PhasesSummary {
+        let finite = |x: f64| x.is_finite().then_some(x);
+        crate::output::PhasesSummary {
+            junction_stage: self.junction_stage,
+            junction_time_s: self.junction_time_s,
+            junction_state: None,
+            junction_mass_kg: None,
+            link_iterations: None,
+            endo_intervals: None,
+            atmospheric_cycles: Some(self.atmospheric_cycles),
+            atmospheric_failed_cycles: Some(self.atmospheric_failures),
+            exo_cycles: Some(all.n_cycles.saturating_sub(self.atmospheric_cycles)),
+            exo_failed_cycles: Some(all.n_failures.saturating_sub(self.atmospheric_failures)),
+            handover_t_s: self.handover_s,
+            handover_plan_continuity_deg: finite(self.handover_plan_continuity_rad.to_degrees()),
+            handover_attitude_jump_deg: finite(self.handover_attitude_jump_rad.to_degrees()),
+            first_linked_final_mass_kg: self.first_linked_final_mass_kg,
+        }
+    }
 }
 
 impl FlyReport {

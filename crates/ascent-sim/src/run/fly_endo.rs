@@ -8,7 +8,6 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use ascent_models::atmosphere::Us76;
 use ascent_models::wind::WindPair;
 
 use super::RunError;
@@ -170,7 +169,7 @@ pub(super) fn fly_endo(
 /// The simulated environment of an endo flight: US-76, the wind the vehicle flies, altitude over
 /// the launch-site sphere (as the guidance models it).
 pub(super) fn endo_environment(setup: &EndoSetup) -> Environment {
-    let mut environment = Environment::with_atmosphere(Box::new(Us76::new()));
+    let mut environment = Environment::with_atmosphere(Box::new(setup.atmosphere.clone()));
     environment.wind = setup.actual_wind();
     environment.altitude = AltitudeModel::Spherical { radius_m: setup.surface_radius_m };
     environment

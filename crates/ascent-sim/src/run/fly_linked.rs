@@ -19,18 +19,30 @@ use crate::flight::{FlightOutcome, SimTime, simulate};
 use crate::guidance::linked::{LinkedGuidance, LinkedGuidanceOptions};
 use crate::setup::{FlownWind, linked, linked_setup};
 
-/// The closed-loop flight of a linked mission with the wind pair given directly (`None`:
-/// calm), the linked branch of [`super::fly_with_wind`] (module doc).
+/// A linked flight as flown by [`run_linked`]: the simulator's result, the guidance after
+/// it, and what the report needs of the setup.
+pub(super) struct LinkedRun {
+    pub result: crate::flight::FlightResult,
+    pub guidance: LinkedGuidance,
+    pub limits: PathLimits,
+    pub n_stages: usize,
+    pub junction_stage: usize,
+    pub perfect_wind_knowledge: bool,
+    pub wind_pair: Option<usize>,
+}
+
+/// Flies a linked mission in closed loop (module doc) to insertion, or only to `stop_s`
+/// seconds after lift-off when given (the plan stops after the first linked cycle).
 ///
 /// # Errors
 /// As [`super::fly`].
-pub(super) fn fly_linked(
+pub(super) fn run_linked(
     mission: &MissionConfig,
     options: &FlyOptions,
     wind: Option<FlownWind>,
-) -> Result<FlyReport, RunError> {
+    stop_s: Option<f64>,
+) -> Result<LinkedRun, RunError> {
     options.validate()?;
-    let wall = Instant::now();
     let wind_pair = wind.as_ref().map(|w| w.index);
     let perfect_wind_knowledge = wind.as_ref().is_some_and(|w| w.pair.guidance == w.pair.actual);
     let setup = linked_setup(mission, wind)?;
@@ -46,6 +58,9 @@ pub(super) fn fly_linked(
     let environment = endo_environment(&setup.endo);
     let (mut sim, _) = sim_options(mission, options, SimTime::ZERO)?;
     sim.hold_down = true;
+    if let Some(stop) = stop_s.and_then(SimTime::from_seconds) {
+        sim.time_limit = sim.time_limit.min(stop.max(SimTime::from_ticks(1)));
+    }
     let limits = PathLimits {
         q_alpha_max_pa_rad: setup.endo.q_alpha_limit_pa_rad,
         q_max_pa: setup.endo.throttle_law.q_feedback.map(|q| q.q_max_pa),
@@ -58,12 +73,44 @@ pub(super) fn fly_linked(
         guidance_options.endo_intervals = n;
     }
     let n_stages = setup.stages.len();
+    let junction_stage = setup.junction_stage;
     let mut guidance = LinkedGuidance::new(setup, eci_terminal, guidance_options);
     let result = simulate(
         &spec,
         &mut super::progress::Progress::new(&mut guidance, &mission.name, options.progress),
     )
     .map_err(|source| RunError::Flight { file: file.clone(), source })?;
+    Ok(LinkedRun {
+        result,
+        guidance,
+        limits,
+        n_stages,
+        junction_stage,
+        perfect_wind_knowledge,
+        wind_pair,
+    })
+}
+
+/// The closed-loop flight of a linked mission with the wind pair given directly (`None`:
+/// calm), the linked branch of [`super::fly_with_wind`] (module doc).
+///
+/// # Errors
+/// As [`super::fly`].
+pub(super) fn fly_linked(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    wind: Option<FlownWind>,
+) -> Result<FlyReport, RunError> {
+    let wall = Instant::now();
+    let LinkedRun {
+        result,
+        guidance,
+        limits,
+        n_stages,
+        junction_stage,
+        perfect_wind_knowledge,
+        wind_pair,
+    } = run_linked(mission, options, wind, None)?;
     let inserted = result.outcome == FlightOutcome::Inserted;
     let cycles = guidance.cycles();
     let last_solve_ok = last_solve_converged(&cycles);
@@ -71,6 +118,7 @@ pub(super) fn fly_linked(
     let atmospheric = guidance.atmospheric_cycles();
     let handover = guidance.handover();
     let linked = LinkedPhases {
+        junction_stage,
         junction_time_s: guidance.last_linked_solution().map_or(f64::NAN, |s| s.junction_time_s),
         handover_s: handover.map(|h| h.t_s),
         handover_attitude_jump_rad: handover.map_or(f64::NAN, |h| h.attitude_jump_rad),

@@ -34,6 +34,20 @@ fn ares_i_flies_from_the_pad_to_orbit_through_staging() {
     let lowest = r.trajectory.samples.iter().map(|s| s.geodetic_alt_m).fold(f64::MAX, f64::min);
     let pad = r.trajectory.samples[0].geodetic_alt_m;
     assert!(lowest >= pad - 1e-3, "sank below the pad: {lowest} < {pad}");
+    // The plan is the closed loop's first linked cycle (the same state, the same solve), and
+    // its insertion holds in the guidance model to the solvers' tolerance.
+    let p = plan(&m, &FlyOptions::standard()).unwrap().linked().expect("a linked plan");
+    assert_eq!(Some(p.final_mass_kg), linked.first_linked_final_mass_kg);
+    assert!(p.verdict.feasible(), "{:?}", p.verdict);
+    assert!(p.insertion_error.dr_m.unwrap().abs() < 1e-3, "{:?}", p.insertion_error);
+    assert_eq!(p.junction_stage, 0);
+    assert!((p.junction_time_s - 125.0).abs() < 1e-6);
+    assert_eq!(p.arcs.len(), 2, "{:?}", p.arcs);
+    assert!((p.final_mass_kg - r.final_mass_kg).abs() / r.final_mass_kg < 2e-3);
+    let t = p.table().unwrap();
+    let times = t.values(crate::output::names::T_S).unwrap();
+    assert!(times.windows(2).all(|w| w[1] > w[0]), "table times increase");
+    assert!((times[times.len() - 1] - p.insertion_time_s).abs() < 1e-6);
 }
 
 /// The same mission without the constraint flies a higher |α_t q| and delivers more mass: the

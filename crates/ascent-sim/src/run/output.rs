@@ -246,6 +246,7 @@ impl FlyReport {
         s.guidance_cycles = Some(self.guidance.n_cycles);
         s.failed_cycles = Some(self.guidance.n_failures);
         s.insertion_error = Some(self.insertion_error.summary());
+        s.phases = self.linked.map(|l| l.summary(&self.guidance));
         if self.atmospheric {
             s.peak_q_pa = Some(self.peaks.max_q_pa);
             s.peak_q_alpha_pa_rad = Some(self.peaks.max_q_alpha_pa_rad);
@@ -580,6 +581,30 @@ impl EndoPlanReport {
                     format!("{} cut-off (insertion)", stage_name(0)),
                     MarkerKind::Stage,
                 )],
+                limits: planned_limits(&self.limits),
+            },
+        }
+    }
+}
+
+impl super::LinkedPlanReport {
+    /// The figures of [`super::LinkedPlanReport::table`]: Figs. 7–13 of the endo nodes and
+    /// the exo samples (the thrust acceleration T/m; no roll panel), titled with the plan's
+    /// outcome, markers at the stage burns and arcs; limits as in [`EndoPlanReport::figures`].
+    pub fn figures(&self) -> RunFigures {
+        let wind = self.wind_pair.map_or(String::new(), |n| format!(", told wind pair {n}"));
+        RunFigures {
+            set: FigureSet::Atmospheric(AtmosphericColumns {
+                accel: AccelQuantity::Thrust,
+                roll_deg: None,
+                ..AtmosphericColumns::default()
+            }),
+            options: FigureOptions {
+                title: format!(
+                    "{} — plan (open loop, linked at τ₁ = {:.1} s{wind}): converged, insertion at t = {:.1} s",
+                    self.mission_name, self.junction_time_s, self.insertion_time_s
+                ),
+                events: plan_markers(&self.arcs),
                 limits: planned_limits(&self.limits),
             },
         }

@@ -48,7 +48,7 @@ use ascent_endo::{
 };
 use ascent_frames::launch::{earth_rotation_in, north_pole_in, orbit_normal_eci};
 use ascent_frames::{Dcm, Eci, Plumbline, Scales};
-use ascent_models::atmosphere::{Atmosphere, Us76};
+use ascent_models::atmosphere::{Atmosphere, ExponentialAtmosphere, Us76};
 use ascent_models::propulsion::Propulsion;
 use ascent_models::wind::{WindPair, WindProfile};
 use ascent_modes::{FiveConstraint, FourConstraint, TerminalConditions};
@@ -395,6 +395,28 @@ pub fn mission_kind(mission: &MissionConfig) -> MissionKind {
     }
 }
 
+/// The atmosphere of a mission (`atmosphere.model`), the one the guidance models and the
+/// simulator flies: US-76 (the report's, §12.2.1), or the isothermal exponential model
+/// ρ = ρ₀ e^(−h/H) with the hydrostatically consistent p₀ = ρ₀g₀H and the constant speed of
+/// sound √(γg₀H), γ = 1.4 ([`ExponentialAtmosphere::isothermal`]).
+///
+/// # Errors
+/// [`SetupError::Endo`] for parameters the model rejects (the mission loader bounds them
+/// first).
+pub fn mission_atmosphere(mission: &MissionConfig) -> Result<Arc<dyn Atmosphere>, SetupError> {
+    Ok(match mission.atmosphere.model {
+        AtmosphereModelDto::Us76 => Arc::new(Us76::new()),
+        AtmosphereModelDto::Exponential { density_sea_level_kg_m3, scale_height_m } => Arc::new(
+            ExponentialAtmosphere::isothermal(density_sea_level_kg_m3, scale_height_m).map_err(
+                |e| SetupError::Endo {
+                    file: mission.file.clone(),
+                    message: format!("atmosphere.model: {e}"),
+                },
+            )?,
+        ),
+    })
+}
+
 /// Whether a mission flies through the atmosphere (endo only or linked): winds, the
 /// attitude law and the endo mesh apply to it.
 pub fn has_atmosphere(mission: &MissionConfig) -> bool {
@@ -446,9 +468,7 @@ pub(crate) fn endo_setup_with(
     let InitialState::OnPad { vertical_rise_s } = mission.initial_state else {
         return Err(unsupported("an initial state other than OnPad".into()));
     };
-    if !matches!(mission.atmosphere.model, AtmosphereModelDto::Us76) {
-        return Err(unsupported("an atmosphere other than Us76".into()));
-    }
+    let atmosphere = mission_atmosphere(mission)?;
     let frames = crate::run::launch_frames(mission)
         .ok_or_else(|| unsupported("a launch site/inclination without a launch azimuth".into()))?;
     let dcm_p_eci = frames.dcm_p_eci();
@@ -521,7 +541,7 @@ pub(crate) fn endo_setup_with(
         frames,
         dcm_p_eci,
         phase,
-        atmosphere: Arc::new(Us76::new()),
+        atmosphere,
         guidance_wind,
         wind,
         earth_rotation_p_rad_s: earth_rotation_in(&dcm_p_eci),

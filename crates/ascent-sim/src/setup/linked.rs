@@ -194,7 +194,7 @@ pub fn linked_setup(
     let file = mission.file.clone();
     let unsupported = |what: String| SetupError::EndoUnsupported { file: file.clone(), what };
     let junction_stage = match mission.phases.endo_exo_switch {
-        SwitchDto::AtStageBurnout { stage } => stage as usize,
+        SwitchDto::AtStageBurnout { stage } => stage,
         other => {
             return Err(unsupported(format!(
                 "phases.endo_exo_switch = {other:?} (the linked guidance takes its junction at \

@@ -161,6 +161,62 @@ fn endo_plan_nodes_and_accurate() {
     assert_eq!(exo.code, crate::cli::EXIT_USAGE, "{exo:?}");
 }
 
+/// `ascent plan rlv-nominal.ron --json`: a linked plan keeps the plan keys, adds the phases
+/// (τ₁ at the first-stage burnout, the junction state, the link's iterations) and reports the
+/// verification flight separately; `--accurate` is refused for a linked mission.
+#[test]
+fn linked_plan_reports_the_model_optimum_and_the_flown_plan() {
+    let out = execute(&PlanArgs { json: true, ..PlanArgs::new(mission_path("rlv-nominal.ron")) });
+    assert_eq!(out.code, EXIT_OK, "{out:?}");
+    let v = json_of(&out);
+    check_required_keys(&v);
+    assert_eq!(v["command"], "plan");
+    let p = &v["phases"];
+    assert_eq!(p["junction_stage"], 0, "{p}");
+    let tau1 = p["junction_time_s"].as_f64().unwrap();
+    assert!(tau1 > 100.0 && tau1 < 200.0, "{p}");
+    assert!(p["link_iterations"].as_u64().unwrap() >= 1, "{p}");
+    assert!(p["junction_state"]["r_m"].as_f64().unwrap() > 6.4e6, "{p}");
+    assert_eq!(v["arcs"].as_array().unwrap().len(), 2, "{v}");
+    assert!(v["insertion_error"]["dr_m"].as_f64().unwrap().abs() < 1e-3, "{v}");
+    let flown = &v["flown"];
+    assert_eq!(flown["inserted"], true, "{flown}");
+    assert_eq!(flown["failed_cycles"], 0, "{flown}");
+    let m_plan = v["final_mass_kg"].as_f64().unwrap();
+    let m_flown = flown["final_mass_kg"].as_f64().unwrap();
+    assert!((m_flown - m_plan).abs() / m_plan < 5e-3, "{m_plan} vs {m_flown}");
+    let accurate = execute(&PlanArgs {
+        accurate: true,
+        no_fly: true,
+        ..PlanArgs::new(mission_path("rlv-nominal.ron"))
+    });
+    assert_eq!(accurate.code, crate::cli::EXIT_USAGE, "{accurate:?}");
+}
+
+/// `ascent fly rlv-nominal.ron --json` keeps the fly keys and adds the phases: both phases'
+/// cycles, none failed, and the hand-over continuous with the last linked plan.
+#[test]
+fn linked_fly_json_has_the_phases_and_the_hand_over() {
+    let out = fly_execute(&FlyArgs { json: true, ..FlyArgs::new(mission_path("rlv-nominal.ron")) });
+    assert_eq!(out.code, EXIT_OK, "{out:?}");
+    let v = json_of(&out);
+    check_required_keys(&v);
+    assert_eq!(v["failed_cycles"], 0);
+    for key in ["termination", "insertion_error", "peak_q_pa", "peak_q_alpha_pa_rad"] {
+        assert!(v.get(key).is_some(), "missing {key}: {v}");
+    }
+    let p = &v["phases"];
+    assert!(p["atmospheric_cycles"].as_u64().unwrap() > 100, "{p}");
+    assert!(p["exo_cycles"].as_u64().unwrap() > 100, "{p}");
+    assert_eq!(p["atmospheric_failed_cycles"], 0, "{p}");
+    assert_eq!(p["exo_failed_cycles"], 0, "{p}");
+    let handover = p["handover_t_s"].as_f64().unwrap();
+    assert!(handover >= p["junction_time_s"].as_f64().unwrap(), "{p}");
+    assert!(p["handover_plan_continuity_deg"].as_f64().unwrap() < 0.05, "{p}");
+    let text = fly_execute(&FlyArgs::new(mission_path("rlv-nominal.ron")));
+    assert!(text.stdout.contains("hand-over: t = "), "{}", text.stdout);
+}
+
 #[test]
 fn angles_print_without_a_negative_zero_or_a_full_turn() {
     assert_eq!(angle_deg(-1e-9, 4), "0.0000°");
