@@ -16,8 +16,8 @@
 //! - the atmosphere (US-76), the Earth rate in the plumbline frame, the Q_α limit (§6.2 eq. (16)
 //!   without wind, §6.3 eq. (19) with wind: `q_alpha_max_n_rad_m2` /
 //!   `q_alpha_max_with_winds_n_rad_m2`), and the wind the guidance is **told** (the `guidance`
-//!   profile of the flown pair, or calm); the vehicle flies the pair's `actual` profile
-//!   ([`EndoSetup::actual_wind`]);
+//!   profile of the flown pair resampled every [`GUIDANCE_WIND_STEP_M`], or calm); the vehicle
+//!   flies the pair's `actual` profile ([`EndoSetup::actual_wind`]);
 //! - the terminal set from the target: `EndoFour` → [`FourConstraint`] (r*, i*, γ*),
 //!   `EndoFive` → [`FiveConstraint`] (r*, 1_h), and the target energy J* = 1/r* − V*²/2 of the
 //!   final-time secant (§6.1 eqs. (1), (8));
@@ -25,18 +25,35 @@
 //!   eqs. (49)–(52) with the mission's `q_max_pa` and δ = `throttle_feedback_delta_s`);
 //! - the cold-start guess of §5.4 ([`EndoSetup::vacuum_guess`]).
 //!
+//! The same construction is the atmospheric part of a linked mission (`AtStageBurnout`,
+//! [`super::linked`]): there the vehicle phase is stage 0 and the terminal set is the insertion
+//! target stated as `EndoFour` / `EndoFive` for the cold start; the linked set-up adds one
+//! phase per stage ([`super::linked::LinkedSetup::model`]). [`mission_kind`] tells the three
+//! mission kinds apart.
+//!
 //! ## Altitude
 //! The solver measures altitude over a sphere of the launch site's geocentric radius (§4.4);
-//! the simulator flies the endo missions with the same spherical altitude
+//! the simulator flies the endo and the linked missions with the same spherical altitude
 //! ([`crate::flight::AltitudeModel::Spherical`], [`EndoSetup::surface_radius_m`]), so the
 //! guidance's and the flown atmosphere agree (the report's spherical Earth). The recorded
 //! `geodetic_alt_m` stays geodetic.
 //!
+//! ## What is supported
+//! An `EndoOnly` mission with an `OnPad(vertical_rise_s)` start at a site and inclination with a
+//! launch azimuth, a single-stage vehicle with exactly one liquid engine group (any `count`) and
+//! an aerodynamic table, US-76, an `EndoFour` or `EndoFive` target, and any of the path limits
+//! above; calm or a library wind pair. Gravity is inverse-square in the guidance and in the
+//! flight (`crate::run::fly` refuses J2 for these missions).
+//!
 //! ## What is not supported (a [`SetupError`] says so)
-//! Multi-stage vehicles, several engine groups, solid motors, boosters, jettisons (the endo
-//! solver's phases support known staging times, but the closed-loop bookkeeping of a staged
-//! endo vehicle is not built yet), non-US-76 atmospheres, starts other than `OnPad`, and
-//! targets other than `EndoFour`/`EndoFive`.
+//! - Multi-stage vehicles: the endo-only closed loop rebuilds one phase at the current mass every
+//!   cycle ([`EndoSetup::model`]). A staged vehicle through the atmosphere flies as a linked
+//!   mission, which models every stage up to the junction as a phase ([`super::linked`]).
+//! - Several engine groups, solid motors, strap-on boosters, timed jettisons, a stage without
+//!   aerodynamic data.
+//! - Atmospheres other than `Us76`, starts other than `OnPad`, a site and inclination without a
+//!   launch azimuth.
+//! - Targets other than `EndoFour` / `EndoFive` (a linked mission takes the §9 modes).
 
 use std::path::PathBuf;
 use std::sync::Arc;

@@ -1,14 +1,15 @@
 //! # Mission → linked endo/exo guidance problem (report §10, §12)
 //!
-//! A mission whose atmospheric phase ends before orbit (`phases.endo_exo_switch:
-//! AtStageBurnout(stage: K)`, an on-pad start) is flown from lift-off to orbit by two guidance
-//! phases of the one closed loop ([`crate::guidance::LinkedGuidance`]):
+//! A mission whose atmospheric phase ends at a stage burnout before orbit
+//! (`phases.endo_exo_switch: AtStageBurnout(stage: K)`, an `OnPad` start) is flown from lift-off
+//! to orbit by two guidance phases of the one closed loop
+//! ([`crate::guidance::linked::LinkedGuidance`]):
 //! - **before the junction τ₁** (the burnout of stage K): every cycle solves the §10 linked
 //!   problem from the current state, the endo part on [t, τ₁] in the launch plumbline frame
 //!   with every stage still to burn up to K as a phase of the endo model ([`LinkedSetup::model`]:
-//!   liquid engines at their prescribed throttle, solid motors along their thrust curves), the
-//!   exo part from τ₁ to insertion with the stages after K as burn arcs
-//!   ([`LinkedSetup::exo_arcs`]: the burnt-out stages' mass dropped as the first arc's
+//!   liquid engines at their prescribed throttle, solid motors along their thrust curves from
+//!   their time since ignition), the exo part from τ₁ to insertion with the stages after K as
+//!   burn arcs ([`LinkedSetup::exo_arcs`]: the burnt-out stage's mass dropped as the first arc's
 //!   jettison);
 //! - **after τ₁**: the exo guidance alone ([`LinkedSetup::exo_vehicle`], the stages after K,
 //!   in the simulator's ECI frame, [`eci_terminal`]).
@@ -19,16 +20,57 @@
 //! endo terminal set ([`endo_proxy_target`]); the linked problem then moves it onto the exo
 //! part's terminal conditions, which may be any target of `ascent-modes`.
 //!
-//! Stated assumptions:
-//! - τ₁ is the burnout of stage K; `AtAltitude` and `AtTime` junctions are refused (a
-//!   [`SetupError`] says so).
-//! - Every stage up to K burns liquid engines of one kind or solid motors only (not both), no
-//!   strap-on boosters, jettisons or coasts before τ₁; the stages after K satisfy the exo
-//!   guidance's conditions ([`super::exo_vehicle`]).
-//! - An upper stage without aerodynamic data flies without aerodynamic force in the endo
-//!   model, as in the simulator.
-//! - Altitude over the sphere through the launch site, US-76, inverse-square gravity in the
-//!   guidance and the simulator (as the endo missions, [`super::endo`]).
+//! The atmospheric part (launch frames, US-76, the told wind, the |qα| limit, the target energy
+//! of the cold start, the vertical rise) is built by the same code as an `EndoOnly` mission's
+//! ([`super::endo`]) with stage 0 as the vehicle phase.
+//!
+//! ## What is supported
+//! - **Junction**: `AtStageBurnout(stage: K)` with at least one stage after K (the
+//!   configuration layer allows K = 0 … stages − 2); τ₁ is the instant stage K's burn ends in
+//!   the guidance's model: liquid propellant / ṁ at the prescribed throttle, or the end of the
+//!   longest thrust curve of a solid stage, re-predicted every cycle from the current state.
+//! - **Start**: `OnPad(vertical_rise_s)` at a site and inclination with a launch azimuth
+//!   (§3.2 eq. (1)).
+//! - **Every stage** (each is a phase of the cold start's endo model): either exactly one liquid
+//!   engine group (any `count`) or solid motors only (any number of groups, each along its
+//!   `ThrustCurve`, not throttleable), and its aerodynamic table or none (no aerodynamic force,
+//!   as in the simulator).
+//! - **Stages after K** (the exo arcs, [`super::exo_vehicle_from`]): liquid engines, staging at
+//!   burnout, and a free coast with a zero minimum between two of them (§7.8 eq. (36)).
+//! - **Targets**: every target of the mission format whose radius (or semi-major axis), speed
+//!   and inclination at insertion the cold start can state as an endo terminal set
+//!   ([`endo_proxy_target`]): the §9 modes, `EndoFour` / `EndoFive` (as Mode 46 and general
+//!   element targeting in the exo part, [`super::terminal_conditions`]), and `Elements` with an
+//!   inclination and either a size or a radius and a speed.
+//! - **Path limits**: the |qα| limit of §4.7 in the endo model through τ₁
+//!   (`q_alpha_max_n_rad_m2`, or `q_alpha_max_with_winds_n_rad_m2` when a wind pair is flown);
+//!   the q ≤ q_max throttle feedback of eqs. (49)–(52) in every stage's throttle law, and the
+//!   eq. (42) axial-acceleration limit in stage 0's only. The simulator throttles liquid engines
+//!   only: a solid motor follows its curve whatever the law says.
+//! - **Winds**: a library pair, the guidance told its `guidance` profile (resampled every
+//!   [`super::endo::GUIDANCE_WIND_STEP_M`]), the vehicle flying its `actual` one (§12); the linked
+//!   phase does not correct the told profile by the sensed wind.
+//! - **Models**: altitude over the sphere through the launch site, US-76, inverse-square gravity
+//!   in the guidance and the simulator alike.
+//!
+//! ## What is not supported (a [`SetupError`] or a run error says so)
+//! - `AtAltitude` and `AtTime` junctions; a junction at the last stage.
+//! - Initial states other than `OnPad`; atmospheres other than `Us76`.
+//! - In any stage: strap-on boosters, timed jettisons, several liquid engine groups, liquid
+//!   engines and solid motors in one stage.
+//! - After K: solid motors, timed staging (`staging: AtTime`), fixed coasts and free coasts
+//!   with a minimum duration.
+//! - `Elements` targets without an inclination, or without a size or a radius and speed.
+//! - J2 gravity on a linked flight (`crate::run::fly` refuses the option: the guidance does not
+//!   model it).
+//!
+//! ## Stated, not checked
+//! - A coast after a stage up to K, and timed staging of a stage up to K, are not refused but
+//!   not modelled either: the guidance assumes each stage burns to its model burnout and stage
+//!   K + 1 ignites at τ₁.
+//! - After τ₁ the exo part flies the exo model (vacuum thrust, no drag, linear gravity per burn,
+//!   §7.3): where τ₁ still lies in the sensible atmosphere, that model error is what the closed
+//!   loop corrects every cycle.
 
 use ascent_endo::{EndoModel, ModelParams, PhaseParams, SolidGroup};
 use ascent_exo::ArcSpec;
@@ -227,7 +269,8 @@ pub fn linked_setup(
 }
 
 /// The insertion conditions of a mission in ECI, non-dimensional: those of the exo guidance
-/// after the junction (the simulator's frame, [`crate::guidance::LinkedGuidance::new`]).
+/// after the junction (the simulator's frame,
+/// [`crate::guidance::linked::LinkedGuidance::new`]).
 ///
 /// # Errors
 /// [`SetupError::Target`] for target conditions the modes crate rejects.
