@@ -19,7 +19,8 @@ commands:
   gen-winds    regenerate the committed KSC February wind-pair library (see --help)
   vv           V&V tables: `vv exo [--check] [--cases 1,9,17] [--no-closed-loop]`,
                `vv exo-robustness [--trials 1000] [--seed S] [--check]`, `vv endo [--check]`,
-               `vv endo-export`, `vv link [--check]` (see `vv --help`)
+               `vv endo-export`, `vv link [--check]`, `vv ascent [--check]`,
+               `vv ascent-export`, `vv ascent-fly` (see `vv --help`)
   bench        run the criterion benches of the workspace, or the one named (`bench NAME`)";
 
 fn main() -> anyhow::Result<()> {

@@ -1,6 +1,6 @@
 //! # One closed-loop guidance for every phase: the [`PhaseSolver`] seam and the [`ClosedLoop`] state machine
 //!
-//! A guidance phase (exo-atmospheric, endo-atmospheric, later the linked §10 problem) brings its
+//! A guidance phase (exo-atmospheric, endo-atmospheric, the linked §10 problem) brings its
 //! solver through the small seam [`PhaseSolver`]: build the cycle's problem from the navigation
 //! state, solve it cold, solve it warm from the last good solution, turn a solution into the
 //! [`Command`] the vehicle flies, and say how long the solution has to go. [`ClosedLoop`] is the

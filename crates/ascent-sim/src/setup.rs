@@ -66,7 +66,7 @@ pub type Terminal = Box<dyn TerminalConditions + Send + Sync>;
 pub enum SetupError {
     /// The mission flies through the atmosphere: it needs the endo guidance.
     #[error(
-        "{file}: {what} — this mission has an atmospheric phase, which needs the endo-atmospheric guidance; `plan`/`fly` handle exo-atmospheric missions (phases.endo_exo_switch: ExoOnly with an ECI or spherical initial state)"
+        "{file}: {what} — this mission has an atmospheric phase: the exo-atmospheric set-up takes only ExoOnly missions with an ECI or spherical initial state (`ascent plan`/`fly` send EndoOnly and linked missions to their own guidance)"
     )]
     NeedsEndoGuidance {
         /// Mission file.

@@ -23,8 +23,9 @@ use std::time::Instant;
 const PSF_DEG_PA_RAD: f64 = 47.880_26 * std::f64::consts::PI / 180.0;
 
 /// The flights: (case name, mission fixture, wind pair).
-const FLIGHTS: [(&str, &str, Option<usize>); 9] = [
+const FLIGHTS: [(&str, &str, Option<usize>); 10] = [
     ("RLV nominal (calm)", "rlv-nominal.ron", None),
+    ("RLV junction at t = 130 s (AtTime, calm)", "rlv-time-junction.ron", None),
     ("RLV wind pair 0", "rlv-mc.ron", Some(0)),
     ("RLV wind pair 1", "rlv-mc.ron", Some(1)),
     ("RLV wind pair 2", "rlv-mc.ron", Some(2)),
@@ -378,6 +379,14 @@ const DISCUSSION: &str = r#"
   the SRB thrust tails off to 0 N at τ₁, where the endo 1_b only balances aerodynamics, and the
   J-2X then thrusts along the primer. For the RLV the first stage burns at full thrust to τ₁
   and the jump is small.
+- **Time junction** (`rlv-time-junction.ron`, not a report case: §10 takes τ₁ at the end of
+  the first stage). With τ₁ = 130 s, 20.6 s before the RLV's first-stage burnout, the exo part
+  of every linked cycle starts with the rest of stage 0's burn, and the exo guidance takes
+  over at 130 s without a staging. The guidance is continuous there ("vs linked plan" ≈ 0);
+  the raw command changes by ≈ 1.2°, the endo attitude's allowance for the aerodynamic force
+  at 130 s, which the exo model (vacuum, §7) ignores. The closed loop delivers within a few
+  kilograms of the burnout junction: flying the last 20 s of the first stage with a model
+  that ignores the thin air there costs little.
 - **Yaw.** The report's Ares I yaw is "practically constant and only about 2.5 degrees
   different from the usual launch azimuth" (§12.2.2, Fig. 42); the column is the mean NED yaw
   over the first stage after 20 s minus asin(cos i / cos φ_c).

@@ -173,8 +173,8 @@ fn render(rec: &LinkRecord) -> String {
          excess Δm_f = linked − endo-only is what the exo model leaves out after τ₁: drag (q ≈ \
          10 Pa at 200 s, < 1 Pa from 230 s) and inverse-square gravity (its burns use linear \
          gravity, §7.3).\n\
-         - The report has no §10 table; its §12 full-ascent Monte Carlo needs the winged RLV and \
-         Ares I models, which the repository does not have yet.\n\n",
+         - The report has no §10 table; the §12 flights from the pad to orbit through staging \
+         (RLV, Ares I) are in `docs/vv/ascent.md` (`cargo xtask vv ascent`).\n\n",
     );
     md.push_str("| case | τ₁ (s) | method | converged | iterations | linked t_f (s) | linked m_f (kg) | endo-only t_f (s) | endo-only m_f (kg) | Δt_f (s) | Δm_f (kg) | costate gap at τ₁ | wall (ms) |\n");
     md.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");

@@ -1,9 +1,12 @@
 //! `ascent fly MISSION.ron [--json] [--out DIR] [--j2] [--hold S] [--wind-pair N
 //! [--wind-library FILE] [--perfect-wind] [--no-wind-estimate]] [--attitude LAW]
 //! [--max-failures N]`: the closed-loop flight of a mission ([`crate::run::fly`]: 100 Hz
-//! simulation, 1 Hz guidance): exo-atmospheric (report §11) or, for `EndoOnly` missions,
+//! simulation, 1 Hz guidance): exo-atmospheric (report §11); for `EndoOnly` missions,
 //! endo-atmospheric from the pad through the atmosphere and winds (§6.3; `--out` writes the
-//! Figs. 7–13 set). Output and exit codes as `ascent plan` ([`super::plan`]); exit
+//! Figs. 7–13 set); for linked missions, from the pad through staging to orbit (§10, §12: the
+//! phases, their cycles and the hand-over in the text and under `phases` in `--json`; `--hold`
+//! sets the exo phase's terminal hold). Output and exit codes as `ascent plan`
+//! ([`super::plan`]); exit
 //! [`super::plan::EXIT_RUN_FAILED`] when the vehicle does not reach insertion.
 
 use std::fmt::Write as _;
@@ -266,6 +269,13 @@ fn refuse_unused_options(
             ));
         }
         return Ok(());
+    }
+    if args.no_wind_estimate && !crate::setup::is_endo_mission(mission) {
+        return usage(format!(
+            "{}: --no-wind-estimate applies to endo-only missions; the linked guidance flies \
+             the told wind profile without an in-flight estimate",
+            args.mission.display()
+        ));
     }
     let has_pair = args.wind_pair.is_some()
         || matches!(mission.winds, crate::config::WindSelection::LibraryPair { .. });

@@ -69,11 +69,12 @@ pub enum Command {
     /// summary of each (a directory checks every `.ron` file below it).
     #[command(after_help = EXIT_CODES_HELP)]
     Check(check::CheckArgs),
-    /// Solve the open-loop optimal trajectory of a mission (exo- or endo-atmospheric).
+    /// Solve the open-loop optimal trajectory of a mission (exo-atmospheric, endo-atmospheric,
+    /// or linked from the pad to orbit) and fly it through the full dynamics to verify it.
     #[command(after_help = EXIT_CODES_HELP)]
     Plan(plan::PlanArgs),
-    /// Fly a mission in closed loop (100 Hz simulation, 1 Hz guidance; endo missions through
-    /// the atmosphere and winds).
+    /// Fly a mission in closed loop (100 Hz simulation, 1 Hz guidance; endo and linked
+    /// missions through the atmosphere and winds, linked ones through staging).
     #[command(after_help = EXIT_CODES_HELP)]
     Fly(fly::FlyArgs),
 }

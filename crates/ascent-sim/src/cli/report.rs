@@ -522,7 +522,13 @@ fn mission_sections(m: &MissionConfig) -> Vec<Section> {
             SwitchDto::AtTime { time_since_launch_s } => format!("at t = {time_since_launch_s} s"),
         },
     );
-    gd.row("link relaxation", m.phases.link_relaxation.to_string());
+    gd.row(
+        "link relaxation",
+        m.phases.link_relaxation.map_or_else(
+            || "Anderson acceleration (depth 4, ε = 0.4), §10 eq. (1)".to_string(),
+            |e| format!("ε = {e} (plain relaxation, §10 eq. (1))"),
+        ),
+    );
     gd.row(
         "last-stage propellant limit",
         if m.enforce_last_stage_propellant { "enforced" } else { "NOT enforced (exo V&V)" },

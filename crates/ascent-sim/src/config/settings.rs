@@ -342,7 +342,8 @@ pub enum SwitchDto {
 /// ```text
 /// endo_exo_switch: required (EndoOnly, ExoOnly, AtStageBurnout(stage: n), AtAltitude(altitude_m:
 ///                  20000 to 200000), AtTime(time_since_launch_s: 1 to 2000))
-/// link_relaxation: 0 < ε <= 1, default 1 (§10 eq. (1))
+/// link_relaxation: 0 < ε <= 1 (§10 eq. (1), the report's plain relaxation); default: Anderson
+///                  acceleration of depth 4 on ε = 0.4 (`ascent_link::LinkOptions::auto`)
 /// ```
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -359,8 +360,9 @@ pub struct PhasesDto {
 pub struct PhaseSettings {
     /// Endo/exo junction.
     pub endo_exo_switch: SwitchDto,
-    /// ε of §10 eq. (1).
-    pub link_relaxation: f64,
+    /// ε of §10 eq. (1) when given (the report's plain relaxation); `None`: the link crate's
+    /// accelerated default ([`ascent_link::LinkOptions::auto`]).
+    pub link_relaxation: Option<f64>,
 }
 
 /// Validates the phases block against the number of stages.
@@ -394,14 +396,17 @@ pub fn phases(
     let link_relaxation = match dto.link_relaxation {
         Some(e) => {
             if e.is_finite() && e > 0.0 && e <= 1.0 {
-                e
+                Some(e)
             } else {
                 return Err(src.invalid("phases.link_relaxation", e, "0 < x <= 1"));
             }
         }
         None => {
-            defaults.push("phases.link_relaxation = 1 (plain fixed point, §10)".into());
-            1.0
+            defaults.push(
+                "phases.link_relaxation: Anderson acceleration (depth 4, ε = 0.4) of §10 eq. (1)"
+                    .into(),
+            );
+            None
         }
     };
     Ok(PhaseSettings { endo_exo_switch: dto.endo_exo_switch, link_relaxation })

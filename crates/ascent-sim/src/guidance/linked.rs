@@ -277,7 +277,8 @@ impl PhaseSolver for LinkedPhase {
     ) -> Result<LinkedProblem, GuidanceFailure> {
         let nav = input.nav;
         let k = self.setup.junction_stage;
-        let (model, mut tau1_s) = self.setup.model(t_s, nav.mass_kg, input.status, k)?;
+        let (model, burnout_s) = self.setup.model(t_s, nav.mass_kg, input.status, k)?;
+        let mut tau1_s = self.setup.junction_time_s(burnout_s)?;
         if let Some(prev) = self.last_tau1_s
             && (prev - tau1_s).abs() < 1e-6
         {
@@ -286,7 +287,7 @@ impl PhaseSolver for LinkedPhase {
         self.last_tau1_s = Some(tau1_s);
         self.stage_spans = stage_spans(&model, t_s, nav.mass_kg, input.status.stage_index, tau1_s);
         let init = self.setup.endo.initial_state(t_s, &nav.r_eci_m, &nav.v_eci_m_s);
-        let arcs = self.setup.exo_arcs(&model, tau1_s);
+        let arcs = self.setup.exo_arcs(&model, tau1_s, burnout_s);
         Ok(LinkedProblem { model, init, tau1_s, arcs })
     }
 
@@ -364,6 +365,8 @@ pub struct LinkedGuidance {
     atmospheric: ClosedLoop<LinkedPhase>,
     exo: ClosedLoop<ExoPhase>,
     junction_stage: usize,
+    /// τ₁ of a time junction (the exo phase starts there without a staging).
+    junction_time_s: Option<f64>,
     last_command: Option<Command>,
     handover: Option<Handover>,
     first: Option<FirstLinkedSolution>,
@@ -399,8 +402,12 @@ impl LinkedGuidance {
     /// ([`crate::setup::linked::eci_terminal`]).
     pub fn new(setup: LinkedSetup, eci_terminal: Terminal, options: LinkedGuidanceOptions) -> Self {
         let k = setup.junction_stage;
+        let junction_time_s = match setup.junction {
+            crate::setup::linked::Junction::AtTime { time_s } => Some(time_s),
+            crate::setup::linked::Junction::AtStageBurnout => None,
+        };
         let exo_phase = ExoPhase::new(setup.exo_vehicle.clone(), eci_terminal, options.exo)
-            .with_stage_offset(k + 1);
+            .with_stage_offset(setup.exo_stage_offset());
         let exo = ClosedLoop::new(exo_phase, options.exo.policy());
         let policy = CyclePolicy {
             terminal_hold_s: options.junction_hold_s,
@@ -412,6 +419,7 @@ impl LinkedGuidance {
             atmospheric,
             exo,
             junction_stage: k,
+            junction_time_s,
             last_command: None,
             handover: None,
             first: None,
@@ -474,7 +482,8 @@ impl Guidance for LinkedGuidance {
         status: &VehicleStatus,
     ) -> Result<Command, GuidanceFailure> {
         let input = CycleInput { nav, status };
-        let exo_phase = status.stage_index > self.junction_stage;
+        let exo_phase = status.stage_index > self.junction_stage
+            || self.junction_time_s.is_some_and(|tau1| t_s >= tau1 - 1e-9);
         let cmd = if exo_phase {
             let cmd = self.exo.update(t_s, &input)?;
             if self.handover.is_none() {

@@ -56,7 +56,7 @@ pub(super) fn run_linked(
         });
     }
     let environment = endo_environment(&setup.endo);
-    let (mut sim, _) = sim_options(mission, options, SimTime::ZERO)?;
+    let (mut sim, period_s) = sim_options(mission, options, SimTime::ZERO)?;
     sim.hold_down = true;
     if let Some(stop) = stop_s.and_then(SimTime::from_seconds) {
         sim.time_limit = sim.time_limit.min(stop.max(SimTime::from_ticks(1)));
@@ -69,8 +69,17 @@ pub(super) fn run_linked(
     let spec = endo_flight_spec(mission, &environment, &setup.endo, sim);
     let mut guidance_options = LinkedGuidanceOptions::standard();
     guidance_options.attitude = options.endo_attitude;
+    guidance_options.exo.period_s = period_s;
+    if let Some(hold_s) = options.terminal_hold_s {
+        guidance_options.exo.terminal_hold_s = hold_s;
+    }
     if let Some(n) = options.endo_nodes {
         guidance_options.endo_intervals = n;
+    }
+    if let Some(epsilon) = mission.phases.link_relaxation {
+        // The report's plain relaxation of §10 eq. (1) with the mission's ε.
+        guidance_options.link.relaxation = epsilon;
+        guidance_options.link.anderson_depth = 0;
     }
     let n_stages = setup.stages.len();
     let junction_stage = setup.junction_stage;

@@ -61,3 +61,53 @@ fn ares_i_constraint_costs_a_little_mass() {
     assert!(penalty > 0.0 && penalty < 0.02, "penalty {penalty}");
     assert!(u.peaks.max_q_alpha_pa_rad > 5.0 * c.peaks.max_q_alpha_pa_rad);
 }
+
+/// The RLV with its junction at a fixed time 20 s before the first-stage burnout
+/// (`AtTime(time_since_launch_s: 130)`): the exo part starts with the rest of stage 0's burn,
+/// the exo guidance takes over at τ₁ without a staging, and the flight inserts with no failed
+/// cycle; the guidance is continuous across the hand-over (the first exo command is the
+/// direction the last linked plan had for that instant), the raw command changes by the
+/// endo attitude's allowance for the air the exo model ignores (≈ 1.2° at 130 s), and the
+/// delivered mass is within 0.5 % of the burnout junction's.
+#[test]
+fn rlv_flies_a_time_junction_inside_the_first_stage() {
+    use crate::config::settings::SwitchDto;
+    let nominal = mission("rlv-nominal.ron");
+    let mut m = nominal.clone();
+    m.phases.endo_exo_switch = SwitchDto::AtTime { time_since_launch_s: 130.0 };
+    let r = fly(&m, &FlyOptions::standard()).unwrap();
+    assert!(r.inserted && r.verdict.feasible(), "{:?} {:?}", r.outcome, r.verdict);
+    assert_eq!(r.guidance.n_failures, 0);
+    let e = &r.insertion_error;
+    assert!(e.dr_m.unwrap().abs() < 1.0 && e.dv_m_s.unwrap().abs() < 0.1, "{e:?}");
+    let l = r.linked.unwrap();
+    assert_eq!(l.junction_stage, 0);
+    assert!((l.junction_time_s - 130.0).abs() < 1e-9, "{l:?}");
+    assert!((l.handover_s.unwrap() - 130.0).abs() < 1e-6, "{l:?}");
+    assert!(l.handover_plan_continuity_rad.to_degrees() < 0.1, "{l:?}");
+    assert!(l.handover_attitude_jump_rad.to_degrees() < 2.0, "{l:?}");
+    let base = fly(&nominal, &FlyOptions::standard()).unwrap();
+    let rel = (r.final_mass_kg - base.final_mass_kg).abs() / base.final_mass_kg;
+    assert!(rel < 5e-3, "{} vs {}", r.final_mass_kg, base.final_mass_kg);
+}
+
+/// A time junction inside a solid stage (the Ares I SRB), or too close to a burnout, is refused
+/// with the reason; the burnout junction of the same vehicle is accepted.
+#[test]
+fn time_junctions_the_exo_arcs_cannot_fly_are_refused() {
+    use crate::config::settings::SwitchDto;
+    let mut m = mission("ares-i-nominal.ron");
+    m.phases.endo_exo_switch = SwitchDto::AtTime { time_since_launch_s: 100.0 };
+    let e = crate::setup::linked_setup(&m, None).unwrap_err().to_string();
+    assert!(e.contains("solid motors") && e.contains("AtTime"), "{e}");
+    let mut r = mission("rlv-nominal.ron");
+    r.phases.endo_exo_switch = SwitchDto::AtTime { time_since_launch_s: 148.0 };
+    let e = crate::setup::linked_setup(&r, None).unwrap_err().to_string();
+    assert!(e.contains("at least 5 s"), "{e}");
+    r.phases.endo_exo_switch = SwitchDto::AtTime { time_since_launch_s: 3.0 };
+    let e = crate::setup::linked_setup(&r, None).unwrap_err().to_string();
+    assert!(e.contains("vertical rise"), "{e}");
+    r.phases.endo_exo_switch = SwitchDto::AtTime { time_since_launch_s: 100.0 };
+    let s = crate::setup::linked_setup(&r, None).unwrap();
+    assert_eq!((s.junction_stage, s.exo_stage_offset()), (0, 0));
+}

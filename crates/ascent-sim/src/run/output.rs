@@ -368,7 +368,10 @@ fn plan_markers(arcs: &[PlanArc]) -> Vec<EventMarker> {
     for pair in arcs.windows(2) {
         let (a, b) = (&pair[0], &pair[1]);
         let t = b.start_time_s;
-        if let (ArcKind::Burn, Some(k)) = (a.kind, a.stage) {
+        // Two burns of one stage (a linked plan's time junction) meet without a cut-off.
+        if let (ArcKind::Burn, Some(k)) = (a.kind, a.stage)
+            && !(b.kind == ArcKind::Burn && b.stage == Some(k))
+        {
             out.push(EventMarker::new(t, format!("{} cut-off", stage_name(k)), MarkerKind::Stage));
         }
         match (a.kind, b.kind) {

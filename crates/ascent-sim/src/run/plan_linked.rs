@@ -161,7 +161,7 @@ pub(super) fn plan_linked(
         });
         arcs.push(PlanArc {
             kind: a.kind,
-            stage: stage.map(|s| s + k + 1),
+            stage: stage.map(|s| s + setup.exo_stage_offset()),
             start_time_s: tau1 + a.start_time_s,
             duration_s: a.duration_s,
             start_mass_kg: a.start_mass_kg,

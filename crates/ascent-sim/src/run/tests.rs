@@ -111,9 +111,10 @@ fn fly_rejects_bad_options_and_endo_missions() {
     let m = mission("exo/case-09.ron");
     let bad = FlyOptions { sample_period_s: 0.0, ..FlyOptions::standard() };
     assert!(matches!(fly(&m, &bad), Err(RunError::InvalidOption { .. })));
+    // A Monte Carlo mission draws its wind pair per run: a single plan needs a pair index.
     assert!(matches!(
         plan(&mission("ares-i-iss.ron"), &FlyOptions::standard()),
-        Err(RunError::Setup(_))
+        Err(RunError::Wind { .. })
     ));
 }
 

@@ -13,7 +13,8 @@
 //!   eq. (17), mission `constraints.axial_acceleration_max`), rebuilt at every cycle from the
 //!   current mass ([`EndoSetup::model`]) because the q feedback makes the flown mass differ
 //!   from the prescribed schedule;
-//! - the atmosphere (US-76), the Earth rate in the plumbline frame, the Q_α limit (§6.2 eq. (16)
+//! - the atmosphere ([`mission_atmosphere`]: US-76 or the isothermal exponential model, the
+//!   same in the guidance and the simulator), the Earth rate in the plumbline frame, the Q_α limit (§6.2 eq. (16)
 //!   without wind, §6.3 eq. (19) with wind: `q_alpha_max_n_rad_m2` /
 //!   `q_alpha_max_with_winds_n_rad_m2`), and the wind the guidance is **told** (the `guidance`
 //!   profile of the flown pair resampled every [`GUIDANCE_WIND_STEP_M`], or calm); the vehicle
@@ -41,7 +42,7 @@
 //! ## What is supported
 //! An `EndoOnly` mission with an `OnPad(vertical_rise_s)` start at a site and inclination with a
 //! launch azimuth, a single-stage vehicle with exactly one liquid engine group (any `count`) and
-//! an aerodynamic table, US-76, an `EndoFour` or `EndoFive` target, and any of the path limits
+//! an aerodynamic table, US-76 or the exponential atmosphere, an `EndoFour` or `EndoFive` target, and any of the path limits
 //! above; calm or a library wind pair. Gravity is inverse-square in the guidance and in the
 //! flight (`crate::run::fly` refuses J2 for these missions).
 //!
@@ -51,8 +52,7 @@
 //!   mission, which models every stage up to the junction as a phase ([`super::linked`]).
 //! - Several engine groups, solid motors, strap-on boosters, timed jettisons, a stage without
 //!   aerodynamic data.
-//! - Atmospheres other than `Us76`, starts other than `OnPad`, a site and inclination without a
-//!   launch azimuth.
+//! - Starts other than `OnPad`, a site and inclination without a launch azimuth.
 //! - Targets other than `EndoFour` / `EndoFive` (a linked mission takes the §9 modes).
 
 use std::path::PathBuf;

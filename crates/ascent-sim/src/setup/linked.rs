@@ -20,15 +20,22 @@
 //! endo terminal set ([`endo_proxy_target`]); the linked problem then moves it onto the exo
 //! part's terminal conditions, which may be any target of `ascent-modes`.
 //!
-//! The atmospheric part (launch frames, US-76, the told wind, the |qα| limit, the target energy
+//! The atmospheric part (launch frames, the atmosphere, the told wind, the |qα| limit, the target energy
 //! of the cold start, the vertical rise) is built by the same code as an `EndoOnly` mission's
 //! ([`super::endo`]) with stage 0 as the vehicle phase.
 //!
 //! ## What is supported
-//! - **Junction**: `AtStageBurnout(stage: K)` with at least one stage after K (the
-//!   configuration layer allows K = 0 … stages − 2); τ₁ is the instant stage K's burn ends in
-//!   the guidance's model: liquid propellant / ṁ at the prescribed throttle, or the end of the
-//!   longest thrust curve of a solid stage, re-predicted every cycle from the current state.
+//! - **Junction** ([`Junction`]): `AtStageBurnout(stage: K)` with at least one stage after K
+//!   (the configuration layer allows K = 0 … stages − 2); τ₁ is the instant stage K's burn
+//!   ends in the guidance's model: liquid propellant / ṁ at the prescribed throttle, or the end
+//!   of the longest thrust curve of a solid stage, re-predicted every cycle from the current
+//!   state. `AtTime(time_since_launch_s: T)`: τ₁ = T s of mission time (the simulator's clock,
+//!   0 at ignition on the pad), inside the burn of the stage K that the nominal timeline
+//!   (stage burn times at the prescribed throttle, staging at burnout) has burning at T; K must
+//!   burn liquid engines (the exo arcs are constant-thrust) and at least
+//!   [`MIN_EXO_BURN_AFTER_TIME_JUNCTION_S`] of its burn must be left at T. The exo part then
+//!   starts with the rest of stage K's burn, and the exo guidance takes over at T without a
+//!   staging.
 //! - **Start**: `OnPad(vertical_rise_s)` at a site and inclination with a launch azimuth
 //!   (§3.2 eq. (1)).
 //! - **Every stage** (each is a phase of the cold start's endo model): either exactly one liquid
@@ -50,12 +57,15 @@
 //! - **Winds**: a library pair, the guidance told its `guidance` profile (resampled every
 //!   [`super::endo::GUIDANCE_WIND_STEP_M`]), the vehicle flying its `actual` one (§12); the linked
 //!   phase does not correct the told profile by the sensed wind.
-//! - **Models**: altitude over the sphere through the launch site, US-76, inverse-square gravity
+//! - **Models**: altitude over the sphere through the launch site, the mission's atmosphere
+//!   (US-76 or the exponential one, [`super::endo::mission_atmosphere`]), inverse-square gravity
 //!   in the guidance and the simulator alike.
 //!
 //! ## What is not supported (a [`SetupError`] or a run error says so)
-//! - `AtAltitude` and `AtTime` junctions; a junction at the last stage.
-//! - Initial states other than `OnPad`; atmospheres other than `Us76`.
+//! - `AtAltitude` junctions; an `AtTime` junction in a solid stage or in the last
+//!   [`MIN_EXO_BURN_AFTER_TIME_JUNCTION_S`] of a stage's nominal burn; an `AtStageBurnout`
+//!   junction at the last stage.
+//! - Initial states other than `OnPad`.
 //! - In any stage: strap-on boosters, timed jettisons, several liquid engine groups, liquid
 //!   engines and solid motors in one stage.
 //! - After K: solid motors, timed staging (`staging: AtTime`), fixed coasts and free coasts
@@ -81,12 +91,29 @@ use ascent_modes::EciAxes;
 use super::endo::endo_setup_with;
 use super::{ExoVehicle, FlownWind, SetupError, Terminal, exo_vehicle_from, terminal_conditions};
 use crate::config::settings::SwitchDto;
-use crate::config::{MissionConfig, TargetSpec};
+use crate::config::{InitialState, MissionConfig, TargetSpec};
 use crate::flight::{FlightPhase, GuidanceFailure, QFeedback, ThrottleLaw, VehicleStatus};
 use crate::setup::EndoSetup;
 
 /// Burn remainders below this are a burnt-out stage, s.
 const MIN_REMAINING_S: f64 = 1e-3;
+
+/// Least burn of the junction stage left after an `AtTime` junction in the nominal timeline, s
+/// (the exo part needs a burn to steer; a dispersed flight keeps a margin).
+pub const MIN_EXO_BURN_AFTER_TIME_JUNCTION_S: f64 = 5.0;
+
+/// Where the junction τ₁ of a linked mission is (module doc, `phases.endo_exo_switch`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Junction {
+    /// τ₁ = the burnout of stage K; the exo part starts with stage K + 1's ignition.
+    AtStageBurnout,
+    /// τ₁ = a fixed mission time inside the liquid burn of stage K; the exo part starts with
+    /// the rest of that burn.
+    AtTime {
+        /// τ₁, s since ignition on the pad.
+        time_s: f64,
+    },
+}
 
 /// One stage as an endo phase template (module doc).
 #[derive(Debug, Clone)]
@@ -109,11 +136,14 @@ pub struct LinkedSetup {
     pub endo: EndoSetup,
     /// Every stage as an endo phase template.
     pub stages: Vec<StagePhase>,
-    /// K: the junction τ₁ is the burnout of this stage.
+    /// K: the stage that burns up to τ₁ (its burnout, or inside its burn for
+    /// [`Junction::AtTime`]).
     pub junction_stage: usize,
+    /// Where τ₁ is.
+    pub junction: Junction,
     /// The insertion conditions in the plumbline frame (the linked problem's exo part).
     pub link_terminal: Terminal,
-    /// The stages after K as exo arcs (index 0 is stage K + 1).
+    /// The stages of the exo part (index 0 is stage [`LinkedSetup::exo_stage_offset`]).
     pub exo_vehicle: ExoVehicle,
 }
 
@@ -122,6 +152,7 @@ impl std::fmt::Debug for LinkedSetup {
         f.debug_struct("LinkedSetup")
             .field("endo", &self.endo)
             .field("junction_stage", &self.junction_stage)
+            .field("junction", &self.junction)
             .field("exo_vehicle", &self.exo_vehicle)
             .finish_non_exhaustive()
     }
@@ -200,10 +231,42 @@ impl LinkedSetup {
         Ok((model, end_s))
     }
 
-    /// The exo arcs after τ₁ (`tau1_s`) of a linked problem whose endo model is `model`: the
-    /// stages after K, the mass the endo model carries at τ₁ above stage K + 1's ignition mass
-    /// dropped before the first arc (stage K's dry mass).
-    pub fn exo_arcs(&self, model: &EndoModel, tau1_s: f64) -> Vec<ArcSpec> {
+    /// The mission stage that is index 0 of [`Self::exo_vehicle`]: K + 1 after a burnout
+    /// junction, K after a time junction.
+    pub fn exo_stage_offset(&self) -> usize {
+        match self.junction {
+            Junction::AtStageBurnout => self.junction_stage + 1,
+            Junction::AtTime { .. } => self.junction_stage,
+        }
+    }
+
+    /// τ₁ of a cycle whose endo model predicts stage K's burnout at `burnout_s`, s.
+    ///
+    /// # Errors
+    /// [`GuidanceFailure::UnsupportedState`] when stage K burns out before a time junction.
+    pub fn junction_time_s(&self, burnout_s: f64) -> Result<f64, GuidanceFailure> {
+        match self.junction {
+            Junction::AtStageBurnout => Ok(burnout_s),
+            Junction::AtTime { time_s } if burnout_s > time_s + MIN_REMAINING_S => Ok(time_s),
+            Junction::AtTime { .. } => Err(GuidanceFailure::UnsupportedState {
+                quantity: "predicted burnout of the junction stage before the time junction, s",
+                value: burnout_s,
+            }),
+        }
+    }
+
+    /// The exo arcs after τ₁ (`tau1_s`) of a linked problem whose endo model is `model` and
+    /// predicts stage K's burnout at `burnout_s`: after a burnout junction the stages after K,
+    /// the mass the endo model carries at τ₁ above stage K + 1's ignition mass dropped before
+    /// the first arc (stage K's dry mass); after a time junction the rest of stage K's burn,
+    /// then the stages after it.
+    pub fn exo_arcs(&self, model: &EndoModel, tau1_s: f64, burnout_s: f64) -> Vec<ArcSpec> {
+        if let Junction::AtTime { .. } = self.junction {
+            return self.exo_vehicle.arcs_from(super::SequencePoint::Burning {
+                stage: 0,
+                remaining_s: (burnout_s - tau1_s).max(0.0),
+            });
+        }
         let mut arcs = self.exo_vehicle.arcs_from(super::SequencePoint::Burning {
             stage: 0,
             remaining_s: self.exo_vehicle.stages[0].burn_time_s,
@@ -235,23 +298,30 @@ pub fn linked_setup(
 ) -> Result<LinkedSetup, SetupError> {
     let file = mission.file.clone();
     let unsupported = |what: String| SetupError::EndoUnsupported { file: file.clone(), what };
-    let junction_stage = match mission.phases.endo_exo_switch {
-        SwitchDto::AtStageBurnout { stage } => stage,
+    let n = mission.model.stages().len();
+    let stages = (0..n).map(|k| stage_phase(mission, k)).collect::<Result<Vec<_>, _>>()?;
+    let (junction_stage, junction) = match mission.phases.endo_exo_switch {
+        SwitchDto::AtStageBurnout { stage } => {
+            if stage + 1 >= n {
+                return Err(unsupported(format!(
+                    "a junction at the burnout of stage {stage} of a {n}-stage vehicle (a \
+                     stage must follow it)"
+                )));
+            }
+            (stage, Junction::AtStageBurnout)
+        }
+        SwitchDto::AtTime { time_since_launch_s } => (
+            time_junction_stage(mission, &stages, time_since_launch_s)?,
+            Junction::AtTime { time_s: time_since_launch_s },
+        ),
         other => {
             return Err(unsupported(format!(
                 "phases.endo_exo_switch = {other:?} (the linked guidance takes its junction at \
-                 a stage burnout: AtStageBurnout(stage: n))"
+                 a stage burnout, AtStageBurnout(stage: n), or at a time inside a liquid \
+                 stage's burn, AtTime(time_since_launch_s: t))"
             )));
         }
     };
-    let n = mission.model.stages().len();
-    if junction_stage + 1 >= n {
-        return Err(unsupported(format!(
-            "a junction at the burnout of stage {junction_stage} of a {n}-stage vehicle (a \
-             stage must follow it)"
-        )));
-    }
-    let stages = (0..n).map(|k| stage_phase(mission, k)).collect::<Result<Vec<_>, _>>()?;
     let proxy =
         endo_proxy_target(&mission.target).ok_or_else(|| SetupError::UnsupportedTarget {
             file: file.clone(),
@@ -264,8 +334,58 @@ pub fn linked_setup(
         SetupError::Target { file: file.clone(), mode: mission.target.mode_name(), source }
     })?;
     let link_terminal = terminal_conditions(mission, &axes, &endo.scales)?;
-    let exo_vehicle = exo_vehicle_from(mission, junction_stage + 1)?;
-    Ok(LinkedSetup { endo, stages, junction_stage, link_terminal, exo_vehicle })
+    let offset = match junction {
+        Junction::AtStageBurnout => junction_stage + 1,
+        Junction::AtTime { .. } => junction_stage,
+    };
+    let exo_vehicle = exo_vehicle_from(mission, offset)?;
+    Ok(LinkedSetup { endo, stages, junction_stage, junction, link_terminal, exo_vehicle })
+}
+
+/// The stage burning at mission time `time_s` in the nominal timeline (stage 0 ignites at 0,
+/// each stage burns its `burn_time_s` and the next ignites at its burnout), checked for a
+/// time junction (module doc).
+fn time_junction_stage(
+    mission: &MissionConfig,
+    stages: &[StagePhase],
+    time_s: f64,
+) -> Result<usize, SetupError> {
+    let unsupported =
+        |what: String| SetupError::EndoUnsupported { file: mission.file.clone(), what };
+    let field = format!("phases.endo_exo_switch = AtTime(time_since_launch_s: {time_s})");
+    let InitialState::OnPad { vertical_rise_s } = mission.initial_state else {
+        return Err(unsupported(format!("{field} needs an OnPad start")));
+    };
+    if time_s <= vertical_rise_s + 1.0 {
+        return Err(unsupported(format!(
+            "{field}: the junction must come after the vertical rise of {vertical_rise_s} s \
+             and at least one guidance cycle"
+        )));
+    }
+    let mut burnout_s = 0.0;
+    for (k, s) in stages.iter().enumerate() {
+        burnout_s += s.burn_time_s;
+        if time_s < burnout_s {
+            if !s.params.solids.is_empty() {
+                return Err(unsupported(format!(
+                    "{field} falls in the burn of stage {k}, which burns solid motors (the exo \
+                     arcs after τ₁ are constant-thrust: take the junction at its burnout)"
+                )));
+            }
+            if burnout_s - time_s < MIN_EXO_BURN_AFTER_TIME_JUNCTION_S {
+                return Err(unsupported(format!(
+                    "{field} leaves {:.1} s of stage {k}'s nominal burn (ending at {burnout_s:.1} \
+                     s) to the exo part; at least {MIN_EXO_BURN_AFTER_TIME_JUNCTION_S} s, or \
+                     AtStageBurnout(stage: {k})",
+                    burnout_s - time_s
+                )));
+            }
+            return Ok(k);
+        }
+    }
+    Err(unsupported(format!(
+        "{field} is after the nominal burnout of the last stage at {burnout_s:.1} s"
+    )))
 }
 
 /// The insertion conditions of a mission in ECI, non-dimensional: those of the exo guidance
