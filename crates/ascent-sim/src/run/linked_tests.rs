@@ -111,3 +111,47 @@ fn time_junctions_the_exo_arcs_cannot_fly_are_refused() {
     let s = crate::setup::linked_setup(&r, None).unwrap();
     assert_eq!((s.junction_stage, s.exo_stage_offset()), (0, 0));
 }
+
+/// The RLV of `rlv-nominal.ron` to other terminal sets of `ascent-modes` after the link (§9):
+/// Mode 43 (a, e, i, insertion at perigee) into a slightly elliptic orbit, and general element
+/// targeting with the argument of perigee (a, e, i, Ω, ω; the insertion point free). Each
+/// inserts with no failed cycle and meets its own elements.
+#[test]
+fn rlv_links_to_other_terminal_sets() {
+    use crate::config::{ElementTargets, TargetSpec};
+    let r0 = ascent_models::earth::EQUATORIAL_RADIUS_M;
+    let base = mission("rlv-nominal.ron");
+    let i = 49.1_f64.to_radians();
+    let (rp, e) = (r0 + 200e3, 0.01);
+    let a = rp / (1.0 - e);
+    let mut mode43 = base.clone();
+    mode43.target =
+        TargetSpec::Mode43 { semi_major_axis_m: a, eccentricity: e, inclination_rad: i };
+    let mut elements = base.clone();
+    elements.target = TargetSpec::Elements(ElementTargets {
+        semi_major_axis_m: Some(a),
+        eccentricity: Some(e),
+        inclination_rad: Some(i),
+        raan_rad: Some((-107.5_f64).to_radians()),
+        arg_perigee_rad: Some(60.0_f64.to_radians()),
+        ..ElementTargets::default()
+    });
+    for m in [mode43, elements] {
+        let r = fly(&m, &FlyOptions::standard()).unwrap();
+        assert!(
+            r.inserted && r.verdict.feasible(),
+            "{}: {:?} {:?}",
+            m.target.mode_name(),
+            r.outcome,
+            r.verdict
+        );
+        assert_eq!(r.guidance.n_failures, 0, "{}", m.target.mode_name());
+        let err = &r.insertion_error;
+        assert!(err.da_m.unwrap().abs() < 5.0, "{}: {err:?}", m.target.mode_name());
+        assert!(err.de.unwrap().abs() < 1e-5, "{}: {err:?}", m.target.mode_name());
+        assert!(err.di_rad.unwrap().abs().to_degrees() < 1e-3, "{}: {err:?}", m.target.mode_name());
+        if let Some(dw) = err.dargp_rad {
+            assert!(dw.abs().to_degrees() < 0.05, "{err:?}");
+        }
+    }
+}
