@@ -13,7 +13,8 @@
 //! | [`guidance`] | the exo and endo phases of the closed loop, each an [`ascent_link::PhaseSolver`] flown by the library's one cycle policy [`ascent_link::ClosedLoop`] (terminal hold, early hold, last good solution, failure counting): exo ([`guidance::ExoPhase`]: the remaining burn/coast sequence from the vehicle's discrete state, primer-vector steering between cycles, exact ignition and cut-off scheduling) and endo ([`guidance::EndoPhase`]: vertical rise, cold then warm 1 Hz FD solves with mesh-shift retries, the sensed-wind estimate, node-attitude polyline, per-step throttle law, exact cut-off) |
 //! | [`run`] | `plan` (open loop) and `fly` (closed loop) as library calls shared by the CLI and `xtask`: one pipeline over every mission kind (exo only, endo only; a linked mission is refused by its set-up) |
 //! | [`output`] | CSV tables, self-contained SVG figures (no font dependency), JSON summaries |
-//! | [`cli`] | the `ascent` command line: `check`, `plan`, `fly` |
+//! | [`monte_carlo`] | Monte Carlo campaigns (§12): per-run draws from (seed, k), the dispersed vehicle, aerodynamics and atmosphere the guidance is not told, rayon runs, `runs.csv` and the Table 20 summary, shard merging |
+//! | [`cli`] | the `ascent` command line: `check`, `plan`, `fly`, `mc` |
 //!
 //! ## Assumptions
 //! Point-mass vehicle, perfect navigation, no actuator dynamics unless an
@@ -30,6 +31,7 @@ pub mod config;
 pub mod feasibility;
 pub mod flight;
 pub mod guidance;
+pub mod monte_carlo;
 pub mod output;
 pub mod run;
 pub mod setup;

@@ -26,6 +26,7 @@
 //!
 //! Errors are [`RunError`]s naming the mission file; nothing here panics on any mission.
 
+mod flown;
 mod fly;
 mod fly_endo;
 mod fly_linked;
@@ -45,6 +46,7 @@ mod tests;
 
 use std::path::PathBuf;
 
+pub use flown::{AtmosphereDispersion, FlownDispersions};
 pub use fly::{
     DEFAULT_CLI_MAX_WALL_S, DEFAULT_MAX_CONSECUTIVE_FAILURES, FlownArc, FlyOptions, FlyReport,
     LinkedPhases, PathLimits, last_solve_converged,
@@ -162,10 +164,34 @@ pub fn fly_with_wind(
     options: &FlyOptions,
     wind: Option<FlownWind>,
 ) -> Result<FlyReport, RunError> {
+    fly_dispersed(mission, options, wind, &FlownDispersions::NOMINAL)
+}
+
+/// [`fly_with_wind`] with the simulator flying the dispersed vehicle, aerodynamics and
+/// atmosphere of `flown` while the guidance keeps the mission's nominal models (§12: the
+/// Monte Carlo's dispersions are unknown to the guidance). [`FlownDispersions::NOMINAL`] is
+/// [`fly_with_wind`]. An exo-atmospheric mission accepts only the nominal set.
+///
+/// # Errors
+/// As [`fly`]; [`RunError::InvalidOption`] for dispersions of an exo-atmospheric mission or
+/// density-dispersion parameters out of range.
+pub fn fly_dispersed(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    wind: Option<FlownWind>,
+    flown: &FlownDispersions,
+) -> Result<FlyReport, RunError> {
     match mission_kind(mission) {
-        MissionKind::EndoOnly => fly_endo::fly_endo(mission, options, wind),
-        MissionKind::Linked => fly_linked::fly_linked(mission, options, wind),
+        MissionKind::EndoOnly => fly_endo::fly_endo(mission, options, wind, flown),
+        MissionKind::Linked => fly_linked::fly_linked(mission, options, wind, flown),
         MissionKind::ExoOnly => {
+            if !flown.is_nominal() {
+                return Err(RunError::InvalidOption {
+                    quantity: "flown dispersions of an exo-atmospheric mission",
+                    value: 1.0,
+                    allowed: "none (Monte Carlo flies endo and linked missions)",
+                });
+            }
             if wind.is_some() {
                 return Err(RunError::InvalidOption {
                     quantity: "wind pair of an exo-atmospheric mission (it flies in vacuum)",

@@ -1,7 +1,8 @@
 //! # The `ascent` command line (clap derive)
 //!
-//! One subcommand per file: `check` ([`check`]), `plan` (open-loop solution, [`plan`]) and
-//! `fly` (closed-loop simulation, [`fly`]). A further command adds one variant to [`Command`]
+//! One subcommand per file: `check` ([`check`]), `plan` (open-loop solution, [`plan`]),
+//! `fly` (closed-loop simulation, [`fly`]) and `mc` (Monte Carlo campaigns and the merge of
+//! their shards, [`mc`]). A further command adds one variant to [`Command`]
 //! and one arm to [`run`]. `plan` and `fly` take mission files loaded by [`crate::config`].
 //!
 //! Exit codes ([`EXIT_CODES_HELP`], printed by `ascent --help`): 0 success, 1 invalid input
@@ -11,6 +12,7 @@
 
 pub mod check;
 pub mod fly;
+pub mod mc;
 pub mod plan;
 pub mod report;
 mod verdict;
@@ -52,7 +54,8 @@ Exit codes:
     name = "ascent",
     version,
     about = "Closed-loop optimal ascent guidance of launch vehicles: check configuration \
-             files, plan open-loop optimal ascents, fly them in closed loop",
+             files, plan open-loop optimal ascents, fly them in closed loop, fly Monte Carlo \
+             campaigns",
     long_about = None,
     after_help = EXIT_CODES_HELP
 )]
@@ -76,6 +79,10 @@ pub enum Command {
     /// the atmosphere and winds).
     #[command(after_help = EXIT_CODES_HELP)]
     Fly(fly::FlyArgs),
+    /// Fly a Monte Carlo campaign of a mission with a `monte_carlo` block (dispersions and
+    /// random wind pairs unknown to the guidance, §12), or merge the shards of one.
+    #[command(after_help = EXIT_CODES_HELP)]
+    Mc(mc::McArgs),
 }
 
 /// Runs a parsed command line, printing to stdout/stderr; returns the process exit code.
@@ -84,6 +91,7 @@ pub fn run(cli: Cli) -> ExitCode {
         Command::Check(args) => ExitCode::from(check::run(&args)),
         Command::Plan(args) => ExitCode::from(plan::run(&args)),
         Command::Fly(args) => ExitCode::from(fly::run(&args)),
+        Command::Mc(args) => ExitCode::from(mc::run(&args)),
     }
 }
 
@@ -104,8 +112,12 @@ mod tests {
         let help = cmd.render_long_help().to_string();
         let names: Vec<&str> =
             cmd.get_subcommands().map(|c| c.get_name()).filter(|n| *n != "help").collect();
-        assert_eq!(names, ["check", "plan", "fly"]);
-        assert!(!help.contains("Monte Carlo") && !help.contains(" mc "), "{help}");
+        assert_eq!(names, ["check", "plan", "fly", "mc"]);
+        assert!(help.contains("Monte Carlo"), "{help}");
+        let mc = cmd.find_subcommand_mut("mc").expect("mc");
+        let sub: Vec<&str> =
+            mc.get_subcommands().map(|c| c.get_name()).filter(|n| *n != "help").collect();
+        assert_eq!(sub, ["merge"]);
         for line in [
             "Exit codes:",
             "0  success",

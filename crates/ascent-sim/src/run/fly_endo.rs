@@ -11,6 +11,7 @@ use std::time::Instant;
 use ascent_models::wind::WindPair;
 
 use super::RunError;
+use super::flown::FlownDispersions;
 use super::fly::{
     FlyOptions, FlyReport, PathLimits, flown_arcs, last_solve_converged, sim_options,
 };
@@ -91,6 +92,7 @@ pub(super) fn fly_endo(
     mission: &MissionConfig,
     options: &FlyOptions,
     wind: Option<FlownWind>,
+    flown: &FlownDispersions,
 ) -> Result<FlyReport, RunError> {
     options.validate()?;
     let wall = Instant::now();
@@ -105,7 +107,8 @@ pub(super) fn fly_endo(
             allowed: "false",
         });
     }
-    let environment = endo_environment(&setup);
+    let mut environment = endo_environment(&setup);
+    flown.apply_to(&mut environment, setup.atmosphere.clone())?;
     let (mut sim, _) = sim_options(mission, options, SimTime::ZERO)?;
     sim.hold_down = true;
     let limits = PathLimits {
@@ -113,7 +116,7 @@ pub(super) fn fly_endo(
         q_max_pa: setup.throttle_law.q_feedback.map(|q| q.q_max_pa),
         accel_max_m_s2: setup.throttle_law.accel_limit_m_s2,
     };
-    let spec = endo_flight_spec(mission, &environment, &setup, sim);
+    let spec = endo_flight_spec(flown.vehicle(&mission.model), &environment, &setup, sim);
     let standard = EndoGuidanceOptions::standard();
     let terminal_hold_s =
         options.terminal_hold_s.unwrap_or(crate::guidance::DEFAULT_ENDO_TERMINAL_HOLD_S);
@@ -175,15 +178,16 @@ pub(super) fn endo_environment(setup: &EndoSetup) -> Environment {
     environment
 }
 
-/// The flight of an endo mission from rest on the pad at lift-off.
+/// The flight of an endo mission from rest on the pad at lift-off, flying `vehicle` (the
+/// mission's `model`, or a dispersed one, [`super::FlownDispersions`]).
 pub(super) fn endo_flight_spec<'a>(
-    mission: &'a MissionConfig,
+    vehicle: &'a ascent_models::vehicle::Vehicle,
     environment: &'a Environment,
     setup: &EndoSetup,
     options: crate::flight::SimOptions,
 ) -> FlightSpec<'a> {
     FlightSpec {
-        vehicle: &mission.model,
+        vehicle,
         environment,
         initial: InitialState {
             time: SimTime::ZERO,

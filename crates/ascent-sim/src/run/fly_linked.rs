@@ -9,6 +9,7 @@
 use std::time::Instant;
 
 use super::RunError;
+use super::flown::FlownDispersions;
 use super::fly::{
     FlyOptions, FlyReport, LinkedPhases, PathLimits, flown_arcs, last_solve_converged, sim_options,
 };
@@ -32,7 +33,9 @@ pub(super) struct LinkedRun {
 }
 
 /// Flies a linked mission in closed loop (module doc) to insertion, or only to `stop_s`
-/// seconds after lift-off when given (the plan stops after the first linked cycle).
+/// seconds after lift-off when given (the plan stops after the first linked cycle). The
+/// simulator flies the vehicle, aerodynamics and atmosphere of `flown`; the guidance is set up
+/// from the mission's nominal models only (§12).
 ///
 /// # Errors
 /// As [`super::fly`].
@@ -41,6 +44,7 @@ pub(super) fn run_linked(
     options: &FlyOptions,
     wind: Option<FlownWind>,
     stop_s: Option<f64>,
+    flown: &FlownDispersions,
 ) -> Result<LinkedRun, RunError> {
     options.validate()?;
     let wind_pair = wind.as_ref().map(|w| w.index);
@@ -55,7 +59,8 @@ pub(super) fn run_linked(
             allowed: "false",
         });
     }
-    let environment = endo_environment(&setup.endo);
+    let mut environment = endo_environment(&setup.endo);
+    flown.apply_to(&mut environment, setup.endo.atmosphere.clone())?;
     let (mut sim, _) = sim_options(mission, options, SimTime::ZERO)?;
     sim.hold_down = true;
     if let Some(stop) = stop_s.and_then(SimTime::from_seconds) {
@@ -66,7 +71,7 @@ pub(super) fn run_linked(
         q_max_pa: setup.endo.throttle_law.q_feedback.map(|q| q.q_max_pa),
         accel_max_m_s2: setup.endo.throttle_law.accel_limit_m_s2,
     };
-    let spec = endo_flight_spec(mission, &environment, &setup.endo, sim);
+    let spec = endo_flight_spec(flown.vehicle(&mission.model), &environment, &setup.endo, sim);
     let mut guidance_options = LinkedGuidanceOptions::standard();
     guidance_options.attitude = options.endo_attitude;
     if let Some(n) = options.endo_nodes {
@@ -100,6 +105,7 @@ pub(super) fn fly_linked(
     mission: &MissionConfig,
     options: &FlyOptions,
     wind: Option<FlownWind>,
+    flown: &FlownDispersions,
 ) -> Result<FlyReport, RunError> {
     let wall = Instant::now();
     let LinkedRun {
@@ -110,7 +116,7 @@ pub(super) fn fly_linked(
         junction_stage,
         perfect_wind_knowledge,
         wind_pair,
-    } = run_linked(mission, options, wind, None)?;
+    } = run_linked(mission, options, wind, None, flown)?;
     let inserted = result.outcome == FlightOutcome::Inserted;
     let cycles = guidance.cycles();
     let last_solve_ok = last_solve_converged(&cycles);

@@ -133,7 +133,7 @@ pub fn plan_endo_with(
     sim.hold_down = true;
     let rise = SimTime::from_seconds(setup.vertical_rise_s).unwrap_or(SimTime::ZERO);
     sim.time_limit = rise.max(SimTime::from_ticks(1));
-    let spec = super::fly_endo::endo_flight_spec(mission, &environment, &setup, sim);
+    let spec = super::fly_endo::endo_flight_spec(&mission.model, &environment, &setup, sim);
     let mut vertical = VerticalRise { law: setup.throttle_law };
     let rise_result = simulate(&spec, &mut vertical)
         .map_err(|source| RunError::Flight { file: file.clone(), source })?;

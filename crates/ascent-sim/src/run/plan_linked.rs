@@ -117,7 +117,7 @@ pub(super) fn plan_linked(
     let period_s = 1.0 / mission.guidance.guidance_rate_hz;
     // The first guidance tick at or after the rise solves; stop before a second one matters.
     let stop_s = setup.endo.vertical_rise_s + 1.5 * period_s;
-    let run = run_linked(mission, options, wind, Some(stop_s))?;
+    let run = run_linked(mission, options, wind, Some(stop_s), &super::FlownDispersions::NOMINAL)?;
     let Some(first) = run.guidance.first_linked_solution() else {
         let why = run.result.failures.last().map_or_else(
             || format!("no linked cycle ran before t = {stop_s:.1} s ({})", run.result.outcome),
