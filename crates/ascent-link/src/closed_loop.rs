@@ -14,7 +14,9 @@
 //!    [`CyclePolicy::terminal_hold_s`] to go ([`PhaseSolver::time_to_go_s`]), or the terminal
 //!    phase has started, the last solution is flown to its cut-off without a solve
 //!    ([`CycleKind::Hold`]): as t_go → 0 the terminal conditions lose rank in the unknowns and a
-//!    re-solve amplifies state differences into steering and t_go changes, or fails;
+//!    re-solve amplifies state differences into steering and t_go changes, or fails. The phase
+//!    builds each hold cycle's command ([`PhaseSolver::hold_command`]) and may correct the
+//!    cut-off instant there from what it senses;
 //! 3. **solve**: warm from the last good solution, unless the last cycle failed and
 //!    [`CyclePolicy::warm_after_failure`] is off; a cold solve when there is no warm start or it
 //!    fails ([`CycleKind::Warm`], [`CycleKind::Cold`]); the phase checks the solution
@@ -200,6 +202,18 @@ pub trait PhaseSolver {
         hold: bool,
     ) -> Result<Command, GuidanceFailure>;
 
+    /// The command of a terminal-phase cycle (no solve): by default [`Self::command`] with
+    /// `hold = true`; a phase may refine it from the sensed state (the exo phase corrects
+    /// its cut-off instant from the sensed thrust acceleration).
+    fn hold_command(
+        &mut self,
+        solution: &Self::Solution,
+        t_s: f64,
+        _input: &Self::Input<'_>,
+    ) -> Result<Command, GuidanceFailure> {
+        self.command(solution, t_s, true)
+    }
+
     /// The solution's cut-off (insertion) time, s since lift-off.
     fn cutoff_s(&self, solution: &Self::Solution) -> f64;
 
@@ -314,7 +328,7 @@ impl<P: PhaseSolver> ClosedLoop<P> {
             && (self.in_terminal_phase || t_go < self.policy.terminal_hold_s)
         {
             self.in_terminal_phase = true;
-            return self.hold(t_s, CycleKind::Hold, 0, start);
+            return self.hold(t_s, input, CycleKind::Hold, 0, start);
         }
         match self.solve(t_s, input) {
             Ok((solution, kind, cmd)) => {
@@ -340,7 +354,7 @@ impl<P: PhaseSolver> ClosedLoop<P> {
                 {
                     // Lost convergence close to cut-off: the terminal phase starts now.
                     self.in_terminal_phase = true;
-                    return self.hold(t_s, CycleKind::EarlyHold, n_iterations, start);
+                    return self.hold(t_s, input, CycleKind::EarlyHold, n_iterations, start);
                 }
                 let cutoff_s = self.last.as_ref().map_or(f64::NAN, |s| self.phase.cutoff_s(s));
                 self.record(CycleRecord {
@@ -384,6 +398,7 @@ impl<P: PhaseSolver> ClosedLoop<P> {
     fn hold(
         &mut self,
         t_s: f64,
+        input: &P::Input<'_>,
         kind: CycleKind,
         n_iterations: usize,
         start: Instant,
@@ -394,8 +409,11 @@ impl<P: PhaseSolver> ClosedLoop<P> {
                 value: t_s,
             });
         };
-        let cmd = self.phase.command(prev, t_s, true);
-        let cutoff_s = self.phase.cutoff_s(prev);
+        let cmd = self.phase.hold_command(prev, t_s, input);
+        let cutoff_s = match &cmd {
+            Ok(Command { cutoff_at_s: Some(t), .. }) => *t,
+            _ => self.phase.cutoff_s(prev),
+        };
         self.record(CycleRecord {
             t_s,
             kind,

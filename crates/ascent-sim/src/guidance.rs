@@ -39,6 +39,18 @@
 //! inserts within 0.1 mm either way, case 39 within 6 cm. Default [`DEFAULT_TERMINAL_HOLD_S`]
 //! = 10 s, the value the exo crate's own closed-loop harness uses.
 //!
+//! In the hold the steering is open loop, but the **cut-off instant** is not: every hold cycle
+//! re-predicts it from the sensed state ([`ExoGuidanceOptions::sensed_cutoff`],
+//! [`sensed_cutoff_s`]): the thrust Δv sensed over the last cycle (the velocity change minus
+//! gravity) and the mass burnt give the effective exhaust speed v_e the vehicle actually has
+//! (rocket equation), and the time to go is the burn that delivers the velocity still
+//! missing to the planned cut-off velocity (rocket equation, t_go = (m/ṁ)(1 − e^(−Δv/v_e))).
+//! Without it the cut-off comes from the thrust and mass flow the guidance models, and a
+//! thrust dispersion it is not told of becomes a speed error at insertion (a 0.27 % J-2X
+//! thrust error over a 10 s hold at ≈ 40 m/s² is ≈ 1 m/s; the Ares I Monte Carlo,
+//! docs/monte-carlo.md). This is the velocity-to-go cut-off of explicit guidance (PEG's t_go
+//! from v_go and the sensed acceleration).
+//!
 //! Where the degeneration starts depends on the target: case 40 (Mode 46, γ* = −2°) lost
 //! convergence at t_go ≈ 11 s before the exo-speed changes of `ascent-exo` (LU steps, the ω of
 //! the arc in flight re-predicted by the warm start), and now loses it between t_go = 10 s and
@@ -82,6 +94,68 @@ pub const DEFAULT_TERMINAL_HOLD_S: f64 = ascent_exo::presets::CLOSED_LOOP_TERMIN
 /// terminal phase, s (module doc; the `ascent-exo` preset).
 pub const DEFAULT_TERMINAL_WINDOW_S: f64 = ascent_exo::presets::CLOSED_LOOP_TERMINAL_WINDOW_S;
 
+/// Largest change of the time to go a sensed cut-off may make, relative (0.2 = 20 %) or at
+/// least [`MAX_SENSED_CUTOFF_SHIFT_S`]; a larger one means the sensed data are not a burn in
+/// progress (a staging, an engine transient) and the held cut-off is kept.
+pub const MAX_SENSED_CUTOFF_SHIFT_REL: f64 = 0.2;
+
+/// See [`MAX_SENSED_CUTOFF_SHIFT_REL`], s.
+pub const MAX_SENSED_CUTOFF_SHIFT_S: f64 = 2.0;
+
+/// The held solution's final burn as the sensed cut-off needs it ([`sensed_cutoff_s`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeldPlan {
+    /// Planned velocity at the instant of the cycle, m/s (ECI).
+    pub v_now_m_s: Vector3<f64>,
+    /// Planned velocity at cut-off, m/s (ECI).
+    pub v_cutoff_m_s: Vector3<f64>,
+    /// The thrust Δv of the planned burn from now to cut-off, v_e ln(m(t)/m(t_c)), m/s.
+    pub delta_v_m_s: f64,
+    /// The planned cut-off, s since lift-off.
+    pub cutoff_s: f64,
+}
+
+/// The cut-off instant re-predicted from the sensed state (module doc, "Terminal phase"), s
+/// since lift-off, or `None` when the two navigation samples `prev`, `now` (0.1 to 5 s apart,
+/// burning in between) do not give a usable thrust acceleration and mass flow, or the result
+/// moves the held cut-off by more than the bounds above.
+///
+/// The thrust Δv sensed over the interval, |v₁ − v₀ − g(r̄)Δt| (inverse-square gravity of
+/// `mu` at the mean position), and the mass flow ṁ = (m₀ − m₁)/Δt give the effective exhaust
+/// speed v_e = Δv / ln(m₀/m₁) (the rocket equation, exact for a constant thrust). The velocity still
+/// missing, w = v*(t_c) − v₁ − g(r₁)(t_c − t₁), is scaled by the plan's own ratio of its
+/// burn's thrust Δv to its |w| (which accounts for the turning thrust and the gravity
+/// approximation, so that a vehicle on the plan keeps the planned cut-off); the burn that
+/// delivers that Δv lasts (m₁/ṁ)(1 − e^(−Δv/v_e)).
+pub fn sensed_cutoff_s(
+    prev: &NavState,
+    now: &NavState,
+    plan: &HeldPlan,
+    mu_m3_s2: f64,
+) -> Option<f64> {
+    let dt = now.t_s - prev.t_s;
+    if !(0.1..=5.0).contains(&dt) {
+        return None;
+    }
+    let gravity = |r: &Vector3<f64>| -mu_m3_s2 * r / r.norm().powi(3);
+    let mdot = (prev.mass_kg - now.mass_kg) / dt;
+    let r_mid = 0.5 * (prev.r_eci_m + now.r_eci_m);
+    let thrust_dv = (now.v_eci_m_s - prev.v_eci_m_s - gravity(&r_mid) * dt).norm();
+    if !(mdot > 0.0 && thrust_dv > 0.0) {
+        return None;
+    }
+    // The rocket equation over the sample interval (constant thrust and ṁ).
+    let ve = thrust_dv / (prev.mass_kg / now.mass_kg).ln();
+    let t_go_held = plan.cutoff_s - now.t_s;
+    let g_t_go = gravity(&now.r_eci_m) * t_go_held;
+    let w_plan = (plan.v_cutoff_m_s - plan.v_now_m_s - g_t_go).norm();
+    let w = (plan.v_cutoff_m_s - now.v_eci_m_s - g_t_go).norm();
+    let scale = if w_plan > 0.0 { plan.delta_v_m_s / w_plan } else { f64::NAN };
+    let t_go = now.mass_kg / mdot * (1.0 - (-scale * w / ve).exp());
+    let bound = (MAX_SENSED_CUTOFF_SHIFT_REL * t_go_held).max(MAX_SENSED_CUTOFF_SHIFT_S);
+    (t_go.is_finite() && t_go >= 0.0 && (t_go - t_go_held).abs() <= bound).then_some(now.t_s + t_go)
+}
+
 /// Sample spacing of a polyline direction law over a cycle that spans a staging, s.
 pub const POLYLINE_STEP_S: f64 = 0.05;
 
@@ -109,6 +183,10 @@ pub struct ExoGuidanceOptions {
     /// finite, > 0
     /// ```
     pub period_s: f64,
+    /// Re-predict the cut-off instant in every terminal-hold cycle from the sensed thrust
+    /// acceleration and mass flow (module doc, "Terminal phase"); off: the held solution's
+    /// cut-off.
+    pub sensed_cutoff: bool,
 }
 
 impl ExoGuidanceOptions {
@@ -120,6 +198,7 @@ impl ExoGuidanceOptions {
             terminal_hold_s: DEFAULT_TERMINAL_HOLD_S,
             terminal_window_s: DEFAULT_TERMINAL_WINDOW_S,
             period_s: 1.0,
+            sensed_cutoff: true,
         }
     }
 
@@ -175,6 +254,8 @@ pub struct ExoPhase {
     /// Simulator stage index of `vehicle.stages[0]` (0, or the first stage after the junction
     /// of a linked mission).
     stage_offset: usize,
+    /// The navigation state of the last cycle (the sensed acceleration of the terminal hold).
+    last_nav: Option<NavState>,
 }
 
 impl std::fmt::Debug for ExoPhase {
@@ -237,7 +318,14 @@ impl ExoGuidance {
 impl ExoPhase {
     /// The exo phase for `vehicle` and `terminal`.
     pub fn new(vehicle: ExoVehicle, terminal: Terminal, options: ExoGuidanceOptions) -> Self {
-        Self { vehicle, terminal, options, scales: Scales::earth(), stage_offset: 0 }
+        Self {
+            vehicle,
+            terminal,
+            options,
+            scales: Scales::earth(),
+            stage_offset: 0,
+            last_nav: None,
+        }
     }
 
     /// The same phase for a vehicle whose `stages[0]` is the simulator's stage `stage_offset`
@@ -421,6 +509,7 @@ impl PhaseSolver for ExoPhase {
     fn problem(&mut self, t_s: f64, input: &CycleInput<'_>) -> Result<ExoProblem, GuidanceFailure> {
         let point = self.point(t_s, input.status)?;
         let nav = input.nav;
+        self.last_nav = Some(*nav);
         self.vehicle
             .problem_from(nav.r_eci_m, nav.v_eci_m_s, nav.mass_kg, point)
             .map_err(exo_failure)
@@ -464,6 +553,39 @@ impl PhaseSolver for ExoPhase {
 
     fn command(&self, a: &Anchored, t_s: f64, _hold: bool) -> Result<Command, GuidanceFailure> {
         ExoPhase::command(self, a, t_s)
+    }
+
+    /// The held solution's command, its cut-off re-predicted from the sensed state
+    /// ([`ExoGuidanceOptions::sensed_cutoff`]).
+    fn hold_command(
+        &mut self,
+        a: &Anchored,
+        t_s: f64,
+        input: &CycleInput<'_>,
+    ) -> Result<Command, GuidanceFailure> {
+        let mut cmd = ExoPhase::command(self, a, t_s)?;
+        let burning = input.status.phase == FlightPhase::Burning && input.status.engine_on;
+        if self.options.sensed_cutoff
+            && burning
+            && let (Some(prev), Some(cut)) = (self.last_nav, cmd.cutoff_at_s)
+        {
+            let mu = self.scales.accel_m_s2() * self.scales.length_m().powi(2);
+            let at_cut = a.solution.state_at(cut - a.t0_s);
+            let at_now = a.solution.state_at(t_s - a.t0_s);
+            let stage = self.vehicle.stages.last();
+            let ve_model = stage.map_or(f64::NAN, |s| s.thrust_newton / s.mass_flow_kg_s);
+            let plan = HeldPlan {
+                v_now_m_s: at_now.v_m_s,
+                v_cutoff_m_s: at_cut.v_m_s,
+                delta_v_m_s: ve_model * (at_now.mass_kg / at_cut.mass_kg).ln(),
+                cutoff_s: cut,
+            };
+            if let Some(t) = sensed_cutoff_s(&prev, input.nav, &plan, mu) {
+                cmd = cmd.with_cutoff_at(t);
+            }
+        }
+        self.last_nav = Some(*input.nav);
+        Ok(cmd)
     }
 
     fn cutoff_s(&self, a: &Anchored) -> f64 {

@@ -56,3 +56,47 @@ fn commands_follow_the_solution_law_and_schedule_events() {
         assert!((got - want).norm() < DIRECTION_TOL, "{got} vs {want}");
     }
 }
+
+/// The sensed cut-off (module doc, "Terminal phase"): a vehicle on the held plan keeps the
+/// planned cut-off; one whose thrust is 1 % above the plan's reaches the missing velocity
+/// 1 % sooner; samples that are not a burn in progress leave the cut-off alone.
+#[test]
+fn the_sensed_cutoff_follows_the_sensed_thrust() {
+    use crate::flight::SimTime;
+    use nalgebra::Vector3;
+    // A straight burn far from gravity (μ = 0): F = 1e5 N, ṁ = 25 kg/s, v_e = 4000 m/s.
+    let (f, mdot, m0) = (1.0e5, 25.0, 1.0e4);
+    let ve = f / mdot;
+    let nav = |t: f64, thrust_factor: f64| {
+        let m = m0 - mdot * t;
+        let v = thrust_factor * ve * (m0 / m).ln();
+        NavState {
+            t_s: t,
+            time: SimTime::ZERO,
+            r_eci_m: Vector3::new(7.0e6, 0.0, 0.0),
+            v_eci_m_s: Vector3::new(0.0, v, 0.0),
+            mass_kg: m,
+        }
+    };
+    let cut = 20.0;
+    let v_at = |t: f64| ve * (m0 / (m0 - mdot * t)).ln();
+    let plan = HeldPlan {
+        v_now_m_s: Vector3::new(0.0, v_at(10.0), 0.0),
+        v_cutoff_m_s: Vector3::new(0.0, v_at(cut), 0.0),
+        delta_v_m_s: v_at(cut) - v_at(10.0),
+        cutoff_s: cut,
+    };
+    let on_plan = sensed_cutoff_s(&nav(9.0, 1.0), &nav(10.0, 1.0), &plan, 0.0).unwrap();
+    assert!((on_plan - cut).abs() < 1e-9, "{on_plan}");
+    // 1 % more thrust (the same ṁ: a higher v_e), and 1 % more speed already at t = 10 s.
+    let hot = sensed_cutoff_s(&nav(9.0, 1.01), &nav(10.0, 1.01), &plan, 0.0).unwrap();
+    assert!(hot < cut && hot > cut - 0.5, "{hot}");
+    let m_cut_hot = m0 - mdot * hot;
+    let v_cut_hot = nav(10.0, 1.01).v_eci_m_s.y + 1.01 * ve * ((m0 - mdot * 10.0) / m_cut_hot).ln();
+    assert!((v_cut_hot - v_at(cut)).abs() < 1e-6, "{v_cut_hot} vs {}", v_at(cut));
+    // No mass flow between the samples (a coast), or samples 10 s apart: no correction.
+    let mut coast = nav(10.0, 1.0);
+    coast.mass_kg = nav(9.0, 1.0).mass_kg;
+    assert!(sensed_cutoff_s(&nav(9.0, 1.0), &coast, &plan, 0.0).is_none());
+    assert!(sensed_cutoff_s(&nav(0.0, 1.0), &nav(10.0, 1.0), &plan, 0.0).is_none());
+}

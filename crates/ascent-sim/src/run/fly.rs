@@ -57,6 +57,10 @@ pub struct FlyOptions {
     /// Endo missions with winds: correct the told wind with the sensed one every cycle
     /// ([`crate::guidance::EndoGuidanceOptions::wind_estimate`]; default on).
     pub endo_wind_estimate: bool,
+    /// Exo guidance (exo missions, and the exo phase of linked ones): re-predict the cut-off
+    /// in the terminal hold from the sensed thrust acceleration
+    /// ([`crate::guidance::ExoGuidanceOptions::sensed_cutoff`]; default on).
+    pub exo_sensed_cutoff: bool,
     /// Endo missions: mesh intervals of the closed-loop solves (`None`: the mission's
     /// `guidance.nodes`).
     /// ```text
@@ -101,6 +105,7 @@ impl FlyOptions {
             perfect_wind_knowledge: false,
             endo_attitude: crate::guidance::DEFAULT_ENDO_ATTITUDE,
             endo_wind_estimate: true,
+            exo_sensed_cutoff: true,
             max_consecutive_failures: Some(DEFAULT_MAX_CONSECUTIVE_FAILURES),
             progress: false,
             max_wall_s: None,
@@ -350,6 +355,7 @@ pub(super) fn fly_exo(
             .terminal_hold_s
             .unwrap_or(crate::guidance::DEFAULT_TERMINAL_HOLD_S),
         period_s,
+        sensed_cutoff: options.exo_sensed_cutoff,
         ..ExoGuidanceOptions::standard()
     };
     let vehicle = setup.vehicle.clone();

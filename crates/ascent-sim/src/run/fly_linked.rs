@@ -75,6 +75,7 @@ pub(super) fn run_linked(
     let mut guidance_options = LinkedGuidanceOptions::standard();
     guidance_options.attitude = options.endo_attitude;
     guidance_options.exo.period_s = period_s;
+    guidance_options.exo.sensed_cutoff = options.exo_sensed_cutoff;
     if let Some(hold_s) = options.terminal_hold_s {
         guidance_options.exo.terminal_hold_s = hold_s;
     }

@@ -155,3 +155,34 @@ fn rlv_links_to_other_terminal_sets() {
         }
     }
 }
+
+/// A J-2X 0.5 % stronger than the guidance's model (≈ 2σ of Table 19): with the cut-off
+/// re-predicted from the sensed acceleration in the terminal hold the insertion speed stays on
+/// target; with the held cut-off the extra thrust over the 10 s hold becomes a speed error of
+/// the order of 1 m/s (the Ares I Monte Carlo's failure mode, docs/monte-carlo.md).
+#[test]
+fn the_sensed_cutoff_absorbs_a_thrust_dispersion_the_guidance_is_not_told() {
+    use crate::config::monte_carlo::{DispersionParameter, DispersionScale};
+    use crate::monte_carlo::{DrawnDispersion, dispersed_vehicle};
+    let m = mission("ares-i-nominal.ron");
+    let draws = [DrawnDispersion {
+        parameter: DispersionParameter::ThrustVac(1),
+        scale: DispersionScale::Relative,
+        delta: 0.005,
+    }];
+    let flown = FlownDispersions {
+        vehicle: Some(dispersed_vehicle(&m.model, &draws).unwrap()),
+        ..FlownDispersions::NOMINAL
+    };
+    let fly_with = |sensed| {
+        let options = FlyOptions { exo_sensed_cutoff: sensed, ..FlyOptions::standard() };
+        fly_dispersed(&m, &options, None, &flown).unwrap()
+    };
+    let sensed = fly_with(true);
+    assert!(sensed.inserted && sensed.verdict.feasible(), "{:?}", sensed.verdict);
+    let dv = sensed.insertion_error.dv_m_s.unwrap();
+    assert!(dv.abs() < 0.05, "sensed cut-off: ΔV {dv} m/s");
+    let held = fly_with(false);
+    let dv_held = held.insertion_error.dv_m_s.unwrap();
+    assert!(dv_held.abs() > 0.5, "held cut-off: ΔV {dv_held} m/s");
+}
