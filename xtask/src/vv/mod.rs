@@ -16,6 +16,7 @@ mod ascent;
 mod ascent_export;
 mod ascent_fly;
 pub mod bench;
+mod campaign;
 mod cases;
 mod closed_loop;
 mod crosscheck;
@@ -67,7 +68,10 @@ tables:
                   (docs/vv/link.md, docs/vv/link.json)
   ascent [--check]
                   the §12 nominal RLV and Ares I flights from the pad to orbit in closed
-                  loop, calm and through wind pairs (docs/vv/ascent.md, docs/vv/ascent.json)";
+                  loop, calm and through wind pairs (docs/vv/ascent.md, docs/vv/ascent.json)
+  ares1 [--check] the §12.2 Ares I Monte Carlo, 500 runs, beside Table 20 (docs/vv/ares1.md|json;
+                  --check re-flies the first 16 runs)
+  rlv [--check]   the §12.1 RLV Monte Carlo, 200 runs (docs/vv/rlv.md|json)";
 
 /// Dispatches `cargo xtask vv <table> …`.
 pub fn run(args: &[String]) -> anyhow::Result<()> {
@@ -80,6 +84,7 @@ pub fn run(args: &[String]) -> anyhow::Result<()> {
         Some("ascent-fly") => ascent_fly::run(&args[1..]),
         Some("link") => link::run(&args[1..]),
         Some("ascent") => ascent::run(&args[1..]),
+        Some(name @ ("ares1" | "rlv")) => campaign::run(name, &args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
             Ok(())
