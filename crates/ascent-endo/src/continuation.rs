@@ -210,15 +210,73 @@ pub fn solve_warm_with_state<TC: TerminalConditions + ?Sized>(
     opts: &NewtonOptions,
     state: &mut NewtonState,
 ) -> Result<Solution, EndoError> {
-    let mut sol = solve_warm_partial(model, initial, terminal, mesh, y, opts, state)?;
-    if model.epsilon() == 1.0 {
-        sol.complete_nodes(model);
-    } else {
-        let mut m = model.clone();
-        m.set_epsilon(1.0)?;
-        sol.complete_nodes(&m);
+    solve_warm_without_nodes(model, initial, terminal, mesh, y, opts, state)?.complete(model)
+}
+
+/// A converged warm solve without its node table ([`solve_warm_without_nodes`]): the unknowns
+/// Y and the counters. For a caller that solves many times and keeps only the last solution:
+/// the §10 fixed point of `ascent-link` needs only the final node's state of its intermediate
+/// endo solves, and the node table (M + 1 evaluations of the optimal control, each α root from
+/// its full bracket) costs about as much as one residual. [`Self::complete`] adds the table:
+/// the [`Solution`] that [`solve_warm_with_state`] returns, bit for bit.
+#[derive(Debug, Clone)]
+pub struct SolutionWithoutNodes(Solution);
+
+impl SolutionWithoutNodes {
+    /// The unknown vector Y (nd).
+    pub fn unknowns_nd(&self) -> &[f64] {
+        self.0.unknowns_nd()
     }
-    Ok(sol)
+
+    /// Counters of the solve.
+    pub fn counters(&self) -> &SolveCounters {
+        &self.0.counters
+    }
+
+    /// Position (m) and inertial velocity (m/s) at the last node, as the node table gives
+    /// them (`model`: the model of the solve).
+    pub fn final_position_velocity(&self, model: &EndoModel) -> (Vector3<f64>, Vector3<f64>) {
+        let sc = model.scales();
+        let y = &self.0.y;
+        let k = y.len() - NY;
+        (
+            Vector3::new(y[k], y[k + 1], y[k + 2]) * sc.length_m(),
+            Vector3::new(y[k + 3], y[k + 4], y[k + 5]) * sc.speed_m_s(),
+        )
+    }
+
+    /// The solution with its node table, filled at ε = 1 whatever `model`'s ε (`model`: the
+    /// model of the solve).
+    ///
+    /// # Errors
+    /// As [`EndoModel::set_epsilon`] (never for a model whose ε is 1).
+    pub fn complete(self, model: &EndoModel) -> Result<Solution, EndoError> {
+        let mut sol = self.0;
+        if model.epsilon() == 1.0 {
+            sol.complete_nodes(model);
+        } else {
+            let mut m = model.clone();
+            m.set_epsilon(1.0)?;
+            sol.complete_nodes(&m);
+        }
+        Ok(sol)
+    }
+}
+
+/// [`solve_warm_with_state`] without the node table ([`SolutionWithoutNodes`]).
+///
+/// # Errors
+/// As [`solve_warm_with_state`].
+pub fn solve_warm_without_nodes<TC: TerminalConditions + ?Sized>(
+    model: &EndoModel,
+    initial: &InitialState,
+    terminal: &TC,
+    mesh: Mesh,
+    y: Vec<f64>,
+    opts: &NewtonOptions,
+    state: &mut NewtonState,
+) -> Result<SolutionWithoutNodes, EndoError> {
+    solve_warm_partial(model, initial, terminal, mesh, y, opts, state).map(SolutionWithoutNodes)
 }
 
 /// [`solve_warm_with_state`] without the node table ([`Solution::from_y_partial`]): for the

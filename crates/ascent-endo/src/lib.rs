@@ -153,8 +153,8 @@ pub mod transcription;
 
 pub use accuracy::{Extrapolated, richardson, solve_extrapolated};
 pub use continuation::{
-    ContinuationOptions, InitialState, VacuumGuess, linear_guess, solve_warm,
-    solve_warm_with_state, solve_with_continuation,
+    ContinuationOptions, InitialState, SolutionWithoutNodes, VacuumGuess, linear_guess, solve_warm,
+    solve_warm_with_state, solve_warm_without_nodes, solve_with_continuation,
 };
 pub use control::{AlphaStatus, Control, QRate, max_q_throttle, q_rate};
 pub use dynamics::{

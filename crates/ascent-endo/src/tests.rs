@@ -505,6 +505,37 @@ fn x33_warm_start_next_cycle() {
     assert!(ang < 0.02, "command moved by {ang} rad");
 }
 
+/// A warm solve without its node table gives the final state the node table gives, bit for
+/// bit (what `ascent-link`'s fixed point reads from its intermediate endo solves).
+#[test]
+fn warm_solve_without_nodes_has_the_node_tables_final_state() {
+    let model = x33_model(Some(Q_ALPHA_LIMIT), Some(ACCEL_LIMIT));
+    let (_, _, north) = ksc();
+    let tc = FourConstraint::new(r_star(), TARGET_INC_RAD, 0.0, north).unwrap();
+    let sol = x33_fixed(336.0, 40, JacobianMethod::ForwardAd);
+    let n1 = sol.nodes[1];
+    let next = crate::continuation::InitialState {
+        time_s: n1.time_s,
+        position_m: n1.position_m,
+        velocity_m_s: n1.velocity_m_s,
+    };
+    let (mesh, y) = sol.remesh(&model, next.time_s, 336.0, 40).unwrap();
+    let opts = NewtonOptions::auto();
+    let mut state = crate::NewtonState::new(opts.linear);
+    let partial =
+        crate::solve_warm_without_nodes(&model, &next, &tc, mesh, y, &opts, &mut state).unwrap();
+    let (r_m, v_m_s) = partial.final_position_velocity(&model);
+    let y_nd = partial.unknowns_nd().to_vec();
+    let newton_iterations = partial.counters().newton_iterations;
+    let full = partial.complete(&model).unwrap();
+    let last = full.nodes.last().unwrap();
+    assert_eq!(full.nodes.len(), 41);
+    assert_eq!((r_m, v_m_s), (last.position_m, last.velocity_m_s));
+    assert_eq!(full.unknowns_nd(), y_nd.as_slice());
+    assert_eq!(full.counters.newton_iterations, newton_iterations);
+    assert!(newton_iterations >= 1);
+}
+
 /// A chain of warm guidance cycles (X-33 example, 30 nodes, every 10 s from 5 s to 205 s,
 /// each from the previous solution's state 10 s later): carrying the LU factors from cycle to
 /// cycle (chord steps, `crate::newton`) gives the same t_f and final state as solving every

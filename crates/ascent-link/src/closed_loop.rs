@@ -297,6 +297,14 @@ impl<P: PhaseSolver> ClosedLoop<P> {
         self.last.as_ref()
     }
 
+    /// Replaces the last good solution, the next cycle's warm start (`None`: the next cycle
+    /// solves cold), and returns the one it held: e.g. to run the same cycle again from the same
+    /// warm start (the criterion bench of `ascent-sim`'s linked cycle). Nothing else of the
+    /// state machine changes (the records, the counters, the terminal phase).
+    pub fn replace_last_solution(&mut self, solution: Option<P::Solution>) -> Option<P::Solution> {
+        std::mem::replace(&mut self.last, solution)
+    }
+
     /// Whether the terminal phase has started.
     pub fn in_terminal_phase(&self) -> bool {
         self.in_terminal_phase

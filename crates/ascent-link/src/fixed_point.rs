@@ -16,7 +16,10 @@
 //! start trajectory sampled on the [t₀, τ₁] mesh with its costate scaled to |p̂_V|, or — from
 //! a junction-state guess alone — by density continuation; later ones warm from the previous
 //! endo solution with its LU factors (chord steps), the exo solves warm from the previous exo
-//! solution.
+//! solution. The warm endo solves leave out their node table
+//! ([`ascent_endo::solve_warm_without_nodes`]): x̃(τ₁) comes from the unknowns, and only the
+//! returned solution's table is filled (the same solution bit for bit, M + 1 optimal-control
+//! evaluations fewer in each iteration but the last).
 //!
 //! Assumptions (stated, not checked): after τ₁ the vehicle flies in vacuum (the exo model: no
 //! drag, vacuum thrust, linear gravity per burn, §7.3), so τ₁ should lie where the atmosphere
@@ -27,8 +30,9 @@
 use crate::error::LinkError;
 use crate::junction::JunctionCostate;
 use ascent_endo::{
-    ContinuationOptions, EndoModel, InitialState, Mesh, NewtonOptions, NewtonState, Solution,
-    VacuumGuess, linear_guess, solve_warm_with_state, solve_with_continuation,
+    ContinuationOptions, EndoError, EndoModel, InitialState, Mesh, NewtonOptions, NewtonState,
+    Solution, SolutionWithoutNodes, VacuumGuess, linear_guess, solve_warm_without_nodes,
+    solve_with_continuation,
 };
 use ascent_exo::{ArcSpec, ExoProblem, ExoSolution, SolverOptions};
 use ascent_modes::TerminalConditions;
@@ -224,13 +228,14 @@ pub fn link(
         let (p_r, p_v) = exo.initial_costate_nd();
         // Step 3: endo on [t₀, τ₁] with p(τ₁) = p̂.
         let junction = JunctionCostate { p_r, p_v };
+        // The warm solves leave out the node table: only the last iteration's is kept.
         let endo = match y.take() {
             Some(mut y0) => {
                 if k == 0 {
                     let s = p_v.norm() / final_p_v(&y0).norm();
                     scale_costate(&mut y0, s);
                 }
-                solve_warm_with_state(
+                solve_warm_without_nodes(
                     model,
                     initial,
                     &junction,
@@ -239,6 +244,7 @@ pub fn link(
                     &opts.endo_newton,
                     &mut newton_state,
                 )
+                .map(EndoIterate::Warm)
             }
             None => {
                 let guess = VacuumGuess { final_position_m: r, final_velocity_m_s: v, p_r, p_v };
@@ -246,13 +252,11 @@ pub fn link(
                 let mut c = ContinuationOptions::auto();
                 c.newton = opts.endo_newton;
                 solve_with_continuation(model, initial, &junction, mesh.clone(), y0, &c)
+                    .map(EndoIterate::Full)
             }
         }
         .map_err(|source| LinkError::Endo { iteration: k, source })?;
-        let (r_new, v_new) = match endo.nodes.last() {
-            Some(end) => (end.position_m, end.velocity_m_s),
-            None => return Err(LinkError::ShortGuess { nodes: 0 }),
-        };
+        let (r_new, v_new) = endo.final_position_velocity(model)?;
         let dr = (r_new - r).norm();
         let dv = (v_new - v).norm();
         history.push(LinkIterate {
@@ -260,7 +264,7 @@ pub fn link(
             position_change_m: dr,
             velocity_change_m_s: dv,
             exo_iterations: exo.stats().n_iterations,
-            endo_iterations: endo.counters.newton_iterations,
+            endo_iterations: endo.newton_iterations(),
             final_time_s: tau1 + exo.final_time_s(),
             final_mass_kg: exo.final_mass_kg(),
         });
@@ -270,6 +274,9 @@ pub fn link(
         if converged || k + 1 == opts.max_iterations {
             let termination =
                 if converged { LinkTermination::Converged } else { LinkTermination::MaxIterations };
+            let endo = endo
+                .into_solution(model)
+                .map_err(|source| LinkError::Endo { iteration: k, source })?;
             return Ok(LinkedSolution { endo, exo, junction_time_s: tau1, history, termination });
         }
         // Eq. (1), or its Anderson-accelerated form on the nd junction state.
@@ -286,6 +293,50 @@ pub fn link(
         value: opts.max_iterations as f64,
         allowed: ">= 1",
     })
+}
+
+/// One iteration's endo solution: a warm solve without its node table, or the continuation's
+/// full solution (module doc).
+enum EndoIterate {
+    Warm(SolutionWithoutNodes),
+    Full(Solution),
+}
+
+impl EndoIterate {
+    fn unknowns_nd(&self) -> &[f64] {
+        match self {
+            Self::Warm(s) => s.unknowns_nd(),
+            Self::Full(s) => s.unknowns_nd(),
+        }
+    }
+
+    fn newton_iterations(&self) -> usize {
+        match self {
+            Self::Warm(s) => s.counters().newton_iterations,
+            Self::Full(s) => s.counters.newton_iterations,
+        }
+    }
+
+    /// x̃(τ₁): position (m) and velocity (m/s) at the last node.
+    fn final_position_velocity(
+        &self,
+        model: &EndoModel,
+    ) -> Result<(Vector3<f64>, Vector3<f64>), LinkError> {
+        match self {
+            Self::Warm(s) => Ok(s.final_position_velocity(model)),
+            Self::Full(s) => match s.nodes.last() {
+                Some(end) => Ok((end.position_m, end.velocity_m_s)),
+                None => Err(LinkError::ShortGuess { nodes: 0 }),
+            },
+        }
+    }
+
+    fn into_solution(self, model: &EndoModel) -> Result<Solution, EndoError> {
+        match self {
+            Self::Warm(s) => s.complete(model),
+            Self::Full(s) => Ok(s),
+        }
+    }
 }
 
 fn check_options(opts: &LinkOptions) -> Result<(), LinkError> {

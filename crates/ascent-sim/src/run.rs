@@ -13,7 +13,10 @@
 //!   ([`crate::guidance::ExoGuidance`]: inverse-square gravity, J2 optional,
 //!   [`FlyOptions::j2`], §11; [`crate::guidance::EndoGuidance`]: lift-off, vertical rise, US-76,
 //!   winds, §6.3); insertion accuracy against the target, final mass, coast and burn durations
-//!   actually flown, guidance cycles and failures, the recorded trajectory ([`FlyReport`]).
+//!   actually flown, guidance cycles and failures, the recorded trajectory ([`FlyReport`]);
+//! - [`linked_cycle_state`]: a linked mission's closed loop flown up to one guidance cycle and
+//!   stopped before it ([`LinkedCycleState`]), to run that cycle on its own (the criterion
+//!   bench `benches/linked_cycle.rs`).
 //!
 //! A linked mission (an atmospheric phase that ends before orbit, §10) is refused by its
 //! set-up with [`crate::setup::SetupError::NeedsEndoGuidance`]. The reports convert into the
@@ -46,6 +49,7 @@ pub use fly::{
     LinkedPhases, PathLimits, last_solve_converged,
 };
 pub use fly_endo::resolve_wind;
+pub use fly_linked::{LinkedCycleState, linked_cycle_state};
 pub use insertion::{Insertion, InsertionErrors, insertion_errors};
 pub use output::{
     FIGURE_FILE, FigureSet, GEODETIC_ALT_M, RunFigures, TRAJECTORY_FILE, write_outputs,

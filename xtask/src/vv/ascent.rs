@@ -176,17 +176,18 @@ fn target_miss(f: &AscentFlight) -> Option<String> {
     if f.failed_cycles > 0 {
         m.push(format!("{} failed cycles", f.failed_cycles));
     }
-    // NaN compares false: a missing error is a miss.
-    if !(f.dr_m < 1.0) {
+    // A missing (NaN) error is a miss.
+    let within = |x: f64, limit: f64| x.partial_cmp(&limit) == Some(std::cmp::Ordering::Less);
+    if !within(f.dr_m, 1.0) {
         m.push(format!("|Δr| {:.3} m", f.dr_m));
     }
-    if !(f.dv_m_s < 0.1) {
+    if !within(f.dv_m_s, 0.1) {
         m.push(format!("|ΔV| {:.4} m/s", f.dv_m_s));
     }
-    if !(f.dfpa_deg < 0.01) {
+    if !within(f.dfpa_deg, 0.01) {
         m.push(format!("|Δγ| {:.5}°", f.dfpa_deg));
     }
-    if !(f.di_deg < 1e-3) {
+    if !within(f.di_deg, 1e-3) {
         m.push(format!("|Δi| {:.2e}°", f.di_deg));
     }
     if let Some(limit) = f.q_alpha_limit_psf_deg
@@ -363,11 +364,13 @@ const DISCUSSION: &str = r#"
   Ares I SRB trace starts at 0 N); the collocation lets it sink from ignition, which costs a
   little propellant: part of why the closed-loop Ares I m_f can exceed the collocation
   optimum by ≈ 14 kg.
-- **Wall times** are of this 2-core machine, release build, one thread; the whole Ares I flight
-  (≈ 0.6 s) against the issue's 1.5 s target, the warm linked cycle (median column) against
-  2 ms. They are informative only: `--check` never compares times. The warm linked cycle
-  misses the 2 ms target (median 2.6–3.1 ms calm, 4.2–4.7 ms with a wind, where the endo
-  part uses the FD Jacobian of the endo presets); a criterion bench of it is not written yet.
+- **Wall times** are of this 2-core machine, one thread, in the build `cargo xtask` runs (the
+  dev profile: opt-level 2, no LTO); the whole Ares I flight (≈ 0.6 s) against the issue's
+  1.5 s target, the warm linked cycle (median column) against 2 ms. They are informative
+  only: `--check` never compares times. The warm linked cycle misses the 2 ms target here
+  (median 2.6–3.1 ms calm, 4.2–4.7 ms with a wind, where the endo part uses the FD Jacobian
+  of the endo presets); the criterion bench `linked_cycle` (`docs/benchmarks.md`: bench
+  profile, instruction counts, where the time goes) times single cycles of these flights.
 - **Hand-over.** The exo guidance starts cold at its first cycle after staging, from the
   state there; it finds the extremal the linked exo part planned: "vs linked plan" is the
   angle between its first command and the direction the last linked solution planned for

@@ -81,8 +81,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn finds_the_exo_guidance_cycle_bench() {
+    fn finds_the_exo_guidance_cycle_and_linked_cycle_benches() {
         let b = find_benches(&crate::vv::workspace_root()).unwrap();
         assert!(b.contains(&("ascent-exo".to_string(), "guidance_cycle".to_string())), "{b:?}");
+        assert!(b.contains(&("ascent-sim".to_string(), "linked_cycle".to_string())), "{b:?}");
     }
 }

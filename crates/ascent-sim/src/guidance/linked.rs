@@ -407,6 +407,17 @@ impl LinkedGuidance {
         self.atmospheric.last_solution()
     }
 
+    /// Replaces the last good linked solution, the next atmospheric cycle's warm start
+    /// (`None`: the next cycle starts cold), and returns the one it held
+    /// ([`ClosedLoop::replace_last_solution`]): e.g. to time the same cycle repeatedly from the
+    /// state of [`crate::run::linked_cycle_state`] (`benches/linked_cycle.rs`).
+    pub fn replace_last_linked_solution(
+        &mut self,
+        solution: Option<LinkedSolution>,
+    ) -> Option<LinkedSolution> {
+        self.atmospheric.replace_last_solution(solution)
+    }
+
     /// Final mass of the first linked solution (the open-loop optimum from the state after
     /// the vertical rise), kg.
     pub fn first_linked_final_mass_kg(&self) -> Option<f64> {

@@ -4,7 +4,8 @@
 //! 100 Hz RK4 through US-76 with the vehicle's aerodynamics and, optionally, the `actual`
 //! profile of a wind pair whose `guidance` profile the guidance is told. Altitude over the
 //! launch-site sphere and inverse-square gravity, as the guidance models them
-//! ([`crate::setup::linked`]).
+//! ([`crate::setup::linked`]). [`linked_cycle_state`] flies the same flight up to one guidance
+//! cycle and stops before it.
 
 use std::time::Instant;
 
@@ -12,10 +13,13 @@ use super::RunError;
 use super::fly::{
     FlyOptions, FlyReport, LinkedPhases, PathLimits, flown_arcs, last_solve_converged, sim_options,
 };
-use super::fly_endo::{endo_environment, endo_flight_spec};
+use super::fly_endo::{endo_environment, endo_flight_spec, resolve_wind};
 use super::insertion::{Insertion, insertion_errors};
 use crate::config::MissionConfig;
-use crate::flight::{FlightOutcome, SimTime, simulate};
+use crate::flight::{
+    Command, Environment, FlightEvent, FlightOutcome, Guidance, GuidanceFailure, NavState,
+    SimOptions, SimTime, VehicleStatus, simulate,
+};
 use crate::guidance::linked::{LinkedGuidance, LinkedGuidanceOptions};
 use crate::setup::{FlownWind, linked, linked_setup};
 
@@ -29,36 +33,19 @@ pub(super) fn fly_linked(
     options: &FlyOptions,
     wind: Option<FlownWind>,
 ) -> Result<FlyReport, RunError> {
-    options.validate()?;
     let wall = Instant::now();
     let wind_pair = wind.as_ref().map(|w| w.index);
     let perfect_wind_knowledge = wind.as_ref().is_some_and(|w| w.pair.guidance == w.pair.actual);
-    let setup = linked_setup(mission, wind)?;
-    let eci_terminal = linked::eci_terminal(mission)?;
     let file = mission.file.clone();
-    if options.j2 {
-        return Err(RunError::InvalidOption {
-            quantity: "j2 (linked missions fly inverse-square gravity, as their guidance models)",
-            value: 1.0,
-            allowed: "false",
-        });
-    }
-    let environment = endo_environment(&setup.endo);
-    let (mut sim, _) = sim_options(mission, options, SimTime::ZERO)?;
-    sim.hold_down = true;
+    let LinkedFlight { environment, sim, mut guidance } = prepare(mission, options, wind)?;
+    let setup = guidance.setup();
     let limits = PathLimits {
         q_alpha_max_pa_rad: setup.endo.q_alpha_limit_pa_rad,
         q_max_pa: setup.endo.throttle_law.q_feedback.map(|q| q.q_max_pa),
         accel_max_m_s2: setup.endo.throttle_law.accel_limit_m_s2,
     };
     let spec = endo_flight_spec(mission, &environment, &setup.endo, sim);
-    let mut guidance_options = LinkedGuidanceOptions::standard();
-    guidance_options.attitude = options.endo_attitude;
-    if let Some(n) = options.endo_nodes {
-        guidance_options.endo_intervals = n;
-    }
     let n_stages = setup.stages.len();
-    let mut guidance = LinkedGuidance::new(setup, eci_terminal, guidance_options);
     let result = simulate(
         &spec,
         &mut super::progress::Progress::new(&mut guidance, &mission.name, options.progress),
@@ -111,4 +98,128 @@ pub(super) fn fly_linked(
         linked: Some(linked),
     }
     .with_verdict(mission))
+}
+
+/// A linked flight ready to fly: the simulated environment, the simulator's options and the
+/// guidance ([`prepare`]).
+struct LinkedFlight {
+    environment: Environment,
+    sim: SimOptions,
+    guidance: LinkedGuidance,
+}
+
+/// The set-up of a linked flight with the wind pair `wind` (`None`: calm), shared by
+/// [`fly_linked`] and [`linked_cycle_state`].
+fn prepare(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    wind: Option<FlownWind>,
+) -> Result<LinkedFlight, RunError> {
+    options.validate()?;
+    let setup = linked_setup(mission, wind)?;
+    let eci_terminal = linked::eci_terminal(mission)?;
+    if options.j2 {
+        return Err(RunError::InvalidOption {
+            quantity: "j2 (linked missions fly inverse-square gravity, as their guidance models)",
+            value: 1.0,
+            allowed: "false",
+        });
+    }
+    let environment = endo_environment(&setup.endo);
+    let (mut sim, _) = sim_options(mission, options, SimTime::ZERO)?;
+    sim.hold_down = true;
+    let mut guidance_options = LinkedGuidanceOptions::standard();
+    guidance_options.attitude = options.endo_attitude;
+    if let Some(n) = options.endo_nodes {
+        guidance_options.endo_intervals = n;
+    }
+    let guidance = LinkedGuidance::new(setup, eci_terminal, guidance_options);
+    Ok(LinkedFlight { environment, sim, guidance })
+}
+
+/// The closed loop of a linked mission just before one of its guidance cycles
+/// ([`linked_cycle_state`]): the guidance after every cycle before [`LinkedCycleState::t_s`]
+/// and the inputs the simulator hands the cycle at that instant, so that the one cycle can be
+/// run (and timed) on its own: `guidance.update(t_s, &nav, &status)` is the flight's cycle.
+#[derive(Debug)]
+pub struct LinkedCycleState {
+    /// The guidance as it stands before the cycle (its last linked solution is the previous
+    /// cycle's; none before the first cycle).
+    pub guidance: LinkedGuidance,
+    /// Instant of the cycle, s since lift-off.
+    pub t_s: f64,
+    /// The navigation state of the cycle.
+    pub nav: NavState,
+    /// The vehicle's discrete state at the cycle.
+    pub status: VehicleStatus,
+}
+
+/// Flies a linked mission in closed loop as [`super::fly`] does (the wind pair of `options`
+/// resolved as there) up to its first guidance call at or after `cycle_s` (s since lift-off)
+/// and stops there, before the guidance sees that call ([`LinkedCycleState`]). The simulator
+/// flies at most one guidance period past `cycle_s` (with `options.max_flight_s` as the
+/// limit); calls from the stop on are answered with a failure, so the guidance is left as it
+/// was before the call.
+///
+/// # Errors
+/// As [`super::fly`]; [`RunError::InvalidOption`] when `cycle_s` is not finite and > 0 or the
+/// flight ends before a guidance call at or after `cycle_s`.
+pub fn linked_cycle_state(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    cycle_s: f64,
+) -> Result<LinkedCycleState, RunError> {
+    let invalid = || RunError::InvalidOption {
+        quantity: "cycle instant of linked_cycle_state, s",
+        value: cycle_s,
+        allowed: "finite, > 0, a guidance call before the flight ends",
+    };
+    if !(cycle_s.is_finite() && cycle_s > 0.0) {
+        return Err(invalid());
+    }
+    let wind = resolve_wind(mission, options)?;
+    let LinkedFlight { environment, mut sim, mut guidance } = prepare(mission, options, wind)?;
+    let stop = SimTime::from_seconds_saturating(cycle_s).saturating_add(sim.guidance_period);
+    sim.time_limit = sim.time_limit.min(stop);
+    let spec = endo_flight_spec(mission, &environment, &guidance.setup().endo, sim);
+    let mut probe = StopAt { inner: &mut guidance, cycle_s, seen: None };
+    simulate(&spec, &mut probe)
+        .map_err(|source| RunError::Flight { file: mission.file.clone(), source })?;
+    let (t_s, nav, status) = probe.seen.ok_or_else(invalid)?;
+    Ok(LinkedCycleState { guidance, t_s, nav, status })
+}
+
+/// The guidance wrapper of [`linked_cycle_state`]: passes every call before `cycle_s` on, keeps
+/// the inputs of the first call at or after it and answers that call and every later one with a
+/// failure, without passing them on.
+struct StopAt<'a> {
+    inner: &'a mut LinkedGuidance,
+    cycle_s: f64,
+    seen: Option<(f64, NavState, VehicleStatus)>,
+}
+
+impl Guidance for StopAt<'_> {
+    fn update(
+        &mut self,
+        t_s: f64,
+        nav: &NavState,
+        status: &VehicleStatus,
+    ) -> Result<Command, GuidanceFailure> {
+        if self.seen.is_none() && t_s < self.cycle_s {
+            return self.inner.update(t_s, nav, status);
+        }
+        if self.seen.is_none() {
+            self.seen = Some((t_s, *nav, status.clone()));
+        }
+        Err(GuidanceFailure::UnsupportedState {
+            quantity: "a guidance call after the stop of linked_cycle_state at t_s",
+            value: t_s,
+        })
+    }
+
+    fn on_event(&mut self, event: &FlightEvent) {
+        if self.seen.is_none() {
+            self.inner.on_event(event);
+        }
+    }
 }

@@ -47,3 +47,37 @@ fn ares_i_constraint_costs_a_little_mass() {
     assert!(penalty > 0.0 && penalty < 0.02, "penalty {penalty}");
     assert!(u.peaks.max_q_alpha_pa_rad > 5.0 * c.peaks.max_q_alpha_pa_rad);
 }
+
+/// The state of `linked_cycle_state` is the flight's own just before its cycle: running that
+/// cycle reproduces the one the flight records there (the next state's record), and after
+/// `replace_last_linked_solution` restores the warm start, running it again gives the same
+/// solution.
+#[test]
+fn linked_cycle_state_runs_the_flights_own_cycle() {
+    use crate::flight::Guidance;
+    let m = mission("ares-i-nominal.ron");
+    let opts = FlyOptions::standard();
+    let mut at = linked_cycle_state(&m, &opts, 20.0).unwrap();
+    assert_eq!(at.t_s, 20.0);
+    assert_eq!(at.guidance.atmospheric_cycles().last().map(|c| c.t_s), Some(19.0));
+    let next = linked_cycle_state(&m, &opts, 21.0).unwrap();
+    let flown = *next.guidance.atmospheric_cycles().last().unwrap();
+    assert_eq!(flown.t_s, 20.0);
+    let prev = at.guidance.last_linked_solution().unwrap().clone();
+    let rerun = |g: &mut crate::guidance::linked::LinkedGuidance| {
+        g.update(at.t_s, &at.nav, &at.status).unwrap();
+        let rec = *g.atmospheric_cycles().last().unwrap();
+        let sol = g.replace_last_linked_solution(Some(prev.clone())).unwrap();
+        (rec, sol)
+    };
+    let (first, sol_1) = rerun(&mut at.guidance);
+    let (second, sol_2) = rerun(&mut at.guidance);
+    let flown_sol = next.guidance.last_linked_solution().unwrap();
+    for (rec, sol) in [(first, &sol_1), (second, &sol_2)] {
+        assert_eq!(rec.kind, flown.kind);
+        assert_eq!(rec.n_iterations, flown.n_iterations);
+        assert_eq!(rec.cutoff_s, flown.cutoff_s);
+        assert_eq!(sol.final_mass_kg(), flown_sol.final_mass_kg());
+        assert_eq!(sol.endo.unknowns_nd(), flown_sol.endo.unknowns_nd());
+    }
+}

@@ -2,7 +2,7 @@
 //!
 //! A mission whose atmospheric phase ends before orbit (`phases.endo_exo_switch:
 //! AtStageBurnout(stage: K)`, an on-pad start) is flown from lift-off to orbit by two guidance
-//! phases of the one closed loop ([`crate::guidance::LinkedGuidance`]):
+//! phases of the one closed loop ([`crate::guidance::linked::LinkedGuidance`]):
 //! - **before the junction τ₁** (the burnout of stage K): every cycle solves the §10 linked
 //!   problem from the current state, the endo part on [t, τ₁] in the launch plumbline frame
 //!   with every stage still to burn up to K as a phase of the endo model ([`LinkedSetup::model`]:
@@ -194,7 +194,7 @@ pub fn linked_setup(
     let file = mission.file.clone();
     let unsupported = |what: String| SetupError::EndoUnsupported { file: file.clone(), what };
     let junction_stage = match mission.phases.endo_exo_switch {
-        SwitchDto::AtStageBurnout { stage } => stage as usize,
+        SwitchDto::AtStageBurnout { stage } => stage,
         other => {
             return Err(unsupported(format!(
                 "phases.endo_exo_switch = {other:?} (the linked guidance takes its junction at \
@@ -227,7 +227,7 @@ pub fn linked_setup(
 }
 
 /// The insertion conditions of a mission in ECI, non-dimensional: those of the exo guidance
-/// after the junction (the simulator's frame, [`crate::guidance::LinkedGuidance::new`]).
+/// after the junction (the simulator's frame, [`crate::guidance::linked::LinkedGuidance::new`]).
 ///
 /// # Errors
 /// [`SetupError::Target`] for target conditions the modes crate rejects.

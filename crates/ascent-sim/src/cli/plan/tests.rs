@@ -99,7 +99,7 @@ fn bad_and_unsupported_missions_exit_nonzero_with_a_message() {
         fly_execute(&FlyArgs { hold: Some(10.0), ..FlyArgs::new(mission_path("ares-i-iss.ron")) });
     assert_eq!(endo.code, EXIT_INVALID, "{endo:?}");
     assert!(
-        endo.stderr.contains("endo") && endo.stderr.contains("ares-i-iss.ron"),
+        endo.stderr.contains("RandomFromLibrary") && endo.stderr.contains("ares-i-iss.ron"),
         "{}",
         endo.stderr
     );
