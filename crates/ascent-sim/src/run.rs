@@ -18,7 +18,10 @@
 //!   linked cycles to the junction τ₁, staging, the exo guidance to cut-off, §10, §12);
 //!   insertion accuracy against the target, final mass, coast and burn durations actually
 //!   flown, guidance cycles and failures, the recorded trajectory ([`FlyReport`]; the phases
-//!   and the hand-over of a linked flight, [`LinkedPhases`]).
+//!   and the hand-over of a linked flight, [`LinkedPhases`]);
+//! - [`linked_cycle_state`]: a linked mission's closed loop flown up to one guidance cycle and
+//!   stopped before it ([`LinkedCycleState`]), to run that cycle on its own (the criterion
+//!   bench `benches/linked_cycle.rs`).
 //!
 //! The reports convert into the output module's JSON summary ([`PlanReport::summary`],
 //! [`FlyReport::summary`]) and trajectory table ([`PlanReport::table`], [`FlyReport::table`]);
@@ -52,6 +55,7 @@ pub use fly::{
     LinkedPhases, PathLimits, last_solve_converged,
 };
 pub use fly_endo::resolve_wind;
+pub use fly_linked::{LinkedCycleState, linked_cycle_state};
 pub use insertion::{Insertion, InsertionErrors, insertion_errors};
 pub use output::{
     FIGURE_FILE, FigureSet, GEODETIC_ALT_M, RunFigures, TRAJECTORY_FILE, write_outputs,

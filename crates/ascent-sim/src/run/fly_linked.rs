@@ -4,7 +4,8 @@
 //! 100 Hz RK4 through US-76 with the vehicle's aerodynamics and, optionally, the `actual`
 //! profile of a wind pair whose `guidance` profile the guidance is told. Altitude over the
 //! launch-site sphere and inverse-square gravity, as the guidance models them
-//! ([`crate::setup::linked`]).
+//! ([`crate::setup::linked`]). [`linked_cycle_state`] flies the same flight up to one guidance
+//! cycle and stops before it.
 
 use std::time::Instant;
 
@@ -13,10 +14,13 @@ use super::flown::FlownDispersions;
 use super::fly::{
     FlyOptions, FlyReport, LinkedPhases, PathLimits, flown_arcs, last_solve_converged, sim_options,
 };
-use super::fly_endo::{endo_environment, endo_flight_spec};
+use super::fly_endo::{endo_environment, endo_flight_spec, resolve_wind};
 use super::insertion::{Insertion, insertion_errors};
 use crate::config::MissionConfig;
-use crate::flight::{FlightOutcome, SimTime, simulate};
+use crate::flight::{
+    Command, FlightEvent, FlightOutcome, Guidance, GuidanceFailure, NavState, SimTime,
+    VehicleStatus, simulate,
+};
 use crate::guidance::linked::{LinkedGuidance, LinkedGuidanceOptions};
 use crate::setup::{FlownWind, linked, linked_setup};
 
@@ -46,6 +50,22 @@ pub(super) fn run_linked(
     stop_s: Option<f64>,
     flown: &FlownDispersions,
 ) -> Result<LinkedRun, RunError> {
+    run_linked_probe(mission, options, wind, stop_s, flown, None).map(|(run, _)| run)
+}
+
+/// The inputs of the guidance call a probe stopped at: (t_s, nav, status).
+type Seen = (f64, NavState, VehicleStatus);
+
+/// [`run_linked`], or with `stop_before_cycle_s` the flight up to its first guidance call at
+/// or after that instant, which the guidance does not see ([`linked_cycle_state`]).
+fn run_linked_probe(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    wind: Option<FlownWind>,
+    stop_s: Option<f64>,
+    flown: &FlownDispersions,
+    stop_before_cycle_s: Option<f64>,
+) -> Result<(LinkedRun, Option<Seen>), RunError> {
     options.validate()?;
     let wind_pair = wind.as_ref().map(|w| w.index);
     let perfect_wind_knowledge = wind.as_ref().is_some_and(|w| w.pair.guidance == w.pair.actual);
@@ -65,6 +85,10 @@ pub(super) fn run_linked(
     sim.hold_down = true;
     if let Some(stop) = stop_s.and_then(SimTime::from_seconds) {
         sim.time_limit = sim.time_limit.min(stop.max(SimTime::from_ticks(1)));
+    }
+    if let Some(c) = stop_before_cycle_s {
+        let stop = SimTime::from_seconds_saturating(c).saturating_add(sim.guidance_period);
+        sim.time_limit = sim.time_limit.min(stop);
     }
     let limits = PathLimits {
         q_alpha_max_pa_rad: setup.endo.q_alpha_limit_pa_rad,
@@ -90,12 +114,20 @@ pub(super) fn run_linked(
     let n_stages = setup.stages.len();
     let junction_stage = setup.junction_stage;
     let mut guidance = LinkedGuidance::new(setup, eci_terminal, guidance_options);
-    let result = simulate(
-        &spec,
-        &mut super::progress::Progress::new(&mut guidance, &mission.name, options.progress),
-    )
-    .map_err(|source| RunError::Flight { file: file.clone(), source })?;
-    Ok(LinkedRun {
+    let (result, seen) = match stop_before_cycle_s {
+        None => {
+            let mut progress =
+                super::progress::Progress::new(&mut guidance, &mission.name, options.progress);
+            (simulate(&spec, &mut progress), None)
+        }
+        Some(cycle_s) => {
+            let mut probe = StopAt { inner: &mut guidance, cycle_s, seen: None };
+            let result = simulate(&spec, &mut probe);
+            (result, probe.seen)
+        }
+    };
+    let result = result.map_err(|source| RunError::Flight { file: file.clone(), source })?;
+    let run = LinkedRun {
         result,
         guidance,
         limits,
@@ -103,7 +135,90 @@ pub(super) fn run_linked(
         junction_stage,
         perfect_wind_knowledge,
         wind_pair,
-    })
+    };
+    Ok((run, seen))
+}
+
+/// The closed loop of a linked mission just before one of its guidance cycles
+/// ([`linked_cycle_state`]): the guidance after every cycle before [`LinkedCycleState::t_s`]
+/// and the inputs the simulator hands the cycle at that instant, so that the one cycle can be
+/// run (and timed) on its own: `guidance.update(t_s, &nav, &status)` is the flight's cycle.
+#[derive(Debug)]
+pub struct LinkedCycleState {
+    /// The guidance as it stands before the cycle (its last linked solution is the previous
+    /// cycle's; none before the first cycle).
+    pub guidance: LinkedGuidance,
+    /// Instant of the cycle, s since lift-off.
+    pub t_s: f64,
+    /// The navigation state of the cycle.
+    pub nav: NavState,
+    /// The vehicle's discrete state at the cycle.
+    pub status: VehicleStatus,
+}
+
+/// Flies a linked mission in closed loop as [`super::fly`] does (the wind pair of `options`
+/// resolved as there, no dispersions) up to its first guidance call at or after `cycle_s` (s
+/// since lift-off) and stops there, before the guidance sees that call
+/// ([`LinkedCycleState`]). The simulator flies at most one guidance period past `cycle_s`;
+/// calls from the stop on are answered with a failure, so the guidance is left as it was
+/// before the call.
+///
+/// # Errors
+/// As [`super::fly`]; [`RunError::InvalidOption`] when `cycle_s` is not finite and > 0 or the
+/// flight ends before a guidance call at or after `cycle_s`.
+pub fn linked_cycle_state(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+    cycle_s: f64,
+) -> Result<LinkedCycleState, RunError> {
+    let invalid = || RunError::InvalidOption {
+        quantity: "cycle instant of linked_cycle_state, s",
+        value: cycle_s,
+        allowed: "finite, > 0, a guidance call before the flight ends",
+    };
+    if !(cycle_s.is_finite() && cycle_s > 0.0) {
+        return Err(invalid());
+    }
+    let wind = resolve_wind(mission, options)?;
+    let (run, seen) =
+        run_linked_probe(mission, options, wind, None, &FlownDispersions::NOMINAL, Some(cycle_s))?;
+    let (t_s, nav, status) = seen.ok_or_else(invalid)?;
+    Ok(LinkedCycleState { guidance: run.guidance, t_s, nav, status })
+}
+
+/// The guidance wrapper of [`linked_cycle_state`]: passes every call before `cycle_s` on, keeps
+/// the inputs of the first call at or after it and answers that call and every later one with a
+/// failure, without passing them on.
+struct StopAt<'a> {
+    inner: &'a mut LinkedGuidance,
+    cycle_s: f64,
+    seen: Option<Seen>,
+}
+
+impl Guidance for StopAt<'_> {
+    fn update(
+        &mut self,
+        t_s: f64,
+        nav: &NavState,
+        status: &VehicleStatus,
+    ) -> Result<Command, GuidanceFailure> {
+        if self.seen.is_none() && t_s < self.cycle_s {
+            return self.inner.update(t_s, nav, status);
+        }
+        if self.seen.is_none() {
+            self.seen = Some((t_s, *nav, status.clone()));
+        }
+        Err(GuidanceFailure::UnsupportedState {
+            quantity: "a guidance call after the stop of linked_cycle_state at t_s",
+            value: t_s,
+        })
+    }
+
+    fn on_event(&mut self, event: &FlightEvent) {
+        if self.seen.is_none() {
+            self.inner.on_event(event);
+        }
+    }
 }
 
 /// The closed-loop flight of a linked mission with the wind pair given directly (`None`:
