@@ -105,28 +105,62 @@ pub const MAX_SENSED_CUTOFF_SHIFT_S: f64 = 2.0;
 /// The held solution's final burn as the sensed cut-off needs it ([`sensed_cutoff_s`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HeldPlan {
-    /// Planned velocity at the instant of the cycle, m/s (ECI).
-    pub v_now_m_s: Vector3<f64>,
-    /// Planned velocity at cut-off, m/s (ECI).
+    /// Planned velocity at the planned cut-off, m/s (ECI).
     pub v_cutoff_m_s: Vector3<f64>,
-    /// The thrust Δv of the planned burn from now to cut-off, v_e ln(m(t)/m(t_c)), m/s.
-    pub delta_v_m_s: f64,
-    /// The planned cut-off, s since lift-off.
+    /// The plan's ratio of its remaining burn's thrust Δv to the velocity it misses by its own
+    /// prediction at this cycle (≥ 1 by the turning of the thrust; it also absorbs the
+    /// constant-gravity approximation).
+    pub delta_v_scale: f64,
+    /// The time over which gravity acts in that prediction, s (the plan's time to go while
+    /// the planned cut-off is ahead, the current prediction's after it).
+    pub gravity_t_go_s: f64,
+    /// The current cut-off prediction, s since lift-off (the planned one until re-predicted).
     pub cutoff_s: f64,
+}
+
+impl HeldPlan {
+    /// The final burn of `solution` (anchored at `t0_s`) held from `t_s` with its cut-off at
+    /// `cutoff_s`, `ve_model_m_s` the exhaust speed the guidance models for the stage (`None`
+    /// when the plan gives no usable ratio).
+    pub fn new(
+        solution: &ExoSolution,
+        t0_s: f64,
+        t_s: f64,
+        cutoff_s: f64,
+        ve_model_m_s: f64,
+        mu_m3_s2: f64,
+    ) -> Option<Self> {
+        let at_cut = solution.state_at(cutoff_s - t0_s);
+        let at_now = solution.state_at(t_s - t0_s);
+        let t_go = cutoff_s - t_s;
+        let w = (at_cut.v_m_s - at_now.v_m_s - gravity_m_s2(&at_now.r_m, mu_m3_s2) * t_go).norm();
+        let delta_v = ve_model_m_s * (at_now.mass_kg / at_cut.mass_kg).ln();
+        let delta_v_scale = delta_v / w;
+        (t_go > 0.0 && delta_v_scale.is_finite() && delta_v_scale > 0.0).then_some(Self {
+            v_cutoff_m_s: at_cut.v_m_s,
+            delta_v_scale,
+            gravity_t_go_s: t_go,
+            cutoff_s,
+        })
+    }
+}
+
+/// Inverse-square gravity of `mu_m3_s2` at `r_m`, m/s².
+fn gravity_m_s2(r_m: &Vector3<f64>, mu_m3_s2: f64) -> Vector3<f64> {
+    -mu_m3_s2 * r_m / r_m.norm().powi(3)
 }
 
 /// The cut-off instant re-predicted from the sensed state (module doc, "Terminal phase"), s
 /// since lift-off, or `None` when the two navigation samples `prev`, `now` (0.1 to 5 s apart,
-/// burning in between) do not give a usable thrust acceleration and mass flow, or the result
-/// moves the held cut-off by more than the bounds above.
+/// burning in between) do not give a usable thrust Δv and mass flow, or the result moves the
+/// current prediction `plan.cutoff_s` by more than the bounds above.
 ///
 /// The thrust Δv sensed over the interval, |v₁ − v₀ − g(r̄)Δt| (inverse-square gravity of
 /// `mu` at the mean position), and the mass flow ṁ = (m₀ − m₁)/Δt give the effective exhaust
-/// speed v_e = Δv / ln(m₀/m₁) (the rocket equation, exact for a constant thrust). The velocity still
-/// missing, w = v*(t_c) − v₁ − g(r₁)(t_c − t₁), is scaled by the plan's own ratio of its
-/// burn's thrust Δv to its |w| (which accounts for the turning thrust and the gravity
-/// approximation, so that a vehicle on the plan keeps the planned cut-off); the burn that
-/// delivers that Δv lasts (m₁/ṁ)(1 − e^(−Δv/v_e)).
+/// speed v_e = Δv / ln(m₀/m₁) (the rocket equation, exact for a constant thrust). The velocity
+/// still missing, w = v*(t_c) − v₁ − g(r₁) [`HeldPlan::gravity_t_go_s`], times the plan's
+/// [`HeldPlan::delta_v_scale`] is the thrust Δv still to deliver; the burn that delivers
+/// it lasts (m₁/ṁ)(1 − e^(−Δv/v_e)).
 pub fn sensed_cutoff_s(
     prev: &NavState,
     now: &NavState,
@@ -137,23 +171,20 @@ pub fn sensed_cutoff_s(
     if !(0.1..=5.0).contains(&dt) {
         return None;
     }
-    let gravity = |r: &Vector3<f64>| -mu_m3_s2 * r / r.norm().powi(3);
     let mdot = (prev.mass_kg - now.mass_kg) / dt;
     let r_mid = 0.5 * (prev.r_eci_m + now.r_eci_m);
-    let thrust_dv = (now.v_eci_m_s - prev.v_eci_m_s - gravity(&r_mid) * dt).norm();
+    let thrust_dv = (now.v_eci_m_s - prev.v_eci_m_s - gravity_m_s2(&r_mid, mu_m3_s2) * dt).norm();
     if !(mdot > 0.0 && thrust_dv > 0.0) {
         return None;
     }
     // The rocket equation over the sample interval (constant thrust and ṁ).
     let ve = thrust_dv / (prev.mass_kg / now.mass_kg).ln();
-    let t_go_held = plan.cutoff_s - now.t_s;
-    let g_t_go = gravity(&now.r_eci_m) * t_go_held;
-    let w_plan = (plan.v_cutoff_m_s - plan.v_now_m_s - g_t_go).norm();
+    let t_go_now = plan.cutoff_s - now.t_s;
+    let g_t_go = gravity_m_s2(&now.r_eci_m, mu_m3_s2) * plan.gravity_t_go_s;
     let w = (plan.v_cutoff_m_s - now.v_eci_m_s - g_t_go).norm();
-    let scale = if w_plan > 0.0 { plan.delta_v_m_s / w_plan } else { f64::NAN };
-    let t_go = now.mass_kg / mdot * (1.0 - (-scale * w / ve).exp());
-    let bound = (MAX_SENSED_CUTOFF_SHIFT_REL * t_go_held).max(MAX_SENSED_CUTOFF_SHIFT_S);
-    (t_go.is_finite() && t_go >= 0.0 && (t_go - t_go_held).abs() <= bound).then_some(now.t_s + t_go)
+    let t_go = now.mass_kg / mdot * (1.0 - (-plan.delta_v_scale * w / ve).exp());
+    let bound = (MAX_SENSED_CUTOFF_SHIFT_REL * t_go_now.abs()).max(MAX_SENSED_CUTOFF_SHIFT_S);
+    (t_go.is_finite() && (t_go - t_go_now).abs() <= bound).then_some(now.t_s + t_go)
 }
 
 /// Sample spacing of a polyline direction law over a cycle that spans a staging, s.
@@ -256,6 +287,9 @@ pub struct ExoPhase {
     stage_offset: usize,
     /// The navigation state of the last cycle (the sensed acceleration of the terminal hold).
     last_nav: Option<NavState>,
+    /// The held final burn with its re-predicted cut-off (set at the first hold cycle, cleared
+    /// by every solve).
+    held: Option<HeldPlan>,
 }
 
 impl std::fmt::Debug for ExoPhase {
@@ -325,6 +359,7 @@ impl ExoPhase {
             scales: Scales::earth(),
             stage_offset: 0,
             last_nav: None,
+            held: None,
         }
     }
 
@@ -510,6 +545,7 @@ impl PhaseSolver for ExoPhase {
         let point = self.point(t_s, input.status)?;
         let nav = input.nav;
         self.last_nav = Some(*nav);
+        self.held = None;
         self.vehicle
             .problem_from(nav.r_eci_m, nav.v_eci_m_s, nav.mass_kg, point)
             .map_err(exo_failure)
@@ -567,21 +603,37 @@ impl PhaseSolver for ExoPhase {
         let burning = input.status.phase == FlightPhase::Burning && input.status.engine_on;
         if self.options.sensed_cutoff
             && burning
-            && let (Some(prev), Some(cut)) = (self.last_nav, cmd.cutoff_at_s)
+            && let Some(planned_cut) = cmd.cutoff_at_s
         {
             let mu = self.scales.accel_m_s2() * self.scales.length_m().powi(2);
-            let at_cut = a.solution.state_at(cut - a.t0_s);
-            let at_now = a.solution.state_at(t_s - a.t0_s);
+            // The plan's own ratio at this instant while its cut-off is ahead; after it the
+            // last ratio (→ 1 as the burn ends) and the current prediction's time to go.
             let stage = self.vehicle.stages.last();
             let ve_model = stage.map_or(f64::NAN, |s| s.thrust_newton / s.mass_flow_kg_s);
-            let plan = HeldPlan {
-                v_now_m_s: at_now.v_m_s,
-                v_cutoff_m_s: at_cut.v_m_s,
-                delta_v_m_s: ve_model * (at_now.mass_kg / at_cut.mass_kg).ln(),
-                cutoff_s: cut,
-            };
-            if let Some(t) = sensed_cutoff_s(&prev, input.nav, &plan, mu) {
-                cmd = cmd.with_cutoff_at(t);
+            match HeldPlan::new(&a.solution, a.t0_s, t_s, planned_cut, ve_model, mu) {
+                Some(fresh) => {
+                    let cutoff_s = self.held.map_or(fresh.cutoff_s, |h| h.cutoff_s);
+                    self.held = Some(HeldPlan { cutoff_s, ..fresh });
+                }
+                None => {
+                    if let Some(h) = self.held.as_mut() {
+                        h.gravity_t_go_s = (h.cutoff_s - t_s).max(0.0);
+                    }
+                }
+            }
+            if let Some(held) = self.held.as_mut() {
+                if let Some(prev) = self.last_nav
+                    && let Some(t) = sensed_cutoff_s(&prev, input.nav, held, mu)
+                {
+                    held.cutoff_s = t;
+                }
+                if held.cutoff_s > t_s {
+                    cmd = cmd.with_cutoff_at(held.cutoff_s);
+                } else {
+                    // The burn is due to end already: cut off now.
+                    cmd.engine_on = false;
+                    cmd.cutoff_at_s = None;
+                }
             }
         }
         self.last_nav = Some(*input.nav);

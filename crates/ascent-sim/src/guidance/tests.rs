@@ -80,10 +80,11 @@ fn the_sensed_cutoff_follows_the_sensed_thrust() {
     };
     let cut = 20.0;
     let v_at = |t: f64| ve * (m0 / (m0 - mdot * t)).ln();
+    // A straight burn: the missing velocity is the thrust Δv (scale 1).
     let plan = HeldPlan {
-        v_now_m_s: Vector3::new(0.0, v_at(10.0), 0.0),
         v_cutoff_m_s: Vector3::new(0.0, v_at(cut), 0.0),
-        delta_v_m_s: v_at(cut) - v_at(10.0),
+        delta_v_scale: 1.0,
+        gravity_t_go_s: cut - 10.0,
         cutoff_s: cut,
     };
     let on_plan = sensed_cutoff_s(&nav(9.0, 1.0), &nav(10.0, 1.0), &plan, 0.0).unwrap();
