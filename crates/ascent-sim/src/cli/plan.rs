@@ -541,31 +541,37 @@ impl Checked {
     }
 }
 
-fn execute_endo(
-    args: &PlanArgs,
-    mission: &MissionConfig,
-    diag: &Diagnosis,
-    report: EndoPlanReport,
-) -> CliOutput {
-    let table = report.table();
-    let model = report.verdict.clone();
-    let checked = Checked::new(args, mission, model, report.wall_time_s);
-    let mut summary = report.summary();
+/// What `plan` needs of a report of any mission kind to check, summarise and print it.
+struct PlanOutput {
+    label: String,
+    table: Result<crate::output::Table, crate::output::OutputError>,
+    figures: RunFigures,
+    summary: RunSummary,
+    model: Verdict,
+    wall_time_s: f64,
+    text: String,
+}
+
+/// The end of every plan: the verification flight, the verdicts, the outputs.
+fn finish(args: &PlanArgs, mission: &MissionConfig, diag: &Diagnosis, p: PlanOutput) -> CliOutput {
+    let checked = Checked::new(args, mission, p.model, p.wall_time_s);
+    let mut summary = p.summary;
     summary.mission = Some(mission.name.clone());
     summary.target = Some(mission.target.mode_name().into());
     checked.apply(&mut summary, diag);
     let code = checked.code();
+    let text = p.text;
     emit(
         &args.mission,
         args.out.as_deref(),
         args.json,
-        &report.mission_name,
-        table,
-        report.figures(),
+        &p.label,
+        p.table,
+        p.figures,
         summary,
         code,
         |files| {
-            let mut t = endo_plan_text(&report, &[]);
+            let mut t = text;
             verdict::delta_v_text(&mut t, diag);
             checked.text(&mut t);
             files_text(&mut t, files);
@@ -574,37 +580,40 @@ fn execute_endo(
     )
 }
 
+fn execute_endo(
+    args: &PlanArgs,
+    mission: &MissionConfig,
+    diag: &Diagnosis,
+    report: EndoPlanReport,
+) -> CliOutput {
+    let p = PlanOutput {
+        label: report.mission_name.clone(),
+        table: report.table(),
+        figures: report.figures(),
+        summary: report.summary(),
+        model: report.verdict.clone(),
+        wall_time_s: report.wall_time_s,
+        text: endo_plan_text(&report, &[]),
+    };
+    finish(args, mission, diag, p)
+}
+
 fn execute_linked(
     args: &PlanArgs,
     mission: &MissionConfig,
     diag: &Diagnosis,
     report: LinkedPlanReport,
 ) -> CliOutput {
-    let table = report.table();
-    let model = report.verdict.clone();
-    let checked = Checked::new(args, mission, model, report.wall_time_s);
-    let mut summary = report.summary();
-    summary.mission = Some(mission.name.clone());
-    summary.target = Some(mission.target.mode_name().into());
-    checked.apply(&mut summary, diag);
-    let code = checked.code();
-    emit(
-        &args.mission,
-        args.out.as_deref(),
-        args.json,
-        &report.mission_name,
-        table,
-        report.figures(),
-        summary,
-        code,
-        |files| {
-            let mut t = linked_plan_text(&report, &[]);
-            verdict::delta_v_text(&mut t, diag);
-            checked.text(&mut t);
-            files_text(&mut t, files);
-            t
-        },
-    )
+    let p = PlanOutput {
+        label: report.mission_name.clone(),
+        table: report.table(),
+        figures: report.figures(),
+        summary: report.summary(),
+        model: report.verdict.clone(),
+        wall_time_s: report.wall_time_s,
+        text: linked_plan_text(&report, &[]),
+    };
+    finish(args, mission, diag, p)
 }
 
 /// Refuses options that would do nothing for this mission (`endo`: the mission has an
@@ -668,30 +677,16 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
         Ok(MissionPlan::Exo(r)) => *r,
         Err(e) => return verdict::run_failure(&mission, &e, &diag),
     };
-    let model = report.verdict.clone();
-    let checked = Checked::new(args, &mission, model, report.wall_time_s);
-    let mut summary = report.summary();
-    summary.mission = Some(mission.name.clone());
-    summary.target = Some(mission.target.mode_name().into());
-    checked.apply(&mut summary, &diag);
-    let code = checked.code();
-    emit(
-        &args.mission,
-        args.out.as_deref(),
-        args.json,
-        &report.mission_name,
-        report.table(),
-        report.figures(),
-        summary,
-        code,
-        |files| {
-            let mut t = plan_text(&report, &[]);
-            verdict::delta_v_text(&mut t, &diag);
-            checked.text(&mut t);
-            files_text(&mut t, files);
-            t
-        },
-    )
+    let p = PlanOutput {
+        label: report.mission_name.clone(),
+        table: report.table(),
+        figures: report.figures(),
+        summary: report.summary(),
+        model: report.verdict.clone(),
+        wall_time_s: report.wall_time_s,
+        text: plan_text(&report, &[]),
+    };
+    finish(args, &mission, &diag, p)
 }
 
 /// Checks before any solve that `--out DIR` can be written: creates it and writes (then
