@@ -18,6 +18,9 @@ use std::time::Instant;
 /// Runs re-flown by `--check`.
 pub const CHECK_RUNS: usize = 16;
 
+/// Wall-clock bound of one V&V run, s (the CLI's is 25 s).
+const VV_MAX_WALL_PER_RUN_S: f64 = 600.0;
+
 /// Worker threads of the V&V campaigns (this 2-core machine).
 const THREADS: usize = 2;
 
@@ -112,6 +115,9 @@ fn fly(
     let path = root.join("fixtures/missions").join(c.mission);
     let mission = load_mission_file(&path)?;
     let mut options = CampaignOptions::from_mission(&mission, THREADS)?;
+    // The V&V outcome must not depend on the machine's speed: the CLI's per-run wall-clock
+    // bound becomes a generous one (a run that reaches it is still recorded as failed).
+    options.fly.max_wall_s = Some(VV_MAX_WALL_PER_RUN_S);
     if let Some(n) = runs {
         options.runs = n.min(options.runs);
     }
