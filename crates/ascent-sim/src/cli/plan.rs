@@ -323,23 +323,51 @@ pub fn endo_plan_text(r: &EndoPlanReport, files: &[String]) -> String {
     if r.extrapolated.is_some() {
         let _ = writeln!(out, "  accurate:  {}", crate::run::final_mass_text(r));
     }
+    let peaks = NodePeaks {
+        max_q_pa: r.max_q_pa,
+        max_q_alpha_pa_rad: r.max_q_alpha_pa_rad,
+        n_q_alpha_limited: r.n_q_alpha_limited,
+        q_alpha_limit_pa_rad: r.limits.q_alpha_max_pa_rad,
+        max_thrust_accel_m_s2: r.max_thrust_accel_m_s2,
+    };
+    plan_tail_text(&mut out, "nodes", &peaks, r.wind_pair, &r.insertion, &r.insertion_error, files);
+    out
+}
+
+/// The path peaks at the nodes of an endo or linked plan.
+struct NodePeaks {
+    max_q_pa: f64,
+    max_q_alpha_pa_rad: f64,
+    n_q_alpha_limited: usize,
+    q_alpha_limit_pa_rad: Option<f64>,
+    max_thrust_accel_m_s2: f64,
+}
+
+/// The end of an endo or linked plan's text: the peaks at `nodes`, the told wind, the
+/// insertion and the files written.
+fn plan_tail_text(
+    out: &mut String,
+    nodes: &str,
+    p: &NodePeaks,
+    wind_pair: Option<usize>,
+    insertion: &Insertion,
+    errors: &InsertionErrors,
+    files: &[String],
+) {
     let _ = writeln!(
         out,
-        "  peaks at the nodes: q {:.1} Pa, |qα| {:.2} Pa·rad ({} nodes on the limit{}), thrust {:.3} g",
-        r.max_q_pa,
-        r.max_q_alpha_pa_rad,
-        r.n_q_alpha_limited,
-        r.limits.q_alpha_max_pa_rad.map_or_else(String::new, |l| format!(" {l:.2}")),
-        r.max_thrust_accel_m_s2 / 9.80665
+        "  peaks at the {nodes}: q {:.1} Pa, |qα| {:.2} Pa·rad ({} nodes on the limit{}), thrust {:.3} g",
+        p.max_q_pa,
+        p.max_q_alpha_pa_rad,
+        p.n_q_alpha_limited,
+        p.q_alpha_limit_pa_rad.map_or_else(String::new, |l| format!(" {l:.2}")),
+        p.max_thrust_accel_m_s2 / 9.80665
     );
-    if let Some(i) = r.wind_pair {
+    if let Some(i) = wind_pair {
         let _ = writeln!(out, "  wind:      guidance profile of pair {i}");
     }
-    insertion_text(&mut out, &r.insertion, &r.insertion_error);
-    for f in files {
-        let _ = writeln!(out, "  wrote {f}");
-    }
-    out
+    insertion_text(out, insertion, errors);
+    files_text(out, files);
 }
 
 /// The "wrote FILE" lines, last in the output.
@@ -394,22 +422,22 @@ pub fn linked_plan_text(r: &LinkedPlanReport, files: &[String]) -> String {
         "  insertion at t = {:.3} s, final mass {:.2} kg (open loop, the guidance model: endo nodes, then linear-gravity exo arcs)",
         r.insertion_time_s, r.final_mass_kg
     );
-    let _ = writeln!(
-        out,
-        "  peaks at the endo nodes: q {:.1} Pa, |qα| {:.2} Pa·rad ({} nodes on the limit{}), thrust {:.3} g",
-        r.max_q_pa,
-        r.max_q_alpha_pa_rad,
-        r.n_q_alpha_limited,
-        r.limits.q_alpha_max_pa_rad.map_or_else(String::new, |l| format!(" {l:.2}")),
-        r.max_thrust_accel_m_s2 / 9.80665
+    let peaks = NodePeaks {
+        max_q_pa: r.max_q_pa,
+        max_q_alpha_pa_rad: r.max_q_alpha_pa_rad,
+        n_q_alpha_limited: r.n_q_alpha_limited,
+        q_alpha_limit_pa_rad: r.limits.q_alpha_max_pa_rad,
+        max_thrust_accel_m_s2: r.max_thrust_accel_m_s2,
+    };
+    plan_tail_text(
+        &mut out,
+        "endo nodes",
+        &peaks,
+        r.wind_pair,
+        &r.insertion,
+        &r.insertion_error,
+        files,
     );
-    if let Some(i) = r.wind_pair {
-        let _ = writeln!(out, "  wind:      guidance profile of pair {i}");
-    }
-    insertion_text(&mut out, &r.insertion, &r.insertion_error);
-    for f in files {
-        let _ = writeln!(out, "  wrote {f}");
-    }
     out
 }
 
