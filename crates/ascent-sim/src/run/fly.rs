@@ -276,6 +276,52 @@ impl LinkedPhases {
 }
 
 impl FlyReport {
+    /// The report of a finished flight: outcome, insertion state and errors, final mass, the
+    /// arcs flown (`has_coast`: per stage, whether a free coast follows it), the guidance's
+    /// cycles and counters, the simulator's records; the exo defaults for the rest (no path
+    /// limits, calm, vacuum, no linked phases), which the atmospheric callers set. The verdict
+    /// is left unchecked ([`Self::with_verdict`]).
+    pub(super) fn from_flight(
+        mission: &MissionConfig,
+        result: crate::flight::FlightResult,
+        cycles: Vec<CycleRecord>,
+        guidance: GuidanceStats,
+        has_coast: &[bool],
+        wall: Instant,
+    ) -> Self {
+        let inserted = result.outcome == FlightOutcome::Inserted;
+        let last_solve_ok = last_solve_converged(&cycles);
+        let fs = result.final_state;
+        let insertion = Insertion::from_state(fs.r_eci_m, fs.v_eci_m_s);
+        Self {
+            mission_name: mission.name.clone(),
+            mission_file: mission.file.clone(),
+            target_mode: mission.target.mode_name(),
+            outcome: result.outcome,
+            inserted,
+            converged: inserted && last_solve_ok,
+            final_state: fs,
+            insertion_error: insertion_errors(&mission.target, &insertion),
+            insertion,
+            final_mass_kg: fs.mass_kg,
+            arcs: flown_arcs(&result.events, has_coast),
+            guidance,
+            cycles,
+            counters: result.counters,
+            events: result.events,
+            peaks: result.peaks,
+            limits: PathLimits::default(),
+            wind_pair: None,
+            perfect_wind_knowledge: false,
+            wind_estimate: false,
+            atmospheric: false,
+            trajectory: result.trajectory,
+            wall_time_s: wall.elapsed().as_secs_f64(),
+            verdict: crate::feasibility::Verdict::unchecked(),
+            linked: None,
+        }
+    }
+
     /// Computes [`Self::verdict`] (the constructors call it once the report is complete).
     pub(super) fn with_verdict(mut self, mission: &MissionConfig) -> Self {
         use crate::feasibility::{
@@ -365,41 +411,11 @@ pub(super) fn fly_exo(
         &mut super::progress::Progress::new(&mut guidance, &mission.name, options.progress),
     )
     .map_err(flight_err)?;
-    let inserted = result.outcome == FlightOutcome::Inserted;
-    let cycles = guidance.cycles().to_vec();
-    let last_solve_ok = last_solve_converged(&cycles);
-    let fs = result.final_state;
-    let insertion = Insertion::from_state(fs.r_eci_m, fs.v_eci_m_s);
     let has_coast: Vec<bool> =
         vehicle.stages.iter().map(|s| matches!(s.coast_after, CoastAfter::Free { .. })).collect();
-    Ok(FlyReport {
-        mission_name: mission.name.clone(),
-        mission_file: mission.file.clone(),
-        target_mode: mission.target.mode_name(),
-        outcome: result.outcome,
-        inserted,
-        converged: inserted && last_solve_ok,
-        final_state: fs,
-        insertion_error: insertion_errors(&mission.target, &insertion),
-        insertion,
-        final_mass_kg: fs.mass_kg,
-        arcs: flown_arcs(&result.events, &has_coast),
-        guidance: *guidance.stats(),
-        cycles,
-        counters: result.counters,
-        events: result.events,
-        peaks: result.peaks,
-        limits: PathLimits::default(),
-        wind_pair: None,
-        perfect_wind_knowledge: false,
-        wind_estimate: false,
-        atmospheric: false,
-        trajectory: result.trajectory,
-        wall_time_s: wall.elapsed().as_secs_f64(),
-        verdict: crate::feasibility::Verdict::unchecked(),
-        linked: None,
-    }
-    .with_verdict(mission))
+    let cycles = guidance.cycles().to_vec();
+    Ok(FlyReport::from_flight(mission, result, cycles, *guidance.stats(), &has_coast, wall)
+        .with_verdict(mission))
 }
 
 /// The simulator options of a mission: its integration and guidance rates, the run's sample

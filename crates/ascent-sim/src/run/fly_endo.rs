@@ -12,15 +12,10 @@ use ascent_models::wind::WindPair;
 
 use super::RunError;
 use super::flown::FlownDispersions;
-use super::fly::{
-    FlyOptions, FlyReport, PathLimits, flown_arcs, last_solve_converged, sim_options,
-};
-use super::insertion::{Insertion, insertion_errors};
+use super::fly::{FlyOptions, FlyReport, PathLimits, sim_options};
 use crate::config::MissionConfig;
 use crate::config::settings::WindSelection;
-use crate::flight::{
-    AltitudeModel, Environment, FlightOutcome, FlightSpec, InitialState, SimTime, simulate,
-};
+use crate::flight::{AltitudeModel, Environment, FlightSpec, InitialState, SimTime, simulate};
 use crate::guidance::{EndoGuidance, EndoGuidanceOptions};
 use crate::setup::{EndoSetup, FlownWind, endo_setup};
 
@@ -134,39 +129,15 @@ pub(super) fn fly_endo(
         &mut super::progress::Progress::new(&mut guidance, &mission.name, options.progress),
     )
     .map_err(|source| RunError::Flight { file: file.clone(), source })?;
-    let inserted = result.outcome == FlightOutcome::Inserted;
     let cycles = guidance.cycles().to_vec();
-    let last_solve_ok = last_solve_converged(&cycles);
-    let fs = result.final_state;
-    let insertion = Insertion::from_state(fs.r_eci_m, fs.v_eci_m_s);
-    Ok(FlyReport {
-        mission_name: mission.name.clone(),
-        mission_file: mission.file.clone(),
-        target_mode: mission.target.mode_name(),
-        outcome: result.outcome,
-        inserted,
-        converged: inserted && last_solve_ok,
-        final_state: fs,
-        insertion_error: insertion_errors(&mission.target, &insertion),
-        insertion,
-        final_mass_kg: fs.mass_kg,
-        arcs: flown_arcs(&result.events, &[false]),
-        guidance: *guidance.stats(),
-        cycles,
-        counters: result.counters,
-        events: result.events,
-        peaks: result.peaks,
-        limits,
-        wind_pair,
-        perfect_wind_knowledge,
-        wind_estimate: options.endo_wind_estimate && wind_pair.is_some(),
-        atmospheric: true,
-        trajectory: result.trajectory,
-        wall_time_s: wall.elapsed().as_secs_f64(),
-        verdict: crate::feasibility::Verdict::unchecked(),
-        linked: None,
-    }
-    .with_verdict(mission))
+    let mut report =
+        FlyReport::from_flight(mission, result, cycles, *guidance.stats(), &[false], wall);
+    report.limits = limits;
+    report.wind_pair = wind_pair;
+    report.perfect_wind_knowledge = perfect_wind_knowledge;
+    report.wind_estimate = options.endo_wind_estimate && wind_pair.is_some();
+    report.atmospheric = true;
+    Ok(report.with_verdict(mission))
 }
 
 /// The simulated environment of an endo flight: US-76, the wind the vehicle flies, altitude over

@@ -11,15 +11,11 @@ use std::time::Instant;
 
 use super::RunError;
 use super::flown::FlownDispersions;
-use super::fly::{
-    FlyOptions, FlyReport, LinkedPhases, PathLimits, flown_arcs, last_solve_converged, sim_options,
-};
+use super::fly::{FlyOptions, FlyReport, LinkedPhases, PathLimits, sim_options};
 use super::fly_endo::{endo_environment, endo_flight_spec, resolve_wind};
-use super::insertion::{Insertion, insertion_errors};
 use crate::config::MissionConfig;
 use crate::flight::{
-    Command, FlightEvent, FlightOutcome, Guidance, GuidanceFailure, NavState, SimTime,
-    VehicleStatus, simulate,
+    Command, FlightEvent, Guidance, GuidanceFailure, NavState, SimTime, VehicleStatus, simulate,
 };
 use crate::guidance::linked::{LinkedGuidance, LinkedGuidanceOptions};
 use crate::setup::{FlownWind, linked, linked_setup};
@@ -242,10 +238,6 @@ pub(super) fn fly_linked(
         perfect_wind_knowledge,
         wind_pair,
     } = run_linked(mission, options, wind, None, flown)?;
-    let inserted = result.outcome == FlightOutcome::Inserted;
-    let cycles = guidance.cycles();
-    let last_solve_ok = last_solve_converged(&cycles);
-    let fs = result.final_state;
     let atmospheric = guidance.atmospheric_cycles();
     let handover = guidance.handover();
     let linked = LinkedPhases {
@@ -261,33 +253,18 @@ pub(super) fn fly_linked(
             .count(),
         first_linked_final_mass_kg: guidance.first_linked_final_mass_kg(),
     };
-    let insertion = Insertion::from_state(fs.r_eci_m, fs.v_eci_m_s);
-    Ok(FlyReport {
-        mission_name: mission.name.clone(),
-        mission_file: mission.file.clone(),
-        target_mode: mission.target.mode_name(),
-        outcome: result.outcome,
-        inserted,
-        converged: inserted && last_solve_ok,
-        final_state: fs,
-        insertion_error: insertion_errors(&mission.target, &insertion),
-        insertion,
-        final_mass_kg: fs.mass_kg,
-        arcs: flown_arcs(&result.events, &vec![false; n_stages]),
-        guidance: guidance.stats(),
-        cycles,
-        counters: result.counters,
-        events: result.events,
-        peaks: result.peaks,
-        limits,
-        wind_pair,
-        perfect_wind_knowledge,
-        wind_estimate: false,
-        atmospheric: true,
-        trajectory: result.trajectory,
-        wall_time_s: wall.elapsed().as_secs_f64(),
-        verdict: crate::feasibility::Verdict::unchecked(),
-        linked: Some(linked),
-    }
-    .with_verdict(mission))
+    let mut report = FlyReport::from_flight(
+        mission,
+        result,
+        guidance.cycles(),
+        guidance.stats(),
+        &vec![false; n_stages],
+        wall,
+    );
+    report.limits = limits;
+    report.wind_pair = wind_pair;
+    report.perfect_wind_knowledge = perfect_wind_knowledge;
+    report.atmospheric = true;
+    report.linked = Some(linked);
+    Ok(report.with_verdict(mission))
 }
