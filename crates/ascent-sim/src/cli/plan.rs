@@ -608,42 +608,6 @@ fn finish(args: &PlanArgs, mission: &MissionConfig, diag: &Diagnosis, p: PlanOut
     )
 }
 
-fn execute_endo(
-    args: &PlanArgs,
-    mission: &MissionConfig,
-    diag: &Diagnosis,
-    report: EndoPlanReport,
-) -> CliOutput {
-    let p = PlanOutput {
-        label: report.mission_name.clone(),
-        table: report.table(),
-        figures: report.figures(),
-        summary: report.summary(),
-        model: report.verdict.clone(),
-        wall_time_s: report.wall_time_s,
-        text: endo_plan_text(&report, &[]),
-    };
-    finish(args, mission, diag, p)
-}
-
-fn execute_linked(
-    args: &PlanArgs,
-    mission: &MissionConfig,
-    diag: &Diagnosis,
-    report: LinkedPlanReport,
-) -> CliOutput {
-    let p = PlanOutput {
-        label: report.mission_name.clone(),
-        table: report.table(),
-        figures: report.figures(),
-        summary: report.summary(),
-        model: report.verdict.clone(),
-        wall_time_s: report.wall_time_s,
-        text: linked_plan_text(&report, &[]),
-    };
-    finish(args, mission, diag, p)
-}
-
 /// Refuses options that would do nothing for this mission (`endo`: the mission has an
 /// atmospheric phase; `linked`: it ends before orbit, §10).
 fn refuse_unused_options(args: &PlanArgs, endo: bool, linked: bool) -> Result<(), CliOutput> {
@@ -699,20 +663,36 @@ pub fn execute(args: &PlanArgs) -> CliOutput {
         ..FlyOptions::standard()
     };
     let mesh = crate::run::EndoPlanOptions { nodes: args.nodes, accurate: args.accurate };
-    let report = match crate::run::plan_with(&mission, &options, &mesh) {
-        Ok(MissionPlan::Endo(r)) => return execute_endo(args, &mission, &diag, *r),
-        Ok(MissionPlan::Linked(r)) => return execute_linked(args, &mission, &diag, *r),
-        Ok(MissionPlan::Exo(r)) => *r,
+    // Every plan kind gives the same fields; `finish` does the rest.
+    let p = match crate::run::plan_with(&mission, &options, &mesh) {
+        Ok(MissionPlan::Exo(r)) => PlanOutput {
+            label: r.mission_name.clone(),
+            table: r.table(),
+            figures: r.figures(),
+            summary: r.summary(),
+            model: r.verdict.clone(),
+            wall_time_s: r.wall_time_s,
+            text: plan_text(&r, &[]),
+        },
+        Ok(MissionPlan::Endo(r)) => PlanOutput {
+            label: r.mission_name.clone(),
+            table: r.table(),
+            figures: r.figures(),
+            summary: r.summary(),
+            model: r.verdict.clone(),
+            wall_time_s: r.wall_time_s,
+            text: endo_plan_text(&r, &[]),
+        },
+        Ok(MissionPlan::Linked(r)) => PlanOutput {
+            label: r.mission_name.clone(),
+            table: r.table(),
+            figures: r.figures(),
+            summary: r.summary(),
+            model: r.verdict.clone(),
+            wall_time_s: r.wall_time_s,
+            text: linked_plan_text(&r, &[]),
+        },
         Err(e) => return verdict::run_failure(&mission, &e, &diag),
-    };
-    let p = PlanOutput {
-        label: report.mission_name.clone(),
-        table: report.table(),
-        figures: report.figures(),
-        summary: report.summary(),
-        model: report.verdict.clone(),
-        wall_time_s: report.wall_time_s,
-        text: plan_text(&report, &[]),
     };
     finish(args, &mission, &diag, p)
 }
