@@ -2,6 +2,7 @@
 //! and a sequence of burn and coast arcs (§7.2–7.3, generalised from burn–coast–burn).
 
 use crate::error::{ArcSequenceError, ExoError};
+use ascent_frames::Scales;
 use nalgebra::Vector3;
 
 /// Duration of a burn arc.
@@ -38,10 +39,14 @@ pub enum ArcSpec {
     },
 }
 
-/// A validated exo-atmospheric optimal ascent problem (SI, non-rotating spherical Earth with
-/// μ = 3.986004418e14 m³/s²), in an Earth-centred inertial frame: the same frame in which the
+/// A validated exo-atmospheric optimal ascent problem (SI, non-rotating spherical Earth), in an
+/// Earth-centred inertial frame: the same frame in which the
 /// [`ascent_modes::TerminalConditions`] passed to [`crate::solve`] express their north pole or
 /// plane normal (ECI or the launch plumbline frame).
+///
+/// The body is given by its [`Scales`] (R₀ and g₀ = μ/R₀², §7.3): WGS-84's
+/// (μ = 3.986004418e14 m³/s², R₀ = 6,378,137 m) unless [`ExoProblem::with_scales`] sets another.
+/// The terminal conditions are non-dimensional in the same scales.
 ///
 /// Invariants (checked by [`ExoProblem::new`]): finite inputs, |r| > 0, positive masses after
 /// every jettison and every fixed burn, the last arc is the only free burn, no two coasts in a
@@ -52,6 +57,7 @@ pub struct ExoProblem {
     v_m_s: Vector3<f64>,
     mass_kg: f64,
     arcs: Vec<ArcSpec>,
+    scales: Scales,
 }
 
 fn positive(quantity: &'static str, value: f64) -> Result<f64, ExoError> {
@@ -133,7 +139,18 @@ impl ExoProblem {
                 }
             }
         }
-        Ok(Self { r_m, v_m_s, mass_kg, arcs })
+        Ok(Self { r_m, v_m_s, mass_kg, arcs, scales: Scales::earth() })
+    }
+
+    /// The same problem about the body of `scales` (its R₀ and μ; [`ascent_frames::Earth::scales`]).
+    pub fn with_scales(mut self, scales: Scales) -> Self {
+        self.scales = scales;
+        self
+    }
+
+    /// The non-dimensional scales of the body (§7.3).
+    pub fn scales(&self) -> &Scales {
+        &self.scales
     }
 
     /// Initial inertial position, m.

@@ -65,7 +65,7 @@ pub(crate) struct Setup<'p> {
 
 impl<'p> Setup<'p> {
     pub(crate) fn new(problem: &'p ExoProblem) -> Self {
-        let units = Units::earth();
+        let units = Units::of(problem.scales());
         Self {
             r0: problem.r_m() / units.length_m,
             v0: problem.v_m_s() / units.speed_m_s,

@@ -1,8 +1,9 @@
 //! Non-dimensional units of the exo solver (§7.3): lengths in R₀, time in √(R₀/g₀), speeds in
 //! √(R₀g₀), with g₀ = μ/R₀² so that the dimensionless gravitational parameter is 1.
 //!
-//! The factors come from [`ascent_frames::scales::Scales::earth`] (WGS-84 R₀ = 6,378,137 m,
-//! μ = 3.986004418e14 m³/s²); this file only caches them as plain numbers for the hot loops.
+//! The factors come from the problem's [`Scales`] (by default
+//! [`ascent_frames::scales::Scales::earth`]: WGS-84 R₀ = 6,378,137 m, μ = 3.986004418e14 m³/s²);
+//! this file only caches them as plain numbers for the hot loops.
 
 use ascent_frames::scales::Scales;
 
@@ -21,8 +22,13 @@ pub(crate) struct Units {
 
 impl Units {
     /// The report's Earth units (§7.3), μ = 1.
+    #[cfg(test)]
     pub(crate) fn earth() -> Self {
-        let s = Scales::earth();
+        Self::of(&Scales::earth())
+    }
+
+    /// The units of `s` (μ = 1 in them).
+    pub(crate) fn of(s: &Scales) -> Self {
         Self {
             length_m: s.length_m(),
             time_s: s.time_s(),

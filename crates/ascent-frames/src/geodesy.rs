@@ -1,6 +1,10 @@
-//! Geodesy on the WGS-84 ellipsoid: geodetic ↔ geocentric latitude (§3.2 eq. (2)), geodetic
-//! (latitude, longitude, height) ↔ Earth-fixed position, geodetic altitude, and the rotation
-//! between the Earth-fixed frame and the ECI frame frozen at launch (§3.1).
+//! Geodesy on the reference ellipsoid of an [`Earth`] (WGS-84 by default): geodetic ↔
+//! geocentric latitude (§3.2 eq. (2)), geodetic (latitude, longitude, height) ↔ Earth-fixed
+//! position, geodetic altitude, and the rotation between the Earth-fixed frame and the ECI frame
+//! frozen at launch (§3.1).
+//!
+//! The `Earth` methods take the ellipsoid and rotation rate of that body; the free functions are
+//! the WGS-84 shorthands ([`Earth::WGS84`]).
 //!
 //! # Conventions
 //! - Longitudes are east-positive, rad. Latitudes are north-positive, rad, in [−π/2, π/2].
@@ -20,8 +24,8 @@
 //!   23(181), 1976, doi:10.1179/sre.1976.23.181.323.
 
 use crate::dcm::{Dcm, Ecef, Eci, rot_z};
+use crate::earth::Earth;
 use crate::error::{FrameError, finite, finite_vec};
-use crate::wgs84::{EARTH_ROTATION_RATE_RAD_S, ECCENTRICITY_SQUARED, EQUATORIAL_RADIUS_M};
 use core::f64::consts::FRAC_PI_2;
 use nalgebra::Vector3;
 
@@ -44,86 +48,123 @@ pub struct Geodetic {
     pub altitude_m: f64,
 }
 
-/// Geocentric latitude Φ_c of a point **on the ellipsoid surface** from its geodetic latitude
-/// Φ_d, §3.2 eq. (2): tan Φ_c = (1 − e²) tan Φ_d (evaluated with atan2, so ±π/2 map to ±π/2).
-pub fn geocentric_from_geodetic_latitude(geodetic_latitude_rad: f64) -> f64 {
-    let (s, c) = geodetic_latitude_rad.sin_cos();
-    ((1.0 - ECCENTRICITY_SQUARED) * s).atan2(c)
-}
-
-/// Inverse of [`geocentric_from_geodetic_latitude`] (surface point): tan Φ_d = tan Φ_c/(1 − e²).
-pub fn geodetic_from_geocentric_latitude(geocentric_latitude_rad: f64) -> f64 {
-    let (s, c) = geocentric_latitude_rad.sin_cos();
-    s.atan2((1.0 - ECCENTRICITY_SQUARED) * c)
-}
-
-/// Earth-fixed position (m) of geodetic coordinates (TR8350.2 eq. (4-14)):
-/// `(N + h) cos φ cos λ, (N + h) cos φ sin λ, (N(1 − e²) + h) sin φ`, N = a/√(1 − e² sin²φ).
-pub fn geodetic_to_ecef(g: &Geodetic) -> Result<Vector3<f64>, FrameError> {
-    finite("latitude_rad", g.latitude_rad)?;
-    finite("longitude_rad", g.longitude_rad)?;
-    finite("altitude_m", g.altitude_m)?;
-    if g.latitude_rad.abs() > FRAC_PI_2 {
-        return Err(FrameError::OutOfRange {
-            quantity: "latitude_rad",
-            value: g.latitude_rad,
-            allowed: "[-pi/2, pi/2]",
-        });
+impl Earth {
+    /// Geocentric latitude Φ_c of a point **on the ellipsoid surface** from its geodetic
+    /// latitude Φ_d, §3.2 eq. (2): tan Φ_c = (1 − e²) tan Φ_d (evaluated with atan2, so ±π/2
+    /// map to ±π/2).
+    pub fn geocentric_from_geodetic_latitude(&self, geodetic_latitude_rad: f64) -> f64 {
+        let (s, c) = geodetic_latitude_rad.sin_cos();
+        ((1.0 - self.eccentricity_squared()) * s).atan2(c)
     }
-    let (sp, cp) = g.latitude_rad.sin_cos();
-    let (sl, cl) = g.longitude_rad.sin_cos();
-    let n = prime_vertical_radius_m(sp);
-    Ok(Vector3::new(
-        (n + g.altitude_m) * cp * cl,
-        (n + g.altitude_m) * cp * sl,
-        (n * (1.0 - ECCENTRICITY_SQUARED) + g.altitude_m) * sp,
-    ))
-}
 
-/// Geodetic coordinates of an Earth-fixed position (iterated, see the module doc).
-/// Longitude in (−π, π]; at the poles (x = y = 0) the longitude is 0.
-///
-/// Errors: non-finite input; the Earth's centre (‖r‖ < 1 m, where the latitude is undefined);
-/// no convergence (not observed for ‖r‖ ≥ 1 m).
-pub fn ecef_to_geodetic(r_ecef_m: &Vector3<f64>) -> Result<Geodetic, FrameError> {
-    finite_vec("r_ecef_m", r_ecef_m)?;
-    if r_ecef_m.norm() < 1.0 {
-        return Err(FrameError::DegenerateVector {
-            what: "position within 1 m of the Earth's centre has no geodetic latitude",
-        });
+    /// Inverse of [`Earth::geocentric_from_geodetic_latitude`] (surface point):
+    /// tan Φ_d = tan Φ_c/(1 − e²).
+    pub fn geodetic_from_geocentric_latitude(&self, geocentric_latitude_rad: f64) -> f64 {
+        let (s, c) = geocentric_latitude_rad.sin_cos();
+        s.atan2((1.0 - self.eccentricity_squared()) * c)
     }
-    let (x, y, z) = (r_ecef_m.x, r_ecef_m.y, r_ecef_m.z);
-    let p = x.hypot(y);
-    let longitude_rad = y.atan2(x);
-    // First guess: the geodetic latitude of the surface point with the same geocentric latitude.
-    let mut lat = z.atan2(p * (1.0 - ECCENTRICITY_SQUARED));
-    let mut last_step = f64::INFINITY;
-    for _ in 0..GEODETIC_MAX_ITERATIONS {
-        let s = lat.sin();
-        let n = prime_vertical_radius_m(s);
-        let next = (z + ECCENTRICITY_SQUARED * n * s).atan2(p);
-        last_step = (next - lat).abs();
-        lat = next;
-        if last_step <= GEODETIC_LATITUDE_TOL_RAD {
-            let (s, c) = lat.sin_cos();
-            let altitude_m =
-                p * c + z * s - EQUATORIAL_RADIUS_M * (1.0 - ECCENTRICITY_SQUARED * s * s).sqrt();
-            return Ok(Geodetic { latitude_rad: lat, longitude_rad, altitude_m });
+
+    /// Earth-fixed position (m) of geodetic coordinates (TR8350.2 eq. (4-14)):
+    /// `(N + h) cos φ cos λ, (N + h) cos φ sin λ, (N(1 − e²) + h) sin φ`, N = a/√(1 − e² sin²φ).
+    pub fn geodetic_to_ecef(&self, g: &Geodetic) -> Result<Vector3<f64>, FrameError> {
+        finite("latitude_rad", g.latitude_rad)?;
+        finite("longitude_rad", g.longitude_rad)?;
+        finite("altitude_m", g.altitude_m)?;
+        if g.latitude_rad.abs() > FRAC_PI_2 {
+            return Err(FrameError::OutOfRange {
+                quantity: "latitude_rad",
+                value: g.latitude_rad,
+                allowed: "[-pi/2, pi/2]",
+            });
         }
+        let e2 = self.eccentricity_squared();
+        let (sp, cp) = g.latitude_rad.sin_cos();
+        let (sl, cl) = g.longitude_rad.sin_cos();
+        let n = self.prime_vertical_radius_m(sp);
+        Ok(Vector3::new(
+            (n + g.altitude_m) * cp * cl,
+            (n + g.altitude_m) * cp * sl,
+            (n * (1.0 - e2) + g.altitude_m) * sp,
+        ))
     }
-    Err(FrameError::NotConverged {
-        what: "ECEF to geodetic latitude",
-        n_iterations: GEODETIC_MAX_ITERATIONS,
-        last_step,
-    })
+
+    /// Geodetic coordinates of an Earth-fixed position (iterated, see the module doc).
+    /// Longitude in (−π, π]; at the poles (x = y = 0) the longitude is 0.
+    ///
+    /// Errors: non-finite input; the Earth's centre (‖r‖ < 1 m, where the latitude is
+    /// undefined); no convergence (not observed for ‖r‖ ≥ 1 m).
+    pub fn ecef_to_geodetic(&self, r_ecef_m: &Vector3<f64>) -> Result<Geodetic, FrameError> {
+        finite_vec("r_ecef_m", r_ecef_m)?;
+        if r_ecef_m.norm() < 1.0 {
+            return Err(FrameError::DegenerateVector {
+                what: "position within 1 m of the Earth's centre has no geodetic latitude",
+            });
+        }
+        let e2 = self.eccentricity_squared();
+        let (x, y, z) = (r_ecef_m.x, r_ecef_m.y, r_ecef_m.z);
+        let p = x.hypot(y);
+        let longitude_rad = y.atan2(x);
+        // First guess: the geodetic latitude of the surface point with the same geocentric
+        // latitude.
+        let mut lat = z.atan2(p * (1.0 - e2));
+        let mut last_step = f64::INFINITY;
+        for _ in 0..GEODETIC_MAX_ITERATIONS {
+            let s = lat.sin();
+            let n = self.prime_vertical_radius_m(s);
+            let next = (z + e2 * n * s).atan2(p);
+            last_step = (next - lat).abs();
+            lat = next;
+            if last_step <= GEODETIC_LATITUDE_TOL_RAD {
+                let (s, c) = lat.sin_cos();
+                let altitude_m =
+                    p * c + z * s - self.equatorial_radius_m * (1.0 - e2 * s * s).sqrt();
+                return Ok(Geodetic { latitude_rad: lat, longitude_rad, altitude_m });
+            }
+        }
+        Err(FrameError::NotConverged {
+            what: "ECEF to geodetic latitude",
+            n_iterations: GEODETIC_MAX_ITERATIONS,
+            last_step,
+        })
+    }
+
+    /// Height above the reference ellipsoid (m) of an Earth-fixed position. The ellipsoid is
+    /// symmetric about Z, so the geodetic height (and latitude) are invariant under the
+    /// ECEF ↔ ECI rotation: an ECI position at any time since launch can be passed directly
+    /// (only the longitude would differ).
+    pub fn geodetic_altitude_m(&self, r_ecef_m: &Vector3<f64>) -> Result<f64, FrameError> {
+        Ok(self.ecef_to_geodetic(r_ecef_m)?.altitude_m)
+    }
+
+    /// Radius of curvature in the prime vertical N = a/√(1 − e² sin²φ), m.
+    fn prime_vertical_radius_m(&self, sin_lat: f64) -> f64 {
+        self.equatorial_radius_m / (1.0 - self.eccentricity_squared() * sin_lat * sin_lat).sqrt()
+    }
 }
 
-/// Height above the WGS-84 ellipsoid (m) of an Earth-fixed position. The ellipsoid is
-/// symmetric about Z, so the geodetic height (and latitude) are invariant under the ECEF ↔ ECI
-/// rotation: an ECI position at any time since launch can be passed directly (only the
-/// longitude would differ).
+/// [`Earth::geocentric_from_geodetic_latitude`] on WGS-84 (§3.2 eq. (2)).
+pub fn geocentric_from_geodetic_latitude(geodetic_latitude_rad: f64) -> f64 {
+    Earth::WGS84.geocentric_from_geodetic_latitude(geodetic_latitude_rad)
+}
+
+/// [`Earth::geodetic_from_geocentric_latitude`] on WGS-84.
+pub fn geodetic_from_geocentric_latitude(geocentric_latitude_rad: f64) -> f64 {
+    Earth::WGS84.geodetic_from_geocentric_latitude(geocentric_latitude_rad)
+}
+
+/// [`Earth::geodetic_to_ecef`] on WGS-84.
+pub fn geodetic_to_ecef(g: &Geodetic) -> Result<Vector3<f64>, FrameError> {
+    Earth::WGS84.geodetic_to_ecef(g)
+}
+
+/// [`Earth::ecef_to_geodetic`] on WGS-84.
+pub fn ecef_to_geodetic(r_ecef_m: &Vector3<f64>) -> Result<Geodetic, FrameError> {
+    Earth::WGS84.ecef_to_geodetic(r_ecef_m)
+}
+
+/// [`Earth::geodetic_altitude_m`] on WGS-84.
 pub fn geodetic_altitude_m(r_ecef_m: &Vector3<f64>) -> Result<f64, FrameError> {
-    Ok(ecef_to_geodetic(r_ecef_m)?.altitude_m)
+    Earth::WGS84.geodetic_altitude_m(r_ecef_m)
 }
 
 /// Geocentric latitude atan2(z, √(x² + y²)) of any position, rad (the latitude of the ECI
@@ -132,10 +173,9 @@ pub fn geocentric_latitude_rad(r_m: &Vector3<f64>) -> f64 {
     r_m.z.atan2(r_m.x.hypot(r_m.y))
 }
 
-/// Rotation from the Earth-fixed frame to the ECI frame frozen at launch, `t_since_launch_s`
-/// after launch: `R_z(ω_E t)` (§3.1). At t = 0 it is the identity.
+/// [`Earth::dcm_eci_ecef`] on WGS-84: `R_z(ω_E t)` (§3.1).
 pub fn dcm_eci_ecef(t_since_launch_s: f64) -> Dcm<Eci, Ecef> {
-    dcm_eci_ecef_from_angle(EARTH_ROTATION_RATE_RAD_S * t_since_launch_s)
+    Earth::WGS84.dcm_eci_ecef(t_since_launch_s)
 }
 
 /// Rotation Earth-fixed → ECI for an arbitrary Earth rotation angle (rad) between the ECI X
@@ -146,35 +186,48 @@ pub fn dcm_eci_ecef_from_angle(earth_rotation_angle_rad: f64) -> Dcm<Eci, Ecef> 
     Dcm::from_matrix_unchecked(rot_z(earth_rotation_angle_rad))
 }
 
-/// Earth-fixed position (e.g. the launch site or a ground station) expressed in the ECI frame
-/// `t_since_launch_s` after launch.
+/// [`Earth::ecef_to_eci`] on WGS-84.
 pub fn ecef_to_eci(r_ecef_m: &Vector3<f64>, t_since_launch_s: f64) -> Vector3<f64> {
-    dcm_eci_ecef(t_since_launch_s).apply(r_ecef_m)
+    Earth::WGS84.ecef_to_eci(r_ecef_m, t_since_launch_s)
 }
 
-/// ECI position at `t_since_launch_s` → Earth-fixed position.
+/// [`Earth::eci_to_ecef`] on WGS-84.
 pub fn eci_to_ecef(r_eci_m: &Vector3<f64>, t_since_launch_s: f64) -> Vector3<f64> {
-    dcm_eci_ecef(t_since_launch_s).transpose().apply(r_eci_m)
+    Earth::WGS84.eci_to_ecef(r_eci_m, t_since_launch_s)
 }
 
-/// Earth rotation vector ω_E·Z in ECI (and ECEF) components, rad/s.
+/// [`Earth::rotation_eci_rad_s`] on WGS-84: ω_E·Z, rad/s.
 pub fn earth_rotation_eci_rad_s() -> Vector3<f64> {
-    Vector3::new(0.0, 0.0, EARTH_ROTATION_RATE_RAD_S)
-}
-
-/// Radius of curvature in the prime vertical N = a/√(1 − e² sin²φ), m.
-fn prime_vertical_radius_m(sin_lat: f64) -> f64 {
-    EQUATORIAL_RADIUS_M / (1.0 - ECCENTRICITY_SQUARED * sin_lat * sin_lat).sqrt()
+    Earth::WGS84.rotation_eci_rad_s()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::wgs84::POLAR_RADIUS_M;
+    use crate::wgs84::{EARTH_ROTATION_RATE_RAD_S, EQUATORIAL_RADIUS_M, POLAR_RADIUS_M};
     use proptest::prelude::*;
 
     /// Round-trip tolerance on positions, m (brief: < 1e-6 m; f64 floor at 7e6 m is ~1e-9 m).
     const ROUND_TRIP_TOL_M: f64 = 1e-6;
+
+    #[test]
+    fn another_ellipsoid_changes_every_conversion() {
+        // A sphere: geodetic = geocentric, height = |r| − R₀.
+        let sphere = Earth { flattening: 0.0, equatorial_radius_m: 6.4e6, ..Earth::WGS84 };
+        let r = Vector3::new(3.0e6, 4.0e6, 5.0e6);
+        let g = sphere.ecef_to_geodetic(&r).unwrap();
+        assert!((g.altitude_m - (r.norm() - 6.4e6)).abs() < 1e-6);
+        assert!((g.latitude_rad - geocentric_latitude_rad(&r)).abs() < 1e-14);
+        assert_eq!(sphere.geocentric_from_geodetic_latitude(0.5), 0.5);
+        // A flatter ellipsoid round-trips and differs from WGS-84.
+        let flat = Earth { flattening: 1.0 / 150.0, ..Earth::WGS84 };
+        let p = Geodetic { latitude_rad: 0.7, longitude_rad: -1.2, altitude_m: 12_345.0 };
+        let back = flat.ecef_to_geodetic(&flat.geodetic_to_ecef(&p).unwrap()).unwrap();
+        assert!((back.latitude_rad - p.latitude_rad).abs() < 1e-13);
+        assert!((back.altitude_m - p.altitude_m).abs() < ROUND_TRIP_TOL_M);
+        let wgs = geodetic_to_ecef(&p).unwrap();
+        assert!((flat.geodetic_to_ecef(&p).unwrap() - wgs).norm() > 1.0e3);
+    }
 
     #[test]
     fn val_lc39b_geocentric_latitude() {

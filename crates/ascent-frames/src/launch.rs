@@ -35,11 +35,9 @@
 //! These are inertial (non-rotating Earth) azimuths, as in the report.
 
 use crate::dcm::{Dcm, Eci, Ned, Plumbline};
+use crate::earth::Earth;
 use crate::error::{FrameError, finite};
-use crate::geodesy::{
-    Geodetic, ecef_to_eci, ecef_to_geodetic, geocentric_latitude_rad, geodetic_to_ecef,
-};
-use crate::wgs84::EARTH_ROTATION_RATE_RAD_S;
+use crate::geodesy::{Geodetic, geocentric_latitude_rad};
 use core::f64::consts::{FRAC_PI_2, PI, TAU};
 use nalgebra::{Matrix3, Vector3};
 
@@ -59,7 +57,8 @@ pub enum OrbitBranch {
     Descending,
 }
 
-/// A launch site on WGS-84.
+/// A launch site on the reference ellipsoid of an [`Earth`] (WGS-84 for the constructors
+/// without `_on`). The site keeps its Earth: its position, velocity and heights use that body.
 ///
 /// Invariant (checked by the constructors): finite coordinates, |latitudes| < π/2 (the
 /// plumbline frame is undefined at the poles), and the geocentric and geodetic latitudes
@@ -70,16 +69,28 @@ pub struct LaunchSite {
     geocentric_latitude_rad: f64,
     geodetic_latitude_rad: f64,
     altitude_m: f64,
+    earth: Earth,
 }
 
 impl LaunchSite {
-    /// Site from geodetic coordinates (the usual map coordinates). The geocentric latitude is
-    /// that of the actual point at `altitude_m` (for altitude 0 it is §3.2 eq. (2)).
+    /// Site on WGS-84 from geodetic coordinates ([`LaunchSite::from_geodetic_on`]).
+    pub fn from_geodetic(
+        geodetic_latitude_rad: f64,
+        longitude_rad: f64,
+        altitude_m: f64,
+    ) -> Result<Self, FrameError> {
+        Self::from_geodetic_on(&Earth::WGS84, geodetic_latitude_rad, longitude_rad, altitude_m)
+    }
+
+    /// Site from geodetic coordinates (the usual map coordinates) on `earth`'s ellipsoid. The
+    /// geocentric latitude is that of the actual point at `altitude_m` (for altitude 0 it is
+    /// §3.2 eq. (2)).
     ///
     /// ```text
     /// |geodetic_latitude_rad| < pi/2; longitude_rad and altitude_m finite
     /// ```
-    pub fn from_geodetic(
+    pub fn from_geodetic_on(
+        earth: &Earth,
         geodetic_latitude_rad: f64,
         longitude_rad: f64,
         altitude_m: f64,
@@ -87,7 +98,7 @@ impl LaunchSite {
         check_latitude("geodetic_latitude_rad", geodetic_latitude_rad)?;
         finite("longitude_rad", longitude_rad)?;
         finite("altitude_m", altitude_m)?;
-        let r = geodetic_to_ecef(&Geodetic {
+        let r = earth.geodetic_to_ecef(&Geodetic {
             latitude_rad: geodetic_latitude_rad,
             longitude_rad,
             altitude_m,
@@ -97,7 +108,17 @@ impl LaunchSite {
             geocentric_latitude_rad: geocentric_latitude_rad(&r),
             geodetic_latitude_rad,
             altitude_m,
+            earth: *earth,
         })
+    }
+
+    /// Site on WGS-84 from its geocentric latitude ([`LaunchSite::from_geocentric_on`]).
+    pub fn from_geocentric(
+        geocentric_latitude_rad: f64,
+        longitude_rad: f64,
+        altitude_m: f64,
+    ) -> Result<Self, FrameError> {
+        Self::from_geocentric_on(&Earth::WGS84, geocentric_latitude_rad, longitude_rad, altitude_m)
     }
 
     /// Site from its geocentric latitude and its height above the ellipsoid: the geodetic
@@ -107,7 +128,8 @@ impl LaunchSite {
     /// ```text
     /// |geocentric_latitude_rad| < pi/2; longitude_rad finite; altitude_m finite, > -1000 km
     /// ```
-    pub fn from_geocentric(
+    pub fn from_geocentric_on(
+        earth: &Earth,
         geocentric_latitude_rad: f64,
         longitude_rad: f64,
         altitude_m: f64,
@@ -122,15 +144,19 @@ impl LaunchSite {
                 allowed: "> -1e6 m",
             });
         }
-        let mut phi_d = crate::geodesy::geodetic_from_geocentric_latitude(geocentric_latitude_rad);
+        let mut phi_d = earth.geodetic_from_geocentric_latitude(geocentric_latitude_rad);
         let mut step = f64::INFINITY;
         for _ in 0..GEOCENTRIC_SITE_MAX_ITERATIONS {
-            let r = geodetic_to_ecef(&Geodetic { latitude_rad: phi_d, longitude_rad, altitude_m })?;
+            let r = earth.geodetic_to_ecef(&Geodetic {
+                latitude_rad: phi_d,
+                longitude_rad,
+                altitude_m,
+            })?;
             let miss = geocentric_latitude_rad - crate::geodesy::geocentric_latitude_rad(&r);
             step = miss.abs();
             phi_d = (phi_d + miss).clamp(-FRAC_PI_2, FRAC_PI_2);
             if step <= 1e-15 {
-                return Self::from_geodetic(phi_d, longitude_rad, altitude_m)
+                return Self::from_geodetic_on(earth, phi_d, longitude_rad, altitude_m)
                     .map(|s| Self { geocentric_latitude_rad, ..s });
             }
         }
@@ -141,10 +167,20 @@ impl LaunchSite {
         })
     }
 
-    /// Site from an Earth-fixed position (m).
+    /// Site on WGS-84 from an Earth-fixed position (m).
     pub fn from_ecef(r_ecef_m: &Vector3<f64>) -> Result<Self, FrameError> {
-        let g = ecef_to_geodetic(r_ecef_m)?;
-        Self::from_geodetic(g.latitude_rad, g.longitude_rad, g.altitude_m)
+        Self::from_ecef_on(&Earth::WGS84, r_ecef_m)
+    }
+
+    /// Site on `earth` from an Earth-fixed position (m).
+    pub fn from_ecef_on(earth: &Earth, r_ecef_m: &Vector3<f64>) -> Result<Self, FrameError> {
+        let g = earth.ecef_to_geodetic(r_ecef_m)?;
+        Self::from_geodetic_on(earth, g.latitude_rad, g.longitude_rad, g.altitude_m)
+    }
+
+    /// The body the site is on.
+    pub fn earth(&self) -> &Earth {
+        &self.earth
     }
 
     /// Earth-fixed longitude, east positive, rad (= the ECI longitude Θ at launch, §3.1).
@@ -159,7 +195,7 @@ impl LaunchSite {
     pub fn geodetic_latitude_rad(&self) -> f64 {
         self.geodetic_latitude_rad
     }
-    /// Height above the WGS-84 ellipsoid, m.
+    /// Height above the reference ellipsoid, m.
     pub fn altitude_m(&self) -> f64 {
         self.altitude_m
     }
@@ -168,7 +204,7 @@ impl LaunchSite {
     pub fn position_ecef_m(&self) -> Vector3<f64> {
         // The constructor validated the coordinates, so the conversion cannot fail; fall back
         // to the analytic formula on the (impossible) error path rather than panic.
-        geodetic_to_ecef(&self.geodetic()).unwrap_or_else(|_| Vector3::zeros())
+        self.earth.geodetic_to_ecef(&self.geodetic()).unwrap_or_else(|_| Vector3::zeros())
     }
 
     /// Geocentric radius of the site, m.
@@ -178,13 +214,13 @@ impl LaunchSite {
 
     /// Site position in the ECI frame frozen at launch, `t_since_launch_s` after launch (§3.1).
     pub fn position_eci_m(&self, t_since_launch_s: f64) -> Vector3<f64> {
-        ecef_to_eci(&self.position_ecef_m(), t_since_launch_s)
+        self.earth.ecef_to_eci(&self.position_ecef_m(), t_since_launch_s)
     }
 
     /// Inertial velocity of the site (fixed on the rotating Earth) in ECI at
     /// `t_since_launch_s`: ω_E × r_eci, m/s (408.6 m/s eastward at LC-39B).
     pub fn velocity_eci_m_s(&self, t_since_launch_s: f64) -> Vector3<f64> {
-        crate::geodesy::earth_rotation_eci_rad_s().cross(&self.position_eci_m(t_since_launch_s))
+        self.earth.rotation_eci_rad_s().cross(&self.position_eci_m(t_since_launch_s))
     }
 
     /// Geodetic coordinates of the site.
@@ -327,9 +363,9 @@ pub fn north_pole_in<F>(dcm_f_eci: &Dcm<F, Eci>) -> Vector3<f64> {
 }
 
 /// Earth rotation vector ω̄_E = ω_E·T_EP·(0, 0, 1) in frame `F` (rad/s), as used in
-/// V_r = V − ω̄_E × r (§4.3, §4.4 eq. (14)).
+/// V_r = V − ω̄_E × r (§4.3, §4.4 eq. (14)), for WGS-84's ω_E ([`Earth::rotation_in`]).
 pub fn earth_rotation_in<F>(dcm_f_eci: &Dcm<F, Eci>) -> Vector3<f64> {
-    north_pole_in(dcm_f_eci) * EARTH_ROTATION_RATE_RAD_S
+    Earth::WGS84.rotation_in(dcm_f_eci)
 }
 
 /// Unit normal (angular-momentum direction) of the orbit plane with inclination `inclination_rad`
@@ -346,8 +382,25 @@ mod tests {
     use super::*;
     use crate::dcm::rot_x;
     use crate::elements::OrbitalElements;
-    use crate::wgs84::MU_M3_S2;
+    use crate::geodesy::ecef_to_geodetic;
+    use crate::wgs84::{EARTH_ROTATION_RATE_RAD_S, MU_M3_S2};
     use proptest::prelude::*;
+
+    #[test]
+    fn a_site_keeps_its_earth() {
+        // A non-rotating sphere: the site does not move, its radius is R₀ + h, and Φc = Φd.
+        let still = Earth::new(3.986e14, 6.4e6, 0.0, 0.0, 0.0).unwrap();
+        let s = LaunchSite::from_geodetic_on(&still, 0.5, 0.2, 100.0).unwrap();
+        assert_eq!(s.earth(), &still);
+        assert!((s.radius_m() - 6_400_100.0).abs() < 1e-6);
+        assert!((s.geocentric_latitude_rad() - 0.5).abs() < 1e-15);
+        assert_eq!(s.velocity_eci_m_s(10.0), Vector3::zeros());
+        assert_eq!(s.position_eci_m(1000.0), s.position_ecef_m());
+        let g = LaunchSite::from_geocentric_on(&still, 0.5, 0.2, 100.0).unwrap();
+        assert!((g.geodetic_latitude_rad() - 0.5).abs() < 1e-15);
+        // WGS-84 stays the default of the short constructors.
+        assert_eq!(LaunchSite::from_geodetic(0.5, 0.2, 0.0).unwrap().earth(), &Earth::WGS84);
+    }
 
     const ROT_TOL: f64 = 1e-13;
 

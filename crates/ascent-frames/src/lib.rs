@@ -45,7 +45,9 @@
 //! east in [0, 2π), flight-path angles above the local horizontal.
 //!
 //! ## Modules
-//! - [`wgs84`]: WGS-84 constants, μ, ω_E (NIMA TR8350.2).
+//! - [`wgs84`]: WGS-84 constants, μ, ω_E (NIMA TR8350.2), EGM96 J2.
+//! - [`earth`]: [`Earth`], the body's constants (μ, R₀, f, ω_E, J2) as one value, WGS-84 by
+//!   default; every Earth-dependent conversion has a method on it.
 //! - [`scales`]: [`Scales`] (R₀, g₀ = μ/R₀² so the dimensionless μ is 1).
 //! - [`dcm`]: [`Dcm`] and the frame markers.
 //! - [`launch`]: [`LaunchSite`], launch azimuth (eq. (1), descending branch corrected),
@@ -77,6 +79,7 @@
 
 pub mod body;
 pub mod dcm;
+pub mod earth;
 pub mod elements;
 pub mod error;
 pub mod euler;
@@ -88,6 +91,7 @@ pub mod wgs84;
 
 pub use body::{RollConvention, ZeroSideslipFrame, heads_up_y_axis, total_angle_of_attack_rad};
 pub use dcm::{Body, Dcm, Ecef, Eci, Ned, Plumbline};
+pub use earth::Earth;
 pub use elements::{CartesianState, OrbitalElements, flight_path_angle_rad};
 pub use error::FrameError;
 pub use euler::{BodyAxes, PitchYawRoll, YawPitchRoll};

@@ -129,6 +129,24 @@ pub fn earth_relative_spherical_to_eci(
     Ok(CartesianState { r_m: rot * ecef.r_m, v_m_s: rot * v_inertial_ecef })
 }
 
+impl crate::earth::Earth {
+    /// ECI state from Earth-relative spherical coordinates (λ Earth-fixed, velocity relative
+    /// to this body's rotating surface) when the Earth-fixed X axis is at
+    /// `earth_rotation_angle_rad` from the ECI X axis (θ₀ + ω_E t). The radius is geocentric;
+    /// [`SphericalState::radius_from_altitude_m`] is the WGS-84 shorthand for R₀ + h.
+    pub fn earth_relative_spherical_to_eci(
+        &self,
+        s: &SphericalState,
+        earth_rotation_angle_rad: f64,
+    ) -> Result<CartesianState, FrameError> {
+        finite("earth_rotation_angle_rad", earth_rotation_angle_rad)?;
+        let ecef = s.to_cartesian_local()?;
+        let rot = rot_z(earth_rotation_angle_rad);
+        let v_inertial_ecef = ecef.v_m_s + self.rotation_eci_rad_s().cross(&ecef.r_m);
+        Ok(CartesianState { r_m: rot * ecef.r_m, v_m_s: rot * v_inertial_ecef })
+    }
+}
+
 /// Inertial spherical coordinates of an ECI state (inverse of [`inertial_spherical_to_eci`]).
 /// Error for non-finite input or r = 0.
 pub fn eci_to_inertial_spherical(state: &CartesianState) -> Result<SphericalState, FrameError> {

@@ -34,6 +34,11 @@ pub const EARTH_ROTATION_RATE_RAD_S: f64 = 7.292115e-5;
 /// The report's μ; `ascent-models` gravity reuses it.
 pub const MU_M3_S2: f64 = 3.986004418e14;
 
+/// Second zonal harmonic J2 of EGM96 (= −√5 · C̄₂₀, C̄₂₀ = −0.484165371736e-3), dimensionless
+/// (Lemoine et al., NASA/TP-1998-206861; note `environment-and-vehicles.md` §6.1). The J2 of
+/// [`crate::Earth::WGS84`].
+pub const J2_EGM96: f64 = 1.08262668e-3;
+
 #[cfg(test)]
 mod tests {
     use super::*;

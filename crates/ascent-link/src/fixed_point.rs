@@ -223,7 +223,8 @@ pub fn link(
     for k in 0..opts.max_iterations {
         // Step 2: exo from x⁽ᵏ⁾(τ₁).
         let problem = ExoProblem::new(r, v, mass_kg, exo_arcs.to_vec())
-            .map_err(|source| LinkError::Exo { iteration: k, source })?;
+            .map_err(|source| LinkError::Exo { iteration: k, source })?
+            .with_scales(*model.scales());
         let warm = exo_prev
             .as_ref()
             .and_then(|p| ascent_exo::solve_warm(&problem, terminal, p, 0.0, &opts.exo).ok());

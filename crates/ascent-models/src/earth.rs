@@ -3,19 +3,22 @@
 //! gravitational parameter μ = 3.986004418e14 m³/s² (§7.3 eq. (4)), the equatorial radius
 //! R₀ = 6 378 137 m (§4.4) and the rotation rate ω_E = 7.292115e-5 rad/s (§4.4 eq. (14)).
 //!
+//! A mission on another body (or with other constants) passes an [`ascent_frames::Earth`] to
+//! the gravity constructors ([`crate::gravity::InverseSquare::of`],
+//! [`crate::gravity::J2Gravity::of`]); these constants are WGS-84's.
+//!
 //! # References
 //! - NIMA TR8350.2, *Department of Defense World Geodetic System 1984*, 3rd ed. (2000).
 //! - EGM96: Lemoine et al., NASA/TP-1998-206861; J2 = −√5 · C̄₂₀ with C̄₂₀ = −0.484165371736e-3.
 //! - BIPM, *The International System of Units*: standard acceleration of gravity
 //!   g_n = 9.80665 m/s² (conventional, exact).
 
+pub use ascent_frames::Earth;
+/// Second zonal harmonic J2 of EGM96 (`ascent_frames::wgs84::J2_EGM96`). The most used value
+/// (note `environment-and-vehicles.md` §6.1). The report's gravity is the central field (§4.4);
+/// J2 is an option beyond the report, off by default.
+pub use ascent_frames::wgs84::J2_EGM96;
 pub use ascent_frames::wgs84::{EARTH_ROTATION_RATE_RAD_S, EQUATORIAL_RADIUS_M, MU_M3_S2};
-
-/// Second zonal harmonic J2 of EGM96 (= −√5 · C̄₂₀, C̄₂₀ = −0.484165371736e-3), dimensionless.
-///
-/// The most used value (note `environment-and-vehicles.md` §6.1). The report's gravity is the
-/// central field (§4.4); J2 is an option beyond the report, off by default.
-pub const J2_EGM96: f64 = 1.08262668e-3;
 
 /// Standard gravity g₀ = 9.80665 m/s² (conventional, exact).
 ///

@@ -40,20 +40,13 @@
 
 use std::fmt;
 
+use ascent_frames::Earth;
 use ascent_frames::launch::OrbitBranch;
 use ascent_frames::orbit_normal_eci;
 use nalgebra::Vector3;
 
 use crate::config::{InitialState, MissionConfig, TargetSpec};
 use crate::run::InsertionErrors;
-
-/// μ of the checks, m³/s² (the guidance's and the simulator's inverse-square field).
-pub const MU_M3_S2: f64 = ascent_models::earth::MU_M3_S2;
-/// Equatorial radius R₀, m (WGS-84).
-pub const R0_M: f64 = ascent_models::earth::EQUATORIAL_RADIUS_M;
-/// Polar radius of the WGS-84 ellipsoid, m: R₀ (1 − f), f = 1/298.257223563. No point of the
-/// surface is closer to the centre.
-pub const POLAR_RADIUS_M: f64 = R0_M * (1.0 - 1.0 / 298.257_223_563);
 
 /// Why a mission cannot reach its target (proven before flight).
 #[derive(Debug, Clone, PartialEq)]
@@ -191,11 +184,12 @@ struct TargetOrbit {
     raan_rad: Option<f64>,
 }
 
-fn target_orbit(target: &TargetSpec) -> TargetOrbit {
-    let s = target.summary();
+fn target_orbit(target: &TargetSpec, earth: &Earth) -> TargetOrbit {
+    let mu_m3_s2 = earth.mu_m3_s2;
+    let s = target.summary(earth);
     let energy = match (s.semi_major_axis_m, s.insertion_radius_m, s.insertion_speed_m_s) {
-        (_, Some(r), Some(v)) if r > 0.0 => Some(0.5 * v * v - MU_M3_S2 / r),
-        (Some(a), _, _) if a != 0.0 => Some(-MU_M3_S2 / (2.0 * a)),
+        (_, Some(r), Some(v)) if r > 0.0 => Some(0.5 * v * v - mu_m3_s2 / r),
+        (Some(a), _, _) if a != 0.0 => Some(-mu_m3_s2 / (2.0 * a)),
         _ => None,
     };
     let h = match (
@@ -207,7 +201,7 @@ fn target_orbit(target: &TargetSpec) -> TargetOrbit {
     ) {
         (Some(r), Some(v), Some(g), _, _) => Some(r * v * g.cos()),
         (_, _, _, Some(a), Some(e)) if a > 0.0 && e < 1.0 => {
-            Some((MU_M3_S2 * a * (1.0 - e * e)).sqrt())
+            Some((mu_m3_s2 * a * (1.0 - e * e)).sqrt())
         }
         _ => None,
     };
@@ -220,8 +214,8 @@ fn target_orbit(target: &TargetSpec) -> TargetOrbit {
 }
 
 /// w(ε) = √(2(ε + μ/R_min)), m/s (0 below the bottom of the well).
-fn well_speed(energy_j_kg: f64, r_min_m: f64) -> f64 {
-    (2.0 * (energy_j_kg + MU_M3_S2 / r_min_m)).max(0.0).sqrt()
+fn well_speed(energy_j_kg: f64, r_min_m: f64, mu_m3_s2: f64) -> f64 {
+    (2.0 * (energy_j_kg + mu_m3_s2 / r_min_m)).max(0.0).sqrt()
 }
 
 /// Smallest |h* − h₀| over the angular-momentum vectors the target allows, m²/s.
@@ -240,19 +234,27 @@ fn min_angular_momentum_change(h0: &Vector3<f64>, t: &TargetOrbit) -> Option<f64
 }
 
 /// The Δv bounds from an initial state (r₀, v₀, ECI) to a target (module doc).
-fn delta_v_needed(r0: &Vector3<f64>, v0: &Vector3<f64>, target: &TargetSpec) -> Option<(f64, f64)> {
-    let t = target_orbit(target);
-    let r_min = POLAR_RADIUS_M.min(r0.norm());
-    let e0 = 0.5 * v0.norm_squared() - MU_M3_S2 / r0.norm();
-    let w0 = well_speed(e0, r_min);
-    let energy_bound = t.energy_j_kg.map_or(0.0, |e| (well_speed(e, r_min) - w0).max(0.0));
+/// No point of the surface is closer to the centre than the polar radius R₀ (1 − f).
+fn delta_v_needed(
+    r0: &Vector3<f64>,
+    v0: &Vector3<f64>,
+    target: &TargetSpec,
+    earth: &Earth,
+) -> Option<(f64, f64)> {
+    let mu_m3_s2 = earth.mu_m3_s2;
+    let t = target_orbit(target, earth);
+    let r_min = earth.polar_radius_m().min(r0.norm());
+    let e0 = 0.5 * v0.norm_squared() - mu_m3_s2 / r0.norm();
+    let w0 = well_speed(e0, r_min, mu_m3_s2);
+    let energy_bound =
+        t.energy_j_kg.map_or(0.0, |e| (well_speed(e, r_min, mu_m3_s2) - w0).max(0.0));
     let plane_bound = match min_angular_momentum_change(&r0.cross(v0), &t) {
         Some(dh) if dh > 0.0 => {
             // r_max(D) D ≥ dh; r_max = μ/(−ε_max) until ε_max reaches 0 (escape: unbounded).
-            let d_escape = (2.0 * MU_M3_S2 / r_min).sqrt() - w0;
+            let d_escape = (2.0 * mu_m3_s2 / r_min).sqrt() - w0;
             let reach = |d: f64| {
-                let e_max = 0.5 * (w0 + d).powi(2) - MU_M3_S2 / r_min;
-                if e_max >= 0.0 { f64::INFINITY } else { d * MU_M3_S2 / (-e_max) }
+                let e_max = 0.5 * (w0 + d).powi(2) - mu_m3_s2 / r_min;
+                if e_max >= 0.0 { f64::INFINITY } else { d * mu_m3_s2 / (-e_max) }
             };
             if d_escape <= 0.0 {
                 0.0
@@ -309,8 +311,9 @@ fn liftoff_thrust_to_weight(mission: &MissionConfig) -> Option<f64> {
 /// The pre-flight diagnosis (module doc). Never panics; a quantity it cannot form is skipped.
 pub fn diagnose(mission: &MissionConfig) -> Diagnosis {
     let mut out = Diagnosis::default();
-    let s = mission.target.summary();
-    let t = target_orbit(&mission.target);
+    let earth = &mission.earth.earth;
+    let s = mission.target.summary(earth);
+    let t = target_orbit(&mission.target, earth);
     // Target geometry.
     let at_point = |what| match what {
         "perigee" => "perigee (the insertion point)",
@@ -335,10 +338,10 @@ pub fn diagnose(mission: &MissionConfig) -> Diagnosis {
             }
         }
         _ => {
-            if let Some(r) = s.insertion_radius_m.filter(|r| *r <= R0_M) {
+            if let Some(r) = s.insertion_radius_m.filter(|r| *r <= earth.equatorial_radius_m) {
                 out.unreachable.push(Unreachable::TargetBelowSurface {
                     what: at_point("insertion"),
-                    altitude_m: r - R0_M,
+                    altitude_m: r - earth.equatorial_radius_m,
                 });
             } else if let Some(h) = s.apogee_altitude_m.filter(|h| *h <= 0.0) {
                 out.unreachable.push(Unreachable::TargetBelowSurface {
@@ -365,7 +368,7 @@ pub fn diagnose(mission: &MissionConfig) -> Diagnosis {
             out.unreachable.push(Unreachable::CannotLiftOff { thrust_to_weight: tw });
         }
         let r = mission.site.site.radius_m();
-        let g = MU_M3_S2 / (r * r);
+        let g = earth.mu_m3_s2 / (r * r);
         if let Some(a) = mission.constraints.axial_accel_max_m_s2.filter(|a| *a <= g) {
             out.unreachable.push(Unreachable::AccelerationLimitBelowGravity {
                 limit_m_s2: a,
@@ -375,7 +378,8 @@ pub fn diagnose(mission: &MissionConfig) -> Diagnosis {
     }
     // Δv.
     if let Ok((state, _)) = mission.initial_eci_state()
-        && let Some((energy, plane)) = delta_v_needed(&state.r_m, &state.v_m_s, &mission.target)
+        && let Some((energy, plane)) =
+            delta_v_needed(&state.r_m, &state.v_m_s, &mission.target, earth)
     {
         let available = delta_v_available_m_s(mission);
         let needed = energy.max(plane);
@@ -550,16 +554,16 @@ pub struct ResultFacts<'a> {
     pub insertion_error: Option<&'a InsertionErrors>,
 }
 
-/// Lowest point of a trajectory above the surface: altitude above the WGS-84 ellipsoid of
-/// ECI positions (the ellipsoid is symmetric about the Earth's axis, ECI Z, so no Earth rotation
+/// Lowest point of a trajectory above the surface: altitude above `earth`'s ellipsoid of ECI
+/// positions (the ellipsoid is symmetric about the Earth's axis, ECI Z, so no Earth rotation
 /// is needed), with its time.
-pub fn lowest_altitude<I>(samples: I) -> Option<(f64, f64)>
+pub fn lowest_altitude<I>(samples: I, earth: &Earth) -> Option<(f64, f64)>
 where
     I: IntoIterator<Item = (f64, Vector3<f64>)>,
 {
     samples
         .into_iter()
-        .filter_map(|(t, r)| ascent_frames::geodesy::geodetic_altitude_m(&r).ok().map(|h| (h, t)))
+        .filter_map(|(t, r)| earth.geodetic_altitude_m(&r).ok().map(|h| (h, t)))
         .min_by(|a, b| a.0.total_cmp(&b.0))
 }
 

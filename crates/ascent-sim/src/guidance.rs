@@ -320,10 +320,16 @@ impl std::fmt::Debug for ExoGuidance {
 }
 
 impl ExoGuidance {
-    /// A guidance for `vehicle` and `terminal` (from [`crate::setup::exo_setup`]).
-    pub fn new(vehicle: ExoVehicle, terminal: Terminal, options: ExoGuidanceOptions) -> Self {
+    /// A guidance for `vehicle` and `terminal`, non-dimensional with `scales` (all three from
+    /// [`crate::setup::exo_setup`]; the scales are the mission Earth's).
+    pub fn new(
+        vehicle: ExoVehicle,
+        terminal: Terminal,
+        scales: Scales,
+        options: ExoGuidanceOptions,
+    ) -> Self {
         let policy = options.policy();
-        let mut inner = ClosedLoop::new(ExoPhase::new(vehicle, terminal, options), policy);
+        let mut inner = ClosedLoop::new(ExoPhase::new(vehicle, terminal, scales, options), policy);
         if let Some(f) = options.injected_faults {
             inner = inner.with_injected_faults(f);
         }
@@ -358,17 +364,15 @@ impl ExoGuidance {
 }
 
 impl ExoPhase {
-    /// The exo phase for `vehicle` and `terminal`.
-    pub fn new(vehicle: ExoVehicle, terminal: Terminal, options: ExoGuidanceOptions) -> Self {
-        Self {
-            vehicle,
-            terminal,
-            options,
-            scales: Scales::earth(),
-            stage_offset: 0,
-            last_nav: None,
-            held: None,
-        }
+    /// The exo phase for `vehicle` and `terminal`, non-dimensional with `scales` (the mission
+    /// Earth's, [`ascent_frames::Earth::scales`]).
+    pub fn new(
+        vehicle: ExoVehicle,
+        terminal: Terminal,
+        scales: Scales,
+        options: ExoGuidanceOptions,
+    ) -> Self {
+        Self { vehicle, terminal, options, scales, stage_offset: 0, last_nav: None, held: None }
     }
 
     /// The same phase for a vehicle whose `stages[0]` is the simulator's stage `stage_offset`
@@ -555,7 +559,7 @@ impl PhaseSolver for ExoPhase {
         self.last_nav = Some(*nav);
         self.held = None;
         self.vehicle
-            .problem_from(nav.r_eci_m, nav.v_eci_m_s, nav.mass_kg, point)
+            .problem_from(nav.r_eci_m, nav.v_eci_m_s, nav.mass_kg, point, &self.scales)
             .map_err(exo_failure)
     }
 

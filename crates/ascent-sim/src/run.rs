@@ -41,6 +41,8 @@ mod plan_linked;
 mod progress;
 
 #[cfg(test)]
+mod earth_tests;
+#[cfg(test)]
 mod endo_tests;
 #[cfg(test)]
 mod linked_tests;
@@ -210,7 +212,10 @@ pub fn fly_dispersed(
 
 /// Lowest point (geodetic altitude, time) of a trajectory table with ECI positions
 /// ([`crate::feasibility::lowest_altitude`]).
-pub fn lowest_altitude_of_table(table: &crate::output::Table) -> Option<(f64, f64)> {
+pub fn lowest_altitude_of_table(
+    table: &crate::output::Table,
+    earth: &ascent_frames::Earth,
+) -> Option<(f64, f64)> {
     use crate::output::names;
     let t = table.values(names::T_S).ok()?;
     let x = table.values(names::R_ECI_X_M).ok()?;
@@ -218,6 +223,7 @@ pub fn lowest_altitude_of_table(table: &crate::output::Table) -> Option<(f64, f6
     let z = table.values(names::R_ECI_Z_M).ok()?;
     crate::feasibility::lowest_altitude(
         (0..t.len()).map(|k| (t[k], nalgebra::Vector3::new(x[k], y[k], z[k]))),
+        earth,
     )
 }
 use crate::output::OutputError;

@@ -249,15 +249,18 @@ impl ExoVehicle {
         arcs
     }
 
-    /// The problem still to solve from an inertial state and mass at `point`.
+    /// The problem still to solve from an inertial state and mass at `point`, about the body
+    /// of `scales` (the mission Earth's).
     pub fn problem_from(
         &self,
         r_eci_m: Vector3<f64>,
         v_eci_m_s: Vector3<f64>,
         mass_kg: f64,
         point: SequencePoint,
+        scales: &Scales,
     ) -> Result<ExoProblem, ExoError> {
-        ExoProblem::new(r_eci_m, v_eci_m_s, mass_kg, self.arcs_from(point))
+        Ok(ExoProblem::new(r_eci_m, v_eci_m_s, mass_kg, self.arcs_from(point))?
+            .with_scales(*scales))
     }
 
     /// Stage index of every arc of [`Self::arcs_from`] (`None` for coasts), same order.
@@ -350,14 +353,14 @@ pub fn exo_setup(mission: &MissionConfig) -> Result<ExoSetup, SetupError> {
         .initial_eci_state()
         .map_err(|e| SetupError::InitialState { file: file.clone(), message: e.to_string() })?;
     let axes = EciAxes::identity();
-    let scales = Scales::earth();
+    let scales = mission.earth.earth.scales();
     let terminal = terminal_conditions(mission, &axes, &scales)?;
     // The simulator starts the first stage with its full load: the mission's mass is the
     // vehicle's ignition mass of stage 0 (the override is already in `mission.model`).
     let mass_kg = mission.model.ignition_mass_kg(0).unwrap_or(mission.initial_mass_kg);
     let point = SequencePoint::Burning { stage: 0, remaining_s: vehicle.stages[0].burn_time_s };
     let problem = vehicle
-        .problem_from(state.r_m, state.v_m_s, mass_kg, point)
+        .problem_from(state.r_m, state.v_m_s, mass_kg, point, &scales)
         .map_err(|source| SetupError::Problem { file: file.clone(), source })?;
     Ok(ExoSetup {
         file,

@@ -2,7 +2,7 @@
 //! correction of cases 17-19 and 36-38) and start from the exo-test-state.md states.
 
 use ascent_frames::OrbitalElements;
-use ascent_sim::config::target::{MU_M3_S2, R0_M};
+use ascent_frames::wgs84::{EQUATORIAL_RADIUS_M as R0_M, MU_M3_S2};
 use ascent_sim::config::{MissionConfig, TargetSpec, load_mission_file};
 
 use crate::support::fixture;
@@ -72,7 +72,8 @@ fn val_notes_cases_17_19_and_36_38_are_circular_300_500_1000km() {
     for (n, alt_km) in
         [(17, 300.0), (18, 500.0), (19, 1000.0), (36, 300.0), (37, 500.0), (38, 1000.0)]
     {
-        let s = case(n).target.summary();
+        let m = case(n);
+        let s = m.target.summary(&m.earth.earth);
         let (a, e) = (s.semi_major_axis_m.expect("a"), s.eccentricity.expect("e"));
         assert_eq!(e, 0.0, "case {n} circular");
         assert!((a - R0_M - alt_km * 1e3).abs() < ALT_TOL_M, "case {n}: a = {a}");

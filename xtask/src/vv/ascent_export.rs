@@ -19,7 +19,7 @@
 //! - the US-76 density, pressure and speed of sound on an altitude grid (−0.5 to 300 km:
 //!   the RLV's 200 km target above R₀ is ≈ 205 km above the pad sphere);
 //! - the payload, the vertical rise, the |q α| limits and the target as the config code turns
-//!   it into radii (altitudes above R₀ = 6 378 137 m, `config::target::R0_M`) and, for Mode 51,
+//!   it into radii (altitudes above R₀ = 6 378 137 m, the WGS-84 a of the missions' Earth) and, for Mode 51,
 //!   the orbit normal of `ascent_frames::launch::orbit_normal_eci` (Ω in the lift-off ECI
 //!   frame).
 
@@ -30,7 +30,6 @@ use ascent_frames::launch::orbit_normal_eci;
 use ascent_models::aero::AeroData;
 use ascent_models::atmosphere::{Atmosphere, Us76};
 use ascent_models::propulsion::Propulsion;
-use ascent_sim::config::target::R0_M;
 use ascent_sim::config::{InitialState, MissionConfig, TargetSpec, load_mission_file};
 use serde_json::{Value, json};
 use std::path::PathBuf;
@@ -121,8 +120,9 @@ fn stages_json(mission: &MissionConfig) -> anyhow::Result<Vec<Value>> {
 }
 
 fn target_json(mission: &MissionConfig, mu: f64) -> anyhow::Result<Value> {
-    let r0 = json!({"R0_m": R0_M, "definition": "target altitudes are above R0 = WGS-84 a \
-        (config::target::R0_M): r = R0 + altitude_m"});
+    let r0 = json!({"R0_m": mission.earth.earth.equatorial_radius_m,
+        "definition": "target altitudes are above R0 = the mission Earth's equatorial radius \
+        (WGS-84 a): r = R0 + altitude_m"});
     Ok(match mission.target {
         TargetSpec::EndoFour { radius_m, speed_m_s, inclination_rad, flight_path_angle_rad } => {
             json!({"kind": "EndoFour", "r_m": radius_m, "v_m_s": speed_m_s,
@@ -150,7 +150,11 @@ fn target_json(mission: &MissionConfig, mu: f64) -> anyhow::Result<Value> {
 }
 
 fn mission_json(mission: &MissionConfig) -> anyhow::Result<Value> {
-    let mu = ascent_models::earth::MU_M3_S2;
+    // The collocation scripts read one Earth (the file's top-level block, WGS-84).
+    if mission.earth.earth != ascent_frames::Earth::WGS84 {
+        anyhow::bail!("{}: the export supports WGS-84 missions only", mission.name);
+    }
+    let mu = mission.earth.earth.mu_m3_s2;
     let rot = dcm_eci_ecef_from_angle(mission.earth_rotation_angle_rad(0.0));
     let r_eci = rot.apply(&mission.site.site.position_ecef_m());
     let inertial = LaunchSite::from_ecef(&r_eci)?;

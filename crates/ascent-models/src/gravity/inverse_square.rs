@@ -5,7 +5,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::{Gravity, validate_mu};
 use crate::ModelError;
-use crate::earth::MU_M3_S2;
+use crate::earth::{Earth, MU_M3_S2};
 
 /// Newtonian central field of a point mass μ.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,6 +22,11 @@ impl InverseSquare {
     /// The Earth's central field with the WGS-84 μ ([`MU_M3_S2`]).
     pub fn earth() -> Self {
         Self { mu_m3_s2: MU_M3_S2 }
+    }
+
+    /// The central field of `earth` (its μ; a validated [`Earth`] always gives a valid field).
+    pub fn of(earth: &Earth) -> Self {
+        Self { mu_m3_s2: earth.mu_m3_s2 }
     }
 
     /// Gravitational parameter μ, m³/s².

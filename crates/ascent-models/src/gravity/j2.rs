@@ -14,7 +14,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::{Gravity, validate_mu, validate_radius};
 use crate::ModelError;
-use crate::earth::{EQUATORIAL_RADIUS_M, J2_EGM96, MU_M3_S2};
+use crate::earth::{EQUATORIAL_RADIUS_M, Earth, J2_EGM96, MU_M3_S2};
 
 /// Allowed deviation of the pole vector's norm from 1.
 pub const POLE_UNIT_NORM_TOL: f64 = 1e-6;
@@ -77,6 +77,15 @@ impl J2Gravity {
     /// frame (e.g. `Vector3::z()` in ECI).
     pub fn earth_egm96(pole_unit: Vector3<f64>) -> Result<Self, ModelError> {
         Self::new(MU_M3_S2, J2_EGM96, EQUATORIAL_RADIUS_M, pole_unit)
+    }
+
+    /// The field of `earth`: its μ, J2 and equatorial radius, pole `pole_unit` in the caller's
+    /// frame.
+    ///
+    /// # Errors
+    /// As [`J2Gravity::new`] (an invalid `pole_unit`, or an `earth` built without validation).
+    pub fn of(earth: &Earth, pole_unit: Vector3<f64>) -> Result<Self, ModelError> {
+        Self::new(earth.mu_m3_s2, earth.j2, earth.equatorial_radius_m, pole_unit)
     }
 
     /// Gravitational parameter μ, m³/s².

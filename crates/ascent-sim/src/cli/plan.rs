@@ -220,7 +220,7 @@ pub(crate) fn final_state_text(out: &mut String, ins: &Insertion) {
 
 /// r (with the altitude above R₀), V and γ of a state, after `label`.
 fn state_line(out: &mut String, label: &str, ins: &Insertion) {
-    let r0 = ascent_models::earth::EQUATORIAL_RADIUS_M;
+    let r0 = ins.reference_radius_m;
     let _ = writeln!(
         out,
         "  {label} r = {:.3} km (altitude {:.3} km above R₀), V = {:.3} m/s, γ = {}",

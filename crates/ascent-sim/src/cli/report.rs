@@ -10,8 +10,8 @@ use ascent_frames::launch::OrbitBranch;
 use ascent_models::propulsion::Propulsion;
 use ascent_models::vehicle::{Coast, Vehicle};
 
+use crate::config::earth::EarthSettings;
 use crate::config::settings::{AtmosphereModelDto, PSF_DEG_IN_N_RAD_M2, PSF_IN_PA, SwitchDto};
-use crate::config::target::{MU_M3_S2, R0_M};
 use crate::config::{
     AeroConfig, DispersionScale, InitialState, Loaded, MissionConfig, SiteConfig, VehicleConfig,
     WindSelection,
@@ -134,7 +134,7 @@ pub fn report_for(file: &Path, loaded: &Loaded) -> Report {
             file,
             kind: "launch site",
             name: s.name.clone(),
-            sections: vec![site_section(s), defaults_section(&s.defaults)],
+            sections: vec![site_section(s, &s.earth), defaults_section(&s.defaults)],
             unreachable: Vec::new(),
             warnings: Vec::new(),
         },
@@ -204,15 +204,16 @@ fn kg(x: f64) -> String {
     format!("{x:.2} kg")
 }
 
-fn site_section(s: &SiteConfig) -> Section {
+fn site_section(s: &SiteConfig, earth: &EarthSettings) -> Section {
     let mut sec = Section::new("launch site");
     sec.row("name", s.name.clone());
     sec.row("geodetic latitude", deg(s.site.geodetic_latitude_rad()));
     sec.row("geocentric latitude", deg(s.site.geocentric_latitude_rad()));
     sec.row("longitude", deg(s.site.longitude_rad()));
-    sec.row("altitude", format!("{:.1} m above WGS-84", s.site.altitude_m()));
+    sec.row("altitude", format!("{:.1} m above the ellipsoid", s.site.altitude_m()));
     sec.row("radius", format!("{:.1} m", s.site.radius_m()));
     sec.row("latitude given as", s.latitude_kind.to_string());
+    sec.row("earth", earth.describe());
     sec
 }
 
@@ -370,13 +371,14 @@ fn mission_sections(m: &MissionConfig) -> Vec<Section> {
     }
     head.row("provenance", m.provenance.clone());
     out.push(head);
-    out.push(site_section(&m.site));
+    out.push(site_section(&m.site, &m.earth));
+    let (r0_m, mu_m3_s2) = (m.earth.earth.equatorial_radius_m, m.earth.earth.mu_m3_s2);
 
     // Target and launch azimuth.
     let mut tgt = Section::new("target");
     tgt.row("mode", m.target.mode_name());
     tgt.row("constraints", m.target.n_constraints().to_string());
-    let ts = m.target.summary();
+    let ts = m.target.summary(&m.earth.earth);
     if let Some(a) = ts.semi_major_axis_m {
         tgt.row("a", km(a));
     }
@@ -396,7 +398,7 @@ fn mission_sections(m: &MissionConfig) -> Vec<Section> {
         tgt.row("apogee altitude", km(h));
     }
     match ts.insertion_radius_m {
-        Some(r) => tgt.row("insertion r", format!("{:.1} m (altitude {})", r, km(r - R0_M))),
+        Some(r) => tgt.row("insertion r", format!("{:.1} m (altitude {})", r, km(r - r0_m))),
         None => tgt.row("insertion r", "free"),
     }
     match ts.insertion_speed_m_s {
@@ -440,7 +442,7 @@ fn mission_sections(m: &MissionConfig) -> Vec<Section> {
             let r = s.r_m.norm();
             let v = s.v_m_s.norm();
             init.row("time since launch", format!("{t} s"));
-            init.row("altitude (above R0)", km(r - R0_M));
+            init.row("altitude (above R0)", km(r - r0_m));
             init.row("inertial speed", format!("{v:.3} m/s"));
             if v > 0.0 {
                 let g = (s.r_m.dot(&s.v_m_s) / (r * v)).clamp(-1.0, 1.0).asin();
@@ -449,7 +451,7 @@ fn mission_sections(m: &MissionConfig) -> Vec<Section> {
             init.row("geocentric latitude", deg((s.r_m.z / r).clamp(-1.0, 1.0).asin()));
             init.row("inertial longitude", deg(s.r_m.y.atan2(s.r_m.x)));
             if v > 1000.0
-                && let Ok(el) = OrbitalElements::from_state(&s.r_m, &s.v_m_s, MU_M3_S2)
+                && let Ok(el) = OrbitalElements::from_state(&s.r_m, &s.v_m_s, mu_m3_s2)
             {
                 init.row(
                     "osculating orbit",

@@ -7,7 +7,6 @@ use serde::Deserialize;
 use super::error::ConfigError;
 use super::limits::MAX_TIME_SINCE_LAUNCH_S;
 use super::source::{Source, join};
-use super::target::R0_M;
 
 /// Which velocity the spherical form describes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
@@ -113,7 +112,11 @@ pub enum InitialState {
 }
 
 /// Validates the initial-state block.
-pub fn initial_state(src: &Source, dto: &InitialStateDto) -> Result<InitialState, ConfigError> {
+pub fn initial_state(
+    src: &Source,
+    dto: &InitialStateDto,
+    earth: &ascent_frames::Earth,
+) -> Result<InitialState, ConfigError> {
     let at = "initial_state";
     let f = |n: &str| join(at, n);
     Ok(match *dto {
@@ -127,7 +130,7 @@ pub fn initial_state(src: &Source, dto: &InitialStateDto) -> Result<InitialState
             }
             let r = Vector3::from(r_eci_m);
             let v = Vector3::from(v_eci_m_s);
-            let lo = R0_M - 1000.0;
+            let lo = earth.equatorial_radius_m - 1000.0;
             if !(lo..=1e8).contains(&r.norm()) {
                 return Err(src.invalid(
                     &f("r_eci_m"),

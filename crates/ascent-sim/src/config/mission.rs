@@ -7,6 +7,7 @@ use serde::Deserialize;
 use ascent_frames::launch::OrbitBranch;
 use ascent_models::vehicle::{Stage, Vehicle, VehicleParams};
 
+use super::earth::{EarthDto, EarthOrigin, EarthSettings, earth_from_dto};
 use super::error::ConfigError;
 use super::initial::{InitialState, InitialStateDto, initial_state};
 use super::limits::MAX_MASS_KG;
@@ -48,6 +49,9 @@ pub struct MissionDto {
     pub vehicle: String,
     /// Launch-site file, relative to this file.
     pub launch_site: String,
+    /// The Earth's constants (default: the site file's block, else WGS-84; `config::earth`).
+    #[serde(default)]
+    pub earth: Option<EarthDto>,
     /// Earth rotation angle (Greenwich meridian from ECI X) at lift-off, deg; default 0
     /// (ECI X through Greenwich at lift-off, §3.1).
     #[serde(default)]
@@ -106,8 +110,11 @@ pub struct MissionConfig {
     /// the last stage's propellant and its propellant limit per
     /// `enforce_last_stage_propellant`.
     pub model: Vehicle,
-    /// The launch site.
+    /// The launch site, placed on [`MissionConfig::earth`].
     pub site: SiteConfig,
+    /// The Earth every part of the mission uses: guidance scales and ω̄_E, simulator gravity
+    /// and geodesy, target altitudes, initial state and printed elements.
+    pub earth: EarthSettings,
     /// Earth rotation angle at lift-off, rad.
     pub earth_rotation_angle_at_liftoff_rad: f64,
     /// Launch-azimuth branch.
@@ -145,7 +152,24 @@ pub fn load_mission(src: &Source) -> Result<MissionConfig, ConfigError> {
     let dto: MissionDto = src.parse()?;
     let mut defaults = Vec::new();
     let vehicle = referenced(src, "vehicle", &dto.vehicle, load_vehicle)?;
-    let site = referenced(src, "launch_site", &dto.launch_site, load_site)?;
+    let mut site = referenced(src, "launch_site", &dto.launch_site, load_site)?;
+    let earth = match &dto.earth {
+        Some(e) => {
+            let earth = earth_from_dto(src, "earth", e, EarthOrigin::Mission)?;
+            site.site = site.on(&earth.earth).map_err(|source| ConfigError::Frame {
+                site: src.site("earth"),
+                field: "earth".into(),
+                source,
+            })?;
+            earth
+        }
+        None => {
+            if site.earth.origin == EarthOrigin::Default {
+                defaults.push("earth = WGS-84, central gravity in the simulator".into());
+            }
+            site.earth
+        }
+    };
     let era = match dto.earth_rotation_angle_at_liftoff_deg {
         Some(v) => src
             .within("earth_rotation_angle_at_liftoff_deg", v, -360.0, 360.0, " deg")?
@@ -166,7 +190,7 @@ pub fn load_mission(src: &Source) -> Result<MissionConfig, ConfigError> {
             OrbitBranch::Ascending
         }
     };
-    let init = initial_state(src, &dto.initial_state)?;
+    let init = initial_state(src, &dto.initial_state, &earth.earth)?;
     let stacked = vehicle.model.liftoff_mass_kg();
     let last_prop = vehicle.model.stages().last().map_or(0.0, |s| s.propellant_mass_kg());
     let (initial_mass_kg, initial_mass_overridden) = match dto.initial_mass_kg {
@@ -191,7 +215,7 @@ pub fn load_mission(src: &Source) -> Result<MissionConfig, ConfigError> {
             (m, true)
         }
     };
-    let target = target_from_dto(src, "target", &dto.target, &mut defaults)?;
+    let target = target_from_dto(src, "target", &dto.target, &earth.earth, &mut defaults)?;
     let guidance = guidance(src, dto.guidance.as_ref(), &mut defaults)?;
     let constraints = constraints(src, dto.constraints.as_ref(), vehicle.g0_m_s2, &mut defaults)?;
     let phases = phases(src, &dto.phases, vehicle.n_stages(), &mut defaults)?;
@@ -234,6 +258,7 @@ pub fn load_mission(src: &Source) -> Result<MissionConfig, ConfigError> {
         vehicle,
         model,
         site,
+        earth,
         earth_rotation_angle_at_liftoff_rad: era,
         launch_branch,
         initial_state: init,
@@ -278,7 +303,7 @@ impl MissionConfig {
     /// lift-off, rad: θ₀ + ω_E t (§3.1; θ₀ = `earth_rotation_angle_at_liftoff_deg`).
     pub fn earth_rotation_angle_rad(&self, t_since_launch_s: f64) -> f64 {
         self.earth_rotation_angle_at_liftoff_rad
-            + ascent_frames::wgs84::EARTH_ROTATION_RATE_RAD_S * t_since_launch_s
+            + self.earth.earth.rotation_rate_rad_s * t_since_launch_s
     }
 
     /// The initial state in ECI and its time since lift-off, s. `OnPad` gives the pad state at
@@ -287,17 +312,15 @@ impl MissionConfig {
     pub fn initial_eci_state(
         &self,
     ) -> Result<(ascent_frames::CartesianState, f64), ascent_frames::FrameError> {
-        use ascent_frames::spherical::{
-            SphericalState, earth_relative_spherical_to_eci, inertial_spherical_to_eci,
-        };
-        let omega = ascent_frames::wgs84::EARTH_ROTATION_RATE_RAD_S;
+        use ascent_frames::spherical::{SphericalState, inertial_spherical_to_eci};
+        let earth = &self.earth.earth;
         match self.initial_state {
             InitialState::OnPad { .. } => {
                 let rot = ascent_frames::geodesy::dcm_eci_ecef_from_angle(
                     self.earth_rotation_angle_rad(0.0),
                 );
                 let r = rot.apply(&self.site.site.position_ecef_m());
-                let v = ascent_frames::geodesy::earth_rotation_eci_rad_s().cross(&r);
+                let v = earth.rotation_eci_rad_s().cross(&r);
                 Ok((ascent_frames::CartesianState { r_m: r, v_m_s: v }, 0.0))
             }
             InitialState::Eci { r_eci_m, v_eci_m_s, time_since_launch_s } => Ok((
@@ -316,7 +339,7 @@ impl MissionConfig {
             } => {
                 let angle = self.earth_rotation_angle_rad(time_since_launch_s);
                 let mut s = SphericalState {
-                    radius_m: SphericalState::radius_from_altitude_m(altitude_m),
+                    radius_m: earth.equatorial_radius_m + altitude_m,
                     speed_m_s,
                     flight_path_angle_rad,
                     azimuth_rad: azimuth_rad.rem_euclid(std::f64::consts::TAU),
@@ -329,7 +352,7 @@ impl MissionConfig {
                         inertial_spherical_to_eci(&s)?
                     }
                     super::initial::VelocityFrame::EarthRelative => {
-                        earth_relative_spherical_to_eci(&s, angle / omega)?
+                        earth.earth_relative_spherical_to_eci(&s, angle)?
                     }
                 };
                 Ok((state, time_since_launch_s))

@@ -23,6 +23,7 @@
 //! `pairs` → wind library ([`crate::wind_library`]), `latitude_deg` → launch site.
 
 pub mod aero;
+pub mod earth;
 pub mod error;
 pub mod initial;
 pub mod limits;

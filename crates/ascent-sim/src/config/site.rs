@@ -3,8 +3,11 @@
 
 use serde::Deserialize;
 
+use ascent_frames::Earth;
+use ascent_frames::FrameError;
 use ascent_frames::launch::LaunchSite;
 
+use super::earth::{EarthDto, EarthOrigin, EarthSettings, earth_from_dto};
 use super::error::ConfigError;
 use super::source::Source;
 
@@ -26,6 +29,7 @@ pub enum LatitudeKind {
 /// latitude_deg: -90 < x < 90 (exclusive: the plumbline frame is undefined at the poles)
 /// longitude_deg: -360 to 360 (east positive)
 /// altitude_m: -1000 to 10000 above the ellipsoid, default 0
+/// earth: optional block of `config::earth` (default WGS-84)
 /// ```
 #[derive(Debug, Clone, Deserialize)]
 #[serde(rename = "LaunchSite", deny_unknown_fields)]
@@ -46,9 +50,12 @@ pub struct SiteDto {
     pub latitude_kind: LatitudeKind,
     /// Longitude, degrees east.
     pub longitude_deg: f64,
-    /// Height above the WGS-84 ellipsoid, m (default 0).
+    /// Height above the reference ellipsoid, m (default 0).
     #[serde(default)]
     pub altitude_m: f64,
+    /// The body the site is on (default WGS-84).
+    #[serde(default)]
+    pub earth: Option<EarthDto>,
 }
 
 /// A validated launch site.
@@ -62,8 +69,13 @@ pub struct SiteConfig {
     pub provenance: String,
     /// How the latitude was given.
     pub latitude_kind: LatitudeKind,
-    /// The site, with both latitudes.
+    /// The site on the site file's Earth, with both latitudes. A mission with its own `earth`
+    /// block flies [`SiteConfig::on`] that body instead (`MissionConfig::site`).
     pub site: LaunchSite,
+    /// The site file's Earth (WGS-84 when it has no block).
+    pub earth: EarthSettings,
+    /// The latitude as written, rad (geodetic or geocentric per `latitude_kind`).
+    pub latitude_rad: f64,
     /// Fields the file left to their defaults, as `field = value`.
     pub defaults: Vec<String>,
 }
@@ -79,14 +91,12 @@ fn site_from_dto(src: &Source, dto: SiteDto) -> Result<SiteConfig, ConfigError> 
     let lon = src.within("longitude_deg", dto.longitude_deg, -360.0, 360.0, " deg")?;
     let alt = src.within("altitude_m", dto.altitude_m, -1000.0, 10000.0, " m")?;
     let (lat_rad, lon_rad) = (lat.to_radians(), lon.to_radians());
-    let site = match dto.latitude_kind {
-        LatitudeKind::Geodetic => LaunchSite::from_geodetic(lat_rad, lon_rad, alt),
-        LatitudeKind::Geocentric => LaunchSite::from_geocentric(lat_rad, lon_rad, alt),
-    }
-    .map_err(|source| ConfigError::Frame {
-        site: src.site("latitude_deg"),
-        field: "latitude_deg".into(),
-        source,
+    let earth = match &dto.earth {
+        Some(e) => earth_from_dto(src, "earth", e, EarthOrigin::Site)?,
+        None => EarthSettings::default(),
+    };
+    let site = place(dto.latitude_kind, &earth.earth, lat_rad, lon_rad, alt).map_err(|source| {
+        ConfigError::Frame { site: src.site("latitude_deg"), field: "latitude_deg".into(), source }
     })?;
     let mut defaults = Vec::new();
     if src.map.location_of("latitude_kind").is_none() {
@@ -101,8 +111,39 @@ fn site_from_dto(src: &Source, dto: SiteDto) -> Result<SiteConfig, ConfigError> 
         provenance: dto.provenance,
         latitude_kind: dto.latitude_kind,
         site,
+        earth,
+        latitude_rad: lat_rad,
         defaults,
     })
+}
+
+fn place(
+    kind: LatitudeKind,
+    earth: &Earth,
+    lat_rad: f64,
+    lon_rad: f64,
+    alt_m: f64,
+) -> Result<LaunchSite, FrameError> {
+    match kind {
+        LatitudeKind::Geodetic => LaunchSite::from_geodetic_on(earth, lat_rad, lon_rad, alt_m),
+        LatitudeKind::Geocentric => LaunchSite::from_geocentric_on(earth, lat_rad, lon_rad, alt_m),
+    }
+}
+
+impl SiteConfig {
+    /// The same site (latitude as written, longitude, height) on another body.
+    ///
+    /// # Errors
+    /// [`FrameError`] when the latitude cannot be placed on that body's ellipsoid.
+    pub fn on(&self, earth: &Earth) -> Result<LaunchSite, FrameError> {
+        place(
+            self.latitude_kind,
+            earth,
+            self.latitude_rad,
+            self.site.longitude_rad(),
+            self.site.altitude_m(),
+        )
+    }
 }
 
 impl std::fmt::Display for LatitudeKind {

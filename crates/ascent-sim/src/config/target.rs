@@ -2,19 +2,16 @@
 //! exo insertion modes of report §9 (31, 41, 43, 44, 46, 51), the endo four- and
 //! five-constraint forms of §6.1, and a general element-targeting form.
 //!
-//! Altitudes in target blocks are above the spherical reference radius R₀ = 6,378,137 m of the
-//! report's non-dimensionalisation (§4.4), so r = R₀ + altitude.
+//! Altitudes in target blocks are above the spherical reference radius R₀ of the report's
+//! non-dimensionalisation (§4.4) — the mission Earth's equatorial radius, 6,378,137 m on
+//! WGS-84 — so r = R₀ + altitude; derived orbit quantities use the mission Earth's μ.
 
 use serde::Deserialize;
 
+use ascent_frames::Earth;
+
 use super::error::ConfigError;
 use super::source::{Source, join};
-
-/// Reference radius R₀ of target altitudes, m (report §4.4; WGS-84 a).
-pub const R0_M: f64 = ascent_models::earth::EQUATORIAL_RADIUS_M;
-
-/// Earth gravitational parameter μ used for derived orbit quantities, m³/s².
-pub const MU_M3_S2: f64 = ascent_models::earth::MU_M3_S2;
 
 /// Lowest accepted perigee altitude, m: suborbital insertion orbits are allowed (Ares I inserts
 /// into a −11 × 100 nm orbit, Table 18), but not perigees deep inside the Earth.
@@ -343,14 +340,15 @@ impl TargetSpec {
     /// Orbit and insertion quantities for display: §9 eqs. (23)–(26) for perigee/apogee
     /// insertion; vis-viva a = 1/(2/r − V²/μ) and e = √(1 − h²/(μa)), h = rV cos γ, for the
     /// (r, V, γ) forms.
-    pub fn summary(&self) -> TargetSummary {
+    pub fn summary(&self, earth: &Earth) -> TargetSummary {
+        let (r0, mu) = (earth.equatorial_radius_m, earth.mu_m3_s2);
         let mut s =
             TargetSummary { inclination_rad: self.inclination_rad(), ..TargetSummary::default() };
         let set_orbit = |s: &mut TargetSummary, a: f64, e: f64| {
             s.semi_major_axis_m = Some(a);
             s.eccentricity = Some(e);
-            s.perigee_altitude_m = Some(a * (1.0 - e) - R0_M);
-            s.apogee_altitude_m = Some(a * (1.0 + e) - R0_M);
+            s.perigee_altitude_m = Some(a * (1.0 - e) - r0);
+            s.apogee_altitude_m = Some(a * (1.0 + e) - r0);
         };
         let set_rvg = |s: &mut TargetSummary, r: f64, v: f64, g: f64| {
             s.insertion_radius_m = Some(r);
@@ -367,19 +365,19 @@ impl TargetSpec {
             }
             TargetSpec::Mode43 { semi_major_axis_m: a, eccentricity: e, .. } => {
                 set_orbit(&mut s, a, e);
-                let (r, v) = perigee(a, e);
+                let (r, v) = perigee(a, e, mu);
                 set_rvg(&mut s, r, v, 0.0);
             }
             TargetSpec::Mode44 { semi_major_axis_m: a, eccentricity: e, .. } => {
                 set_orbit(&mut s, a, e);
                 let r = a * (1.0 + e);
-                let v = (MU_M3_S2 * (1.0 - e) / r).sqrt();
+                let v = (mu * (1.0 - e) / r).sqrt();
                 set_rvg(&mut s, r, v, 0.0);
             }
             TargetSpec::Mode51 { semi_major_axis_m: a, eccentricity: e, raan_rad, .. } => {
                 set_orbit(&mut s, a, e);
                 s.raan_rad = Some(raan_rad);
-                let (r, v) = perigee(a, e);
+                let (r, v) = perigee(a, e, mu);
                 set_rvg(&mut s, r, v, 0.0);
             }
             TargetSpec::Mode46 { radius_m: r, speed_m_s: v, flight_path_angle_rad: g, .. }
@@ -387,14 +385,14 @@ impl TargetSpec {
                 radius_m: r, speed_m_s: v, flight_path_angle_rad: g, ..
             } => {
                 set_rvg(&mut s, r, v, g);
-                if let Some((a, e)) = orbit_from_rvg(r, v, g) {
+                if let Some((a, e)) = orbit_from_rvg(r, v, g, mu) {
                     set_orbit(&mut s, a, e);
                 }
             }
             TargetSpec::EndoFive { radius_m: r, speed_m_s: v, raan_rad, .. } => {
                 set_rvg(&mut s, r, v, 0.0);
                 s.raan_rad = Some(raan_rad);
-                if let Some((a, e)) = orbit_from_rvg(r, v, 0.0) {
+                if let Some((a, e)) = orbit_from_rvg(r, v, 0.0, mu) {
                     set_orbit(&mut s, a, e);
                 }
             }
@@ -415,20 +413,20 @@ impl TargetSpec {
 }
 
 /// Perigee radius and speed, §9 eqs. (23)–(24) in SI: r = a(1 − e), V = √(μ(1 + e)/r).
-fn perigee(a: f64, e: f64) -> (f64, f64) {
+fn perigee(a: f64, e: f64, mu_m3_s2: f64) -> (f64, f64) {
     let r = a * (1.0 - e);
-    (r, (MU_M3_S2 * (1.0 + e) / r).sqrt())
+    (r, (mu_m3_s2 * (1.0 + e) / r).sqrt())
 }
 
-/// (a, e) of the orbit through (r, V, γ) when it is bound.
-pub fn orbit_from_rvg(r: f64, v: f64, gamma_rad: f64) -> Option<(f64, f64)> {
-    let inv_a = 2.0 / r - v * v / MU_M3_S2;
+/// (a, e) of the orbit through (r, V, γ) about a body of `mu_m3_s2` when it is bound.
+pub fn orbit_from_rvg(r: f64, v: f64, gamma_rad: f64, mu_m3_s2: f64) -> Option<(f64, f64)> {
+    let inv_a = 2.0 / r - v * v / mu_m3_s2;
     if inv_a <= 0.0 {
         return None;
     }
     let a = 1.0 / inv_a;
     let h = r * v * gamma_rad.cos();
-    let e2 = 1.0 - h * h / (MU_M3_S2 * a);
+    let e2 = 1.0 - h * h / (mu_m3_s2 * a);
     Some((a, e2.max(0.0).sqrt()))
 }
 
@@ -437,8 +435,10 @@ pub fn target_from_dto(
     src: &Source,
     at: &str,
     dto: &TargetDto,
+    earth: &Earth,
     defaults: &mut Vec<String>,
 ) -> Result<TargetSpec, ConfigError> {
+    let (r0, mu) = (earth.equatorial_radius_m, earth.mu_m3_s2);
     let f = |name: &str| join(at, name);
     let incl = |v: f64| -> Result<f64, ConfigError> {
         Ok(src.within(&f("inclination_deg"), v, 0.0, 180.0, " deg")?.to_radians())
@@ -450,16 +450,16 @@ pub fn target_from_dto(
     let sma_from_perigee = |hp: f64, e: f64| -> Result<f64, ConfigError> {
         let hp =
             src.within(&f("perigee_altitude_m"), hp, MIN_PERIGEE_ALT_M, MAX_TARGET_ALT_M, " m")?;
-        Ok((R0_M + hp) / (1.0 - e))
+        Ok((r0 + hp) / (1.0 - e))
     };
     let radius = |h: f64| -> Result<f64, ConfigError> {
-        Ok(R0_M + src.within(&f("altitude_m"), h, 0.0, MAX_TARGET_ALT_M, " m")?)
+        Ok(r0 + src.within(&f("altitude_m"), h, 0.0, MAX_TARGET_ALT_M, " m")?)
     };
     let gamma = |g: f64| -> Result<f64, ConfigError> {
         Ok(src.strictly_within(&f("flight_path_angle_deg"), g, -90.0, 90.0, " deg")?.to_radians())
     };
     let speed = |v: f64, r: f64| -> Result<f64, ConfigError> {
-        let v_esc = (2.0 * MU_M3_S2 / r).sqrt();
+        let v_esc = (2.0 * mu / r).sqrt();
         if v.is_finite() && v > 0.0 && v < v_esc {
             Ok(v)
         } else {
@@ -473,7 +473,7 @@ pub fn target_from_dto(
     let endo_speed = |v: Option<f64>, r: f64, g: f64, defaults: &mut Vec<String>| match v {
         Some(v) => speed(v, r),
         None if g == 0.0 => {
-            let vc = (MU_M3_S2 / r).sqrt();
+            let vc = (mu / r).sqrt();
             defaults
                 .push(format!("{at}.speed_m_s = {vc:.3} (circular speed at the target radius)"));
             Ok(vc)
@@ -519,8 +519,8 @@ pub fn target_from_dto(
                 MAX_TARGET_ALT_M,
                 " m",
             )?;
-            let a = (R0_M + ha) / (1.0 + e);
-            if a * (1.0 - e) - R0_M < MIN_PERIGEE_ALT_M {
+            let a = (r0 + ha) / (1.0 + e);
+            if a * (1.0 - e) - r0 < MIN_PERIGEE_ALT_M {
                 return Err(src.invalid(
                     &f("eccentricity"),
                     e,
@@ -589,8 +589,8 @@ pub fn target_from_dto(
                         src.within(
                             &f("semi_major_axis_m"),
                             a,
-                            R0_M + MIN_PERIGEE_ALT_M,
-                            R0_M + MAX_TARGET_ALT_M,
+                            r0 + MIN_PERIGEE_ALT_M,
+                            r0 + MAX_TARGET_ALT_M,
                             " m",
                         )
                     })
@@ -605,7 +605,7 @@ pub fn target_from_dto(
                     })
                     .transpose()?,
                 radius_m: radius_m
-                    .map(|r| src.within(&f("radius_m"), r, R0_M, R0_M + MAX_TARGET_ALT_M, " m"))
+                    .map(|r| src.within(&f("radius_m"), r, r0, r0 + MAX_TARGET_ALT_M, " m"))
                     .transpose()?,
                 speed_m_s: speed_m_s
                     .map(|v| src.strictly_within(&f("speed_m_s"), v, 0.0, 20_000.0, " m/s"))

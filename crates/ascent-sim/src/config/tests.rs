@@ -373,3 +373,73 @@ fn the_attitude_block_defaults_to_heads_up_and_rejects_unknown_conventions() {
     let msg = with("attitude: (roll_deg: 180.0),").expect_err("unknown field").to_string();
     assert!(msg.contains("unknown field `roll_deg`") && msg.contains("attitude"), "{msg}");
 }
+
+/// The `earth` block: WGS-84 by default; a mission's block sets the constants and places the
+/// site on that body; a site's block is used when the mission has none; a value out of range
+/// names the field and the range.
+#[test]
+fn the_earth_block_sets_the_mission_earth_and_its_site() {
+    use super::earth::EarthOrigin;
+    use ascent_frames::Earth;
+    let dir = TempDir::new("earth");
+    let with = |block: &str| {
+        let p = dir.write(
+            "m.ron",
+            x33_mission(|t| {
+                t.replace("initial_state: OnPad", &format!("{block}\n    initial_state: OnPad"))
+            }),
+        );
+        load_mission_file(&p)
+    };
+    let m = with("").expect("no block");
+    assert_eq!(m.earth.earth, Earth::WGS84);
+    assert!(!m.earth.j2_gravity);
+    assert_eq!(m.earth.origin, EarthOrigin::Default);
+    assert!(m.defaults.iter().any(|d| d.starts_with("earth = WGS-84")));
+    let wgs_radius = m.site.site.radius_m();
+
+    let m = with("earth: (flattening: 0.0, rotation_rate_rad_s: 0.0, j2_gravity: true),")
+        .expect("a sphere that does not turn");
+    assert_eq!(m.earth.origin, EarthOrigin::Mission);
+    assert!(m.earth.j2_gravity);
+    assert_eq!(m.earth.earth.flattening, 0.0);
+    assert_eq!(m.earth.earth.mu_m3_s2, Earth::WGS84.mu_m3_s2, "fields left out are WGS-84's");
+    assert_eq!(m.site.site.earth(), &m.earth.earth, "the site is placed on the mission Earth");
+    assert!((m.site.site.radius_m() - 6_378_137.0 - m.site.site.altitude_m()).abs() < 1e-6);
+    assert!((m.site.site.radius_m() - wgs_radius).abs() > 1000.0);
+    let (pad, _) = m.initial_eci_state().expect("pad state");
+    assert_eq!(pad.v_m_s, nalgebra::Vector3::zeros(), "a still Earth carries the pad nowhere");
+    assert!(!m.defaults.iter().any(|d| d.starts_with("earth =")));
+
+    for (block, field, range) in [
+        ("earth: (mu_m3_s2: 398600.4418),", "earth.mu_m3_s2", "1e11 to 1e18"),
+        ("earth: (equatorial_radius_m: 6378.137),", "earth.equatorial_radius_m", "1e5 to 1e8"),
+        ("earth: (rotation_rate_rad_s: 0.004178),", "earth.rotation_rate_rad_s", "-0.001 to"),
+        ("earth: (flattening: 298.257),", "earth.flattening", "0 to 0.1"),
+    ] {
+        let msg = with(block).expect_err(block).to_string();
+        assert!(msg.contains(field) && msg.contains(range), "{block}: {msg}");
+        assert!(msg.contains("m.ron"), "{block}: the file is named: {msg}");
+    }
+    let msg = with("earth: (gm: 1.0),").expect_err("unknown field").to_string();
+    assert!(msg.contains("unknown field `gm`"), "{msg}");
+
+    // A site file's block is the mission's Earth when the mission has none.
+    let site = dir.write(
+        "site.ron",
+        "LaunchSite(schema: 1, name: \"still\", provenance: \"test\", latitude_deg: 28.5, \
+         longitude_deg: -80.6, earth: (rotation_rate_rad_s: 0.0))",
+    );
+    let p = dir.write(
+        "m2.ron",
+        x33_mission(|t| {
+            let at = t.find("launch_site: \"").expect("launch_site field");
+            let end = t[at + 14..].find('"').expect("closing quote") + at + 14;
+            format!("{}launch_site: \"{}\"{}", &t[..at], site.display(), &t[end + 1..])
+        }),
+    );
+    let m = load_mission_file(&p).expect("site with an earth block");
+    assert_eq!(m.earth.origin, EarthOrigin::Site);
+    assert_eq!(m.earth.earth.rotation_rate_rad_s, 0.0);
+    assert_eq!(m.site.site.earth(), &m.earth.earth);
+}

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use super::*;
 use crate::config::load_mission_file;
+use ascent_frames::wgs84::{EQUATORIAL_RADIUS_M as R0_M, MU_M3_S2};
 
 fn mission(name: &str) -> MissionConfig {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/missions").join(name);
@@ -22,7 +23,7 @@ fn circular_state(r_m: f64, inclination_rad: f64) -> (Vector3<f64>, Vector3<f64>
 }
 
 fn bound(r0: &Vector3<f64>, v0: &Vector3<f64>, target: &TargetSpec) -> f64 {
-    let (e, p) = delta_v_needed(r0, v0, target).unwrap();
+    let (e, p) = delta_v_needed(r0, v0, target, &Earth::WGS84).unwrap();
     e.max(p)
 }
 
@@ -276,10 +277,13 @@ fn a_trajectory_below_the_surface_and_a_missed_target_are_violations() {
     let facts = ResultFacts {
         stage_index: 1,
         final_mass_kg: 2000.0,
-        lowest_altitude: lowest_altitude([
-            (0.0, Vector3::new(R0_M + 90e3, 0.0, 0.0)),
-            (5.0, Vector3::new(R0_M - 400e3, 0.0, 0.0)),
-        ]),
+        lowest_altitude: lowest_altitude(
+            [
+                (0.0, Vector3::new(R0_M + 90e3, 0.0, 0.0)),
+                (5.0, Vector3::new(R0_M - 400e3, 0.0, 0.0)),
+            ],
+            &Earth::WGS84,
+        ),
         insertion_error: Some(&errors),
     };
     let v = check_result(&m, &facts, &InsertionTolerance::standard());

@@ -18,9 +18,7 @@
 use super::guidance::ActuatorModel;
 use super::options::{AltitudeModel, Environment};
 use super::stage_run::Burners;
-use ascent_frames::geodesy::{earth_rotation_eci_rad_s, eci_to_ecef, geodetic_altitude_m};
-use ascent_frames::wgs84::EQUATORIAL_RADIUS_M;
-use ascent_frames::{ZeroSideslipFrame, heads_up_y_axis};
+use ascent_frames::{Earth, ZeroSideslipFrame, heads_up_y_axis};
 use ascent_link::air_relative::{AirData, AirRelativeAttitude};
 use ascent_link::command::DirectionLaw;
 use ascent_models::aero::AeroData;
@@ -64,13 +62,21 @@ pub(crate) struct PointEval {
     pub(crate) normal_newton: f64,
 }
 
-/// Altitude for the atmosphere and winds at ECI `r` and `t_s` since lift-off.
-pub(crate) fn altitude_m(model: AltitudeModel, r_eci_m: &Vector3<f64>, t_s: f64) -> f64 {
-    match model {
+/// Altitude for the atmosphere and winds at ECI `r` and `t_s` since lift-off, per the
+/// environment's altitude model and Earth.
+pub(crate) fn altitude_m(env: &Environment, r_eci_m: &Vector3<f64>, t_s: f64) -> f64 {
+    match env.altitude {
         AltitudeModel::Spherical { radius_m } => r_eci_m.norm() - radius_m,
-        AltitudeModel::Geodetic => geodetic_altitude_m(&eci_to_ecef(r_eci_m, t_s))
-            .unwrap_or_else(|_| r_eci_m.norm() - EQUATORIAL_RADIUS_M),
+        AltitudeModel::Geodetic => geodetic_altitude_m(&env.earth, r_eci_m, t_s),
     }
+}
+
+/// Height above `earth`'s ellipsoid of ECI `r` at `t_s` since lift-off (the spherical height
+/// on the impossible error path of the geodesy).
+pub(crate) fn geodetic_altitude_m(earth: &Earth, r_eci_m: &Vector3<f64>, t_s: f64) -> f64 {
+    earth
+        .geodetic_altitude_m(&earth.eci_to_ecef(r_eci_m, t_s))
+        .unwrap_or_else(|_| r_eci_m.norm() - earth.equatorial_radius_m)
 }
 
 /// A deterministic lateral axis ⊥ `u` when the heads-up axis is undefined (vertical flight).
@@ -108,7 +114,7 @@ impl Segment<'_> {
     /// atmosphere) at (r, V), ECI.
     fn v_rel(&self, r: &Vector3<f64>, v: &Vector3<f64>, alt_m: f64) -> Vector3<f64> {
         let env = self.env;
-        let mut v_rel = v - earth_rotation_eci_rad_s().cross(r);
+        let mut v_rel = env.earth.relative_velocity_eci_m_s(r, v);
         if let (Some(w), true) = (&env.wind, env.atmosphere.is_some())
             && let Ok(iw) = w.inertial(r, alt_m, &Vector3::z())
         {
@@ -164,7 +170,7 @@ impl Segment<'_> {
         let env = self.env;
         let air = match (self.air, &env.atmosphere) {
             (Some(_), Some(atm)) => {
-                let alt_m = altitude_m(env.altitude, r, t_s);
+                let alt_m = altitude_m(env, r, t_s);
                 let s = atm.sample(alt_m);
                 let thrust = if self.burners.is_empty() {
                     0.0
@@ -192,7 +198,7 @@ impl Segment<'_> {
         let mut accel = env.gravity.acceleration_m_s2(r);
         let aero_on = env.atmosphere.is_some() && self.aero.is_some();
         let need_alt = env.atmosphere.is_some() || full;
-        let alt_m = if need_alt { altitude_m(env.altitude, r, t_s) } else { f64::NAN };
+        let alt_m = if need_alt { altitude_m(env, r, t_s) } else { f64::NAN };
         let sample = env.atmosphere.as_ref().map(|a| a.sample(alt_m));
         let p_a = sample.map_or(0.0, |s| s.pressure_pa.max(0.0));
         let thrust_newton =

@@ -4,11 +4,12 @@
 
 use super::outcome::FlightError;
 use super::time::SimTime;
-use ascent_frames::{Dcm, Eci, LaunchSite, Ned, Plumbline, RollConvention};
+use ascent_frames::{Dcm, Earth, Eci, LaunchSite, Ned, Plumbline, RollConvention};
 use ascent_link::command::Command;
+use ascent_models::ModelError;
 use ascent_models::aero::AeroDispersion;
 use ascent_models::atmosphere::Atmosphere;
-use ascent_models::gravity::{GravityModel, InverseSquare};
+use ascent_models::gravity::{GravityModel, InverseSquare, J2Gravity};
 use ascent_models::vehicle::Vehicle;
 use ascent_models::wind::WindProfile;
 use nalgebra::Vector3;
@@ -17,8 +18,8 @@ use std::fmt;
 /// Which altitude the atmosphere and wind models are evaluated at.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum AltitudeModel {
-    /// Height above the WGS-84 ellipsoid (ECI → ECEF with the Earth rotation since lift-off, then
-    /// geodetic). The default.
+    /// Height above the environment Earth's ellipsoid (ECI → ECEF with the Earth rotation since
+    /// lift-off, then geodetic). The default.
     Geodetic,
     /// Spherical altitude |r| − R (the report's spherical Earth, §4.4).
     Spherical {
@@ -31,6 +32,9 @@ pub enum AltitudeModel {
 /// aerodynamics and the nozzle back-pressure loss) and the winds are optional, and cost nothing
 /// when absent.
 pub struct Environment {
+    /// The central body: its rotation (V_r, the pad) and ellipsoid (geodetic altitude). The
+    /// gravity field is set separately ([`Environment::on`] builds both from one `Earth`).
+    pub earth: Earth,
     /// Gravity field (inverse-square by default; J2 optional).
     pub gravity: GravityModel,
     /// Atmosphere (`None`: vacuum — no aerodynamic forces, no back-pressure loss).
@@ -47,6 +51,7 @@ pub struct Environment {
 impl fmt::Debug for Environment {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("Environment")
+            .field("earth", &self.earth)
             .field("gravity", &self.gravity)
             .field("atmosphere", &self.atmosphere.as_ref().map(|_| "dyn Atmosphere"))
             .field("wind", &self.wind.as_ref().map(|w| w.alt_m().len()))
@@ -57,15 +62,31 @@ impl fmt::Debug for Environment {
 }
 
 impl Environment {
-    /// Vacuum with the central inverse-square field of WGS-84's μ (the §11 exo closed loop).
+    /// Vacuum about WGS-84 with the central inverse-square field of its μ (the §11 exo closed
+    /// loop).
     pub fn vacuum() -> Self {
         Self {
+            earth: Earth::WGS84,
             gravity: GravityModel::InverseSquare(InverseSquare::earth()),
             atmosphere: None,
             wind: None,
             aero_dispersion: None,
             altitude: AltitudeModel::Geodetic,
         }
+    }
+
+    /// Vacuum about `earth`: its central field, or with `j2` its J2 field (pole along ECI Z).
+    ///
+    /// # Errors
+    /// [`ModelError`] for an `earth` whose constants no gravity model accepts (a validated
+    /// [`Earth`] never is one).
+    pub fn on(earth: &Earth, j2: bool) -> Result<Self, ModelError> {
+        let gravity = if j2 {
+            GravityModel::J2(J2Gravity::of(earth, Vector3::z())?)
+        } else {
+            GravityModel::InverseSquare(InverseSquare::new(earth.mu_m3_s2)?)
+        };
+        Ok(Self { earth: *earth, gravity, ..Self::vacuum() })
     }
 
     /// Inverse-square gravity and the given atmosphere, calm, nominal aero, geodetic altitude.

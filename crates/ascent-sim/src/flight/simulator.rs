@@ -17,7 +17,7 @@
 //! A command's throttle law ([`super::ThrottleLaw`]) is evaluated at the start of every
 //! integration step, from the state at that instant, and held over the step.
 
-use super::dynamics::{Kinematics, PointEval, Segment, altitude_m, rk4_step};
+use super::dynamics::{Kinematics, PointEval, Segment, altitude_m, geodetic_altitude_m, rk4_step};
 use super::events::{CutoffCause, EventKind, FlightEvent};
 use super::guidance::{
     ActuatorModel, BoosterStatus, FlightPhase, Guidance, IdealActuator, NavState, VehicleStatus,
@@ -31,8 +31,6 @@ use super::recorder::{Trajectory, TrajectorySample, sample};
 use super::stage_run::StageRun;
 use super::time::SimTime;
 use ascent_frames::OrbitalElements;
-use ascent_frames::geodesy::earth_rotation_eci_rad_s;
-use ascent_frames::wgs84::MU_M3_S2;
 use ascent_link::command::Command;
 use ascent_link::command::DirectionLaw;
 use ascent_link::throttle::ThrottleInputs;
@@ -545,7 +543,9 @@ impl<'a> Sim<'a> {
         let e = seg.evaluate(t_s, &self.x.r, &self.x.v, true);
         let alt = match self.spec.environment.altitude {
             AltitudeModel::Geodetic => e.alt_m,
-            AltitudeModel::Spherical { .. } => altitude_m(AltitudeModel::Geodetic, &self.x.r, t_s),
+            AltitudeModel::Spherical { .. } => {
+                geodetic_altitude_m(&self.spec.environment.earth, &self.x.r, t_s)
+            }
         };
         let s = sample(
             t_s,
@@ -624,7 +624,7 @@ impl<'a> Sim<'a> {
             Some(atm) if e.q_pa > 0.0 => {
                 let s = atm.sample(e.alt_m);
                 // V_r' = V' − ω_E × V − V_w' (eq. (44) of §4.7, ω_E constant, V_w' = ∂V_w/∂r · V).
-                let omega = earth_rotation_eci_rad_s();
+                let omega = env.earth.rotation_eci_rad_s();
                 let mut a0 = e.accel_m_s2 - e.u_b * (e.thrust_newton / e.mass_kg) - omega.cross(&v);
                 if let Some(w) = &env.wind
                     && let Ok(iw) = w.inertial(&r, e.alt_m, &Vector3::z())
@@ -696,12 +696,12 @@ impl<'a> Sim<'a> {
         if self.held {
             // Released at the first step whose start has thrust above weight (central gravity).
             let e = seg.evaluate(t_a_s, &x0.r, &x0.v, false);
-            let weight_n = self.mass_kg() * MU_M3_S2 / x0.r.norm_squared();
+            let weight_n = self.mass_kg() * env.mu_m3_s2() / x0.r.norm_squared();
             self.held = e.thrust_newton <= weight_n;
         }
         let mut x1 = if self.held {
             // On the pad: carried by the Earth's rotation.
-            let omega = earth_rotation_eci_rad_s();
+            let omega = env.earth.rotation_eci_rad_s();
             let rot = nalgebra::Rotation3::from_scaled_axis(omega * t_b.seconds_since(t_a));
             let r = rot * x0.r;
             Kinematics { r, v: omega.cross(&r) }
@@ -711,7 +711,7 @@ impl<'a> Sim<'a> {
         let mut n_evals = 4_u64;
         // Ground impact: the first tick below the impact altitude, by bisection on the step.
         let impact_alt = self.spec.options.impact_altitude_m;
-        let alt = |x: &Kinematics, t: SimTime| altitude_m(env.altitude, &x.r, t.seconds());
+        let alt = |x: &Kinematics, t: SimTime| altitude_m(env, &x.r, t.seconds());
         let mut impact = false;
         if alt(&x1, t_b) < impact_alt && alt(&x0, t_a) >= impact_alt {
             impact = true;

@@ -205,10 +205,12 @@ impl LinkedPhase {
         let nav = input.nav;
         let init = self.setup.endo.initial_state(t_s, &nav.r_eci_m, &nav.v_eci_m_s);
         let endo = self.endo_only(t_s, nav, input.status, &init)?;
-        let tau1 = crossing_time_s(&endo, altitude_m).ok_or(GuidanceFailure::UnsupportedState {
-            quantity: "junction altitude the optimum to orbit does not reach, m",
-            value: altitude_m,
-        })?;
+        let r0_m = self.setup.endo.scales.length_m();
+        let tau1 =
+            crossing_time_s(&endo, altitude_m, r0_m).ok_or(GuidanceFailure::UnsupportedState {
+                quantity: "junction altitude the optimum to orbit does not reach, m",
+                value: altitude_m,
+            })?;
         let last = self.setup.stages.len() - 1;
         let StageModel { model, phase_stages, .. } =
             self.setup.model(t_s, nav.mass_kg, input.status, last)?;
@@ -272,11 +274,12 @@ impl LinkedPhase {
     /// climb rate there).
     fn update_altitude_tau1(&mut self, sol: &LinkedSolution) {
         let Some(altitude_m) = self.junction_altitude_m() else { return };
-        let predicted = crossing_time_s(&sol.endo, altitude_m).or_else(|| {
+        let r0_m = self.setup.endo.scales.length_m();
+        let predicted = crossing_time_s(&sol.endo, altitude_m, r0_m).or_else(|| {
             let end = sol.endo.nodes.last()?;
             let r = end.position_m.norm();
             let climb = end.position_m.dot(&end.velocity_m_s) / r;
-            let h = r - ascent_frames::wgs84::EQUATORIAL_RADIUS_M;
+            let h = r - r0_m;
             (climb > 0.0 && h < altitude_m).then(|| end.time_s + (altitude_m - h) / climb)
         });
         if let Some(t) = predicted {
@@ -574,8 +577,13 @@ impl LinkedGuidance {
             Junction::AtStageBurnout | Junction::AtAltitude { .. } => None,
         };
         let (exo, pending_exo) = if resolved {
-            let exo_phase = ExoPhase::new(setup.exo_vehicle.clone(), eci_terminal, options.exo)
-                .with_stage_offset(setup.exo_stage_offset());
+            let exo_phase = ExoPhase::new(
+                setup.exo_vehicle.clone(),
+                eci_terminal,
+                setup.endo.scales,
+                options.exo,
+            )
+            .with_stage_offset(setup.exo_stage_offset());
             (Some(exo_loop(exo_phase, &options.exo)), None)
         } else {
             (None, Some((eci_terminal, options.exo)))
@@ -672,8 +680,9 @@ impl LinkedGuidance {
         }
         if let Some((terminal, options)) = self.pending_exo.take() {
             let setup = phase.setup();
-            let exo_phase = ExoPhase::new(setup.exo_vehicle.clone(), terminal, options)
-                .with_stage_offset(setup.exo_stage_offset());
+            let exo_phase =
+                ExoPhase::new(setup.exo_vehicle.clone(), terminal, setup.endo.scales, options)
+                    .with_stage_offset(setup.exo_stage_offset());
             self.exo = Some(exo_loop(exo_phase, &options));
             self.junction_stage = setup.junction_stage;
         }
@@ -794,10 +803,11 @@ fn exo_loop(phase: ExoPhase, options: &ExoGuidanceOptions) -> ClosedLoop<ExoPhas
     }
 }
 
-/// The first instant an endo trajectory's altitude above R₀ reaches `altitude_m` (cubic
-/// Hermite in time between the nodes, with ḣ = r̂ · v), s; `None` when it stays below.
-fn crossing_time_s(sol: &Solution, altitude_m: f64) -> Option<f64> {
-    let r0 = ascent_frames::wgs84::EQUATORIAL_RADIUS_M;
+/// The first instant an endo trajectory's altitude above R₀ (`r0_m`, the mission Earth's
+/// equatorial radius) reaches `altitude_m` (cubic Hermite in time between the nodes, with
+/// ḣ = r̂ · v), s; `None` when it stays below.
+fn crossing_time_s(sol: &Solution, altitude_m: f64, r0_m: f64) -> Option<f64> {
+    let r0 = r0_m;
     let hd = |n: &ascent_endo::NodeSolution| {
         let r = n.position_m.norm();
         (r - r0, n.position_m.dot(&n.velocity_m_s) / r)

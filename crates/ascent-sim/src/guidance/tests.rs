@@ -12,7 +12,7 @@ fn case9() -> (ExoGuidance, ExoSolution) {
     let m = load_mission_file(&p).unwrap();
     let s = exo_setup(&m).unwrap();
     let sol = solve(&s.problem, &*s.terminal, &SolverOptions::standard()).unwrap();
-    (ExoGuidance::new(s.vehicle, s.terminal, ExoGuidanceOptions::standard()), sol)
+    (ExoGuidance::new(s.vehicle, s.terminal, s.scales, ExoGuidanceOptions::standard()), sol)
 }
 
 /// The harmonic law is the solver's own primer: agreement to round-off over a cycle.

@@ -5,8 +5,6 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use ascent_exo::ArcKind;
-use ascent_models::gravity::{GravityModel, J2Gravity};
-use nalgebra::Vector3;
 
 use super::RunError;
 use super::insertion::{Insertion, InsertionErrors, insertion_errors};
@@ -32,8 +30,10 @@ pub const DEFAULT_CLI_MAX_WALL_S: f64 = 25.0;
 /// Options of [`super::fly`] beyond the mission file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlyOptions {
-    /// Fly (not guide) with the J2 zonal term (EGM96 J2, pole = ECI Z) on top of the
-    /// inverse-square field. The report's closed loop uses inverse-square gravity (§11).
+    /// Fly (not guide) with the J2 zonal term of the mission Earth (EGM96 J2 on WGS-84,
+    /// pole = ECI Z) on top of the inverse-square field, as the mission's `earth.j2_gravity`
+    /// does. The report's closed loop uses inverse-square gravity (§11); the guidance always
+    /// models the central field, so J2 is a perturbation it is not told of.
     pub j2: bool,
     /// Terminal hold of the guidance, s ([`crate::guidance`] module doc; `None`: the
     /// guidance's default, exo [`crate::guidance::DEFAULT_TERMINAL_HOLD_S`] or endo
@@ -178,6 +178,8 @@ pub struct FlyReport {
     pub mission_name: String,
     /// Mission file.
     pub mission_file: PathBuf,
+    /// The mission Earth (altitudes above R₀, geodetic heights and elements use it).
+    pub earth: ascent_frames::Earth,
     /// Target description.
     pub target_mode: &'static str,
     /// Why the flight ended.
@@ -302,16 +304,17 @@ impl FlyReport {
         let inserted = result.outcome == FlightOutcome::Inserted;
         let last_solve_ok = last_solve_converged(&cycles);
         let fs = result.final_state;
-        let insertion = Insertion::from_state(fs.r_eci_m, fs.v_eci_m_s);
+        let insertion = Insertion::from_state(fs.r_eci_m, fs.v_eci_m_s, &mission.earth.earth);
         Self {
             mission_name: mission.name.clone(),
             mission_file: mission.file.clone(),
+            earth: mission.earth.earth,
             target_mode: mission.target.mode_name(),
             outcome: result.outcome,
             inserted,
             converged: inserted && last_solve_ok,
             final_state: fs,
-            insertion_error: insertion_errors(&mission.target, &insertion),
+            insertion_error: insertion_errors(&mission.target, &insertion, &mission.earth.earth),
             insertion,
             final_mass_kg: fs.mass_kg,
             arcs: flown_arcs(&result.events, has_coast),
@@ -338,7 +341,10 @@ impl FlyReport {
         use crate::feasibility::{
             InsertionTolerance, ResultFacts, Violation, check_result, lowest_altitude,
         };
-        let lowest = lowest_altitude(self.trajectory.samples.iter().map(|s| (s.t_s, s.r_eci_m)));
+        let lowest = lowest_altitude(
+            self.trajectory.samples.iter().map(|s| (s.t_s, s.r_eci_m)),
+            &mission.earth.earth,
+        );
         let facts = ResultFacts {
             stage_index: self.final_state.stage_index,
             final_mass_kg: self.final_mass_kg,
@@ -362,6 +368,26 @@ impl FlyReport {
     }
 }
 
+/// The simulated vacuum environment of a mission: the mission Earth (rotation, ellipsoid) and
+/// its central field, or its J2 field when the mission's `earth.j2_gravity` or
+/// [`FlyOptions::j2`] asks for it.
+///
+/// # Errors
+/// [`RunError::InvalidOption`] when the Earth's constants make no gravity field (a validated
+/// mission never does).
+pub(super) fn mission_environment(
+    mission: &MissionConfig,
+    options: &FlyOptions,
+) -> Result<Environment, RunError> {
+    let earth = &mission.earth.earth;
+    let j2 = options.j2 || mission.earth.j2_gravity;
+    Environment::on(earth, j2).map_err(|_| RunError::InvalidOption {
+        quantity: "the mission Earth's gravity (mu_m3_s2, j2, equatorial_radius_m)",
+        value: earth.j2,
+        allowed: "the ranges of docs/mission-format.md",
+    })
+}
+
 /// The closed-loop flight of an exo-atmospheric mission (module doc of [`crate::run`]).
 ///
 /// # Errors
@@ -377,21 +403,7 @@ pub(super) fn fly_exo(
     let setup = exo_setup(mission)?;
     let file = mission.file.clone();
     let flight_err = |source| RunError::Flight { file: file.clone(), source };
-    let mut environment = Environment::vacuum();
-    if options.j2 {
-        let g = J2Gravity::new(
-            ascent_models::earth::MU_M3_S2,
-            ascent_models::earth::J2_EGM96,
-            ascent_models::earth::EQUATORIAL_RADIUS_M,
-            Vector3::z(),
-        )
-        .map_err(|_| RunError::InvalidOption {
-            quantity: "J2 gravity (EGM96 J2)",
-            value: ascent_models::earth::J2_EGM96,
-            allowed: "a valid J2 field",
-        })?;
-        environment.gravity = GravityModel::J2(g);
-    }
+    let environment = mission_environment(mission, options)?;
     let start = SimTime::from_seconds(setup.start_time_s).unwrap_or(SimTime::ZERO);
     let (sim, period_s) = sim_options(mission, options, start)?;
     let spec = FlightSpec {
@@ -417,10 +429,16 @@ pub(super) fn fly_exo(
         ..ExoGuidanceOptions::standard()
     };
     let vehicle = setup.vehicle.clone();
-    let mut guidance = ExoGuidance::new(setup.vehicle, setup.terminal, guidance_options);
+    let mut guidance =
+        ExoGuidance::new(setup.vehicle, setup.terminal, setup.scales, guidance_options);
     let result = simulate(
         &spec,
-        &mut super::progress::Progress::new(&mut guidance, &mission.name, options.progress),
+        &mut super::progress::Progress::new(
+            &mut guidance,
+            &mission.name,
+            options.progress,
+            mission.earth.earth.equatorial_radius_m,
+        ),
     )
     .map_err(flight_err)?;
     let has_coast: Vec<bool> =

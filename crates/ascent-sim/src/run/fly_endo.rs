@@ -95,14 +95,7 @@ pub(super) fn fly_endo(
     let perfect_wind_knowledge = wind.as_ref().is_some_and(|w| w.pair.guidance == w.pair.actual);
     let setup = endo_setup(mission, wind)?;
     let file = mission.file.clone();
-    if options.j2 {
-        return Err(RunError::InvalidOption {
-            quantity: "j2 (endo missions fly inverse-square gravity, as their guidance models)",
-            value: 1.0,
-            allowed: "false",
-        });
-    }
-    let mut environment = endo_environment(&setup);
+    let mut environment = endo_environment(&setup, mission, options)?;
     flown.apply_to(&mut environment, setup.atmosphere.clone())?;
     let (mut sim, _) = sim_options(mission, options, SimTime::ZERO)?;
     sim.hold_down = true;
@@ -127,7 +120,12 @@ pub(super) fn fly_endo(
     let mut guidance = EndoGuidance::new(setup, guidance_options);
     let result = simulate(
         &spec,
-        &mut super::progress::Progress::new(&mut guidance, &mission.name, options.progress),
+        &mut super::progress::Progress::new(
+            &mut guidance,
+            &mission.name,
+            options.progress,
+            mission.earth.earth.equatorial_radius_m,
+        ),
     )
     .map_err(|source| RunError::Flight { file: file.clone(), source })?;
     let cycles = guidance.cycles().to_vec();
@@ -141,13 +139,22 @@ pub(super) fn fly_endo(
     Ok(report.with_verdict(mission))
 }
 
-/// The simulated environment of an endo flight: US-76, the wind the vehicle flies, altitude over
-/// the launch-site sphere (as the guidance models it).
-pub(super) fn endo_environment(setup: &EndoSetup) -> Environment {
-    let mut environment = Environment::with_atmosphere(Box::new(setup.atmosphere.clone()));
+/// The simulated environment of an endo flight: the mission Earth and its gravity
+/// ([`super::fly::mission_environment`]), the mission's atmosphere, the wind the vehicle flies,
+/// altitude over the launch-site sphere (as the guidance models it).
+///
+/// # Errors
+/// As [`super::fly::mission_environment`].
+pub(super) fn endo_environment(
+    setup: &EndoSetup,
+    mission: &MissionConfig,
+    options: &FlyOptions,
+) -> Result<Environment, RunError> {
+    let mut environment = super::fly::mission_environment(mission, options)?;
+    environment.atmosphere = Some(Box::new(setup.atmosphere.clone()));
     environment.wind = setup.actual_wind();
     environment.altitude = AltitudeModel::Spherical { radius_m: setup.surface_radius_m };
-    environment
+    Ok(environment)
 }
 
 /// The flight of an endo mission from rest on the pad at lift-off, flying `vehicle` (the

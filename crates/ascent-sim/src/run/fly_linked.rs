@@ -70,14 +70,7 @@ fn run_linked_probe(
     let setup = linked_setup(mission, wind)?;
     let eci_terminal = linked::eci_terminal(mission)?;
     let file = mission.file.clone();
-    if options.j2 {
-        return Err(RunError::InvalidOption {
-            quantity: "j2 (linked missions fly inverse-square gravity, as their guidance models)",
-            value: 1.0,
-            allowed: "false",
-        });
-    }
-    let mut environment = endo_environment(&setup.endo);
+    let mut environment = endo_environment(&setup.endo, mission, options)?;
     flown.apply_to(&mut environment, setup.endo.atmosphere.clone())?;
     let (mut sim, period_s) = sim_options(mission, options, SimTime::ZERO)?;
     sim.hold_down = true;
@@ -115,8 +108,12 @@ fn run_linked_probe(
     let mut guidance = LinkedGuidance::new(setup, eci_terminal, guidance_options);
     let (result, seen) = match stop_before_cycle_s {
         None => {
-            let mut progress =
-                super::progress::Progress::new(&mut guidance, &mission.name, options.progress);
+            let mut progress = super::progress::Progress::new(
+                &mut guidance,
+                &mission.name,
+                options.progress,
+                mission.earth.earth.equatorial_radius_m,
+            );
             (simulate(&spec, &mut progress), None)
         }
         Some(cycle_s) => {

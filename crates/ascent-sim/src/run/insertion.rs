@@ -2,14 +2,11 @@
 //! its errors against the mission's target ([`InsertionErrors`], the Δ rows of report
 //! Table 3: only what the target constrains).
 
-use ascent_frames::{OrbitalElements, flight_path_angle_rad};
+use ascent_frames::{Earth, OrbitalElements, flight_path_angle_rad};
 use nalgebra::Vector3;
 
 use crate::config::TargetSpec;
 use crate::output::{InsertionError, InsertionSummary};
-
-/// μ of the elements, m³/s² (the solver's and the simulator's inverse-square field).
-const MU_M3_S2: f64 = ascent_models::earth::MU_M3_S2;
 
 /// State and osculating orbit at insertion.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -26,15 +23,19 @@ pub struct Insertion {
     pub speed_m_s: f64,
     /// Inertial flight-path angle γ, rad.
     pub flight_path_angle_rad: f64,
+    /// R₀ of the printed altitude |r| − R₀ (the mission Earth's equatorial radius), m.
+    pub reference_radius_m: f64,
 }
 
 impl Insertion {
-    /// From an ECI state.
-    pub fn from_state(r_eci_m: Vector3<f64>, v_eci_m_s: Vector3<f64>) -> Self {
+    /// From an ECI state about `earth` (the mission Earth: its μ for the elements, R₀ for the
+    /// altitude).
+    pub fn from_state(r_eci_m: Vector3<f64>, v_eci_m_s: Vector3<f64>, earth: &Earth) -> Self {
         Self {
             r_eci_m,
             v_eci_m_s,
-            elements: OrbitalElements::from_state(&r_eci_m, &v_eci_m_s, MU_M3_S2).ok(),
+            elements: OrbitalElements::from_state(&r_eci_m, &v_eci_m_s, earth.mu_m3_s2).ok(),
+            reference_radius_m: earth.equatorial_radius_m,
             radius_m: r_eci_m.norm(),
             speed_m_s: v_eci_m_s.norm(),
             flight_path_angle_rad: flight_path_angle_rad(&r_eci_m, &v_eci_m_s),
@@ -104,8 +105,8 @@ fn wrap(d: f64) -> f64 {
 
 /// Errors of `ins` against `target` (what the target constrains: the mode's elements and, for
 /// the modes that fix the insertion point, r, V and γ; [`TargetSpec::summary`]).
-pub fn insertion_errors(target: &TargetSpec, ins: &Insertion) -> InsertionErrors {
-    let s = target.summary();
+pub fn insertion_errors(target: &TargetSpec, ins: &Insertion, earth: &Earth) -> InsertionErrors {
+    let s = target.summary(earth);
     let el = ins.elements;
     let mut out = InsertionErrors {
         da_m: s.semi_major_axis_m.and_then(|a| el.map(|e| e.semi_major_axis_m - a)),

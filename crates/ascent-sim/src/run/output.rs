@@ -35,10 +35,6 @@ pub const FIGURE_FILE: &str = "ascent.svg";
 /// Standard gravity for the axial acceleration in g (the report's "4.0 (g)", §6.2 eq. (17)).
 const G0_M_S2: f64 = output::G0_M_S2;
 
-/// Reference radius of the `alt_m` column, m: altitudes are |r| − R₀ on the report's spherical
-/// Earth (§4.4, exo-test-state.md), as in Figs. 16–17 and the mission files.
-const R0_M: f64 = ascent_models::earth::EQUATORIAL_RADIUS_M;
-
 /// Events closer than this in time are one instant (one marker), s.
 const SAME_INSTANT_S: f64 = 1e-6;
 
@@ -80,8 +76,11 @@ struct Row {
     atmo: Option<AtmoRow>,
 }
 
-fn table(rows: &[Row]) -> Result<Table, OutputError> {
-    let mut t = base_table(rows)?;
+/// The table of `rows`; the `alt_m` column is |r| − R₀ (`r0_m`, the mission Earth's equatorial
+/// radius) on the report's spherical Earth (§4.4, exo-test-state.md), as in Figs. 16–17 and the
+/// mission files.
+fn table(rows: &[Row], r0_m: f64) -> Result<Table, OutputError> {
+    let mut t = base_table(rows, r0_m)?;
     if rows.iter().all(|r| r.atmo.is_some()) {
         let nan = AtmoRow {
             roll_rad: f64::NAN,
@@ -125,15 +124,14 @@ fn table(rows: &[Row]) -> Result<Table, OutputError> {
 /// |r| − R₀.
 pub const GEODETIC_ALT_M: &str = names::GEODETIC_ALT_M;
 
-/// Height above the WGS-84 ellipsoid of the ECI position `r` (NaN if undefined). Geodetic
-/// altitude does not depend on the Earth's rotation angle, so the ECI → ECEF angle at `t_s`
-/// only has to be a rotation about the pole.
-fn geodetic_alt_m(r: &Vector3<f64>, t_s: f64) -> f64 {
-    ascent_frames::geodesy::geodetic_altitude_m(&ascent_frames::geodesy::eci_to_ecef(r, t_s))
-        .unwrap_or(f64::NAN)
+/// Height above `earth`'s ellipsoid of the ECI position `r` (NaN if undefined). Geodetic
+/// altitude does not depend on the Earth's rotation angle (the ellipsoid is symmetric about
+/// the pole, ECI Z), so the ECI position serves.
+fn geodetic_alt_m(earth: &ascent_frames::Earth, r: &Vector3<f64>) -> f64 {
+    earth.geodetic_altitude_m(r).unwrap_or(f64::NAN)
 }
 
-fn base_table(rows: &[Row]) -> Result<Table, OutputError> {
+fn base_table(rows: &[Row], r0_m: f64) -> Result<Table, OutputError> {
     let col = |name: &str, unit: &str, f: &dyn Fn(&Row) -> f64| {
         Column::new(name, unit, rows.iter().map(f).collect())
     };
@@ -145,7 +143,7 @@ fn base_table(rows: &[Row]) -> Result<Table, OutputError> {
         col(names::V_ECI_X_M_S, "m/s", &|r| r.v.x),
         col(names::V_ECI_Y_M_S, "m/s", &|r| r.v.y),
         col(names::V_ECI_Z_M_S, "m/s", &|r| r.v.z),
-        col(names::ALT_M, "m", &|r| r.r.norm() - R0_M),
+        col(names::ALT_M, "m", &|r| r.r.norm() - r0_m),
         col(names::SPEED_M_S, "m/s", &|r| r.v.norm()),
         col(names::FPA_DEG, "deg", &|r| flight_path_angle_rad(&r.r, &r.v).to_degrees()),
         col(names::MASS_KG, "kg", &|r| r.mass_kg),
@@ -208,11 +206,11 @@ impl PlanReport {
                 ned_yaw_pitch_rad: None,
                 stage: self.arcs.get(p.arc).and_then(|a| a.stage).map_or(f64::NAN, |s| s as f64),
                 throttle: if p.burning { 1.0 } else { 0.0 },
-                geodetic_alt_m: geodetic_alt_m(&p.r_eci_m, p.t_s),
+                geodetic_alt_m: geodetic_alt_m(&self.earth, &p.r_eci_m),
                 atmo: None,
             })
             .collect();
-        table(&rows)
+        table(&rows, self.earth.equatorial_radius_m)
     }
 }
 
@@ -307,7 +305,7 @@ impl FlyReport {
                 }
             })
             .collect();
-        table(&rows)
+        table(&rows, self.earth.equatorial_radius_m)
     }
 }
 

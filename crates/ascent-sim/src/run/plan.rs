@@ -67,6 +67,8 @@ pub struct PlanReport {
     pub mission_name: String,
     /// Mission file.
     pub mission_file: PathBuf,
+    /// The mission Earth (altitudes above R₀, geodetic heights and elements use it).
+    pub earth: ascent_frames::Earth,
     /// Target description.
     pub target_mode: &'static str,
     /// Initial time, s since lift-off.
@@ -161,7 +163,8 @@ pub(super) fn plan_exo(mission: &MissionConfig) -> Result<PlanReport, RunError> 
             end_mass_kg: a.end_mass_kg,
         })
         .collect();
-    let insertion = Insertion::from_state(solution.final_r_m(), solution.final_v_m_s());
+    let insertion =
+        Insertion::from_state(solution.final_r_m(), solution.final_v_m_s(), &mission.earth.earth);
     let propellant_margin_kg = setup.vehicle.final_burn_limit_s.map(|limit| {
         let last = setup.vehicle.stages.last().map_or(0.0, |s| s.mass_flow_kg_s);
         (limit - solution.final_burn_duration_s()) * last
@@ -170,7 +173,7 @@ pub(super) fn plan_exo(mission: &MissionConfig) -> Result<PlanReport, RunError> 
     let dcm = frames.map(|f| f.dcm_p_eci());
     let trajectory = sample_plan(&solution, t0, dcm.as_ref());
     let stats = *solution.stats();
-    let insertion_error = insertion_errors(&mission.target, &insertion);
+    let insertion_error = insertion_errors(&mission.target, &insertion, &mission.earth.earth);
     let stage_index = arcs
         .iter()
         .rev()
@@ -181,7 +184,10 @@ pub(super) fn plan_exo(mission: &MissionConfig) -> Result<PlanReport, RunError> 
         &ResultFacts {
             stage_index,
             final_mass_kg: solution.final_mass_kg(),
-            lowest_altitude: lowest_altitude(trajectory.iter().map(|p| (p.t_s, p.r_eci_m))),
+            lowest_altitude: lowest_altitude(
+                trajectory.iter().map(|p| (p.t_s, p.r_eci_m)),
+                &mission.earth.earth,
+            ),
             insertion_error: Some(&insertion_error),
         },
         &InsertionTolerance::standard(),
@@ -189,6 +195,7 @@ pub(super) fn plan_exo(mission: &MissionConfig) -> Result<PlanReport, RunError> 
     Ok(PlanReport {
         mission_name: mission.name.clone(),
         mission_file: mission.file.clone(),
+        earth: mission.earth.earth,
         target_mode: mission.target.mode_name(),
         start_time_s: t0,
         final_mass_kg: solution.final_mass_kg(),

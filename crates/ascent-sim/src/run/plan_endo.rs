@@ -128,7 +128,7 @@ pub fn plan_endo_with(
     let wind_pair = wind.as_ref().map(|w| w.index);
     let setup = endo_setup(mission, wind)?;
     let file = mission.file.clone();
-    let environment = super::fly_endo::endo_environment(&setup);
+    let environment = super::fly_endo::endo_environment(&setup, mission, options)?;
     let (mut sim, _) = sim_options(mission, options, SimTime::ZERO)?;
     sim.hold_down = true;
     let rise = SimTime::from_seconds(setup.vertical_rise_s).unwrap_or(SimTime::ZERO);
@@ -193,6 +193,7 @@ pub fn plan_endo_with(
     let insertion = Insertion::from_state(
         dcm_eci_p.apply(&last.position_m),
         dcm_eci_p.apply(&last.velocity_m_s),
+        &mission.earth.earth,
     );
     let fold = |f: &dyn Fn(&ascent_endo::NodeSolution) -> f64| {
         solution.nodes.iter().map(f).fold(0.0, f64::max)
@@ -205,7 +206,7 @@ pub fn plan_endo_with(
         start_mass_kg: fs.mass_kg,
         insertion_time_s: solution.final_time_s(),
         final_mass_kg: solution.final_mass_kg(),
-        insertion_error: insertion_errors(&mission.target, &insertion),
+        insertion_error: insertion_errors(&mission.target, &insertion, &mission.earth.earth),
         insertion,
         n_intervals: n,
         counters: solution.counters,
@@ -239,7 +240,10 @@ impl EndoPlanReport {
     /// insertion).
     fn with_verdict(mut self, mission: &MissionConfig) -> Self {
         use crate::feasibility::{InsertionTolerance, ResultFacts, check_result};
-        let lowest = self.table().ok().and_then(|t| super::lowest_altitude_of_table(&t));
+        let lowest = self
+            .table()
+            .ok()
+            .and_then(|t| super::lowest_altitude_of_table(&t, &mission.earth.earth));
         self.verdict = check_result(
             mission,
             &ResultFacts {
@@ -300,18 +304,12 @@ impl EndoPlanReport {
             .iter()
             .map(|x| ascent_frames::YawPitchRoll::yaw_pitch_of_axis_rad(&ned_eci.apply(x)))
             .collect();
-        let r0 = ascent_models::earth::EQUATORIAL_RADIUS_M;
+        let earth = *self.frames.site.earth();
+        let r0 = earth.equatorial_radius_m;
         let col = |name: &str, unit: &str, vals: Vec<f64>| Column::new(name, unit, vals);
-        let geo: Vec<f64> = r
-            .iter()
-            .zip(nodes)
-            .map(|(x, n)| {
-                ascent_frames::geodesy::geodetic_altitude_m(&ascent_frames::geodesy::eci_to_ecef(
-                    x, n.time_s,
-                ))
-                .unwrap_or(f64::NAN)
-            })
-            .collect();
+        // The ellipsoid is symmetric about ECI Z: the ECI position gives the geodetic height.
+        let geo: Vec<f64> =
+            r.iter().map(|x| earth.geodetic_altitude_m(x).unwrap_or(f64::NAN)).collect();
         Table::new(vec![
             col(names::T_S, "s", nodes.iter().map(|n| n.time_s).collect()),
             col(names::R_ECI_X_M, "m", r.iter().map(|x| x.x).collect()),

@@ -173,11 +173,16 @@ pub(super) fn plan_linked(
             end_mass_kg: a.end_mass_kg,
         });
     }
-    let junction =
-        Insertion::from_state(dcm_eci_p.apply(&nj.position_m), dcm_eci_p.apply(&nj.velocity_m_s));
+    let earth = &mission.earth.earth;
+    let junction = Insertion::from_state(
+        dcm_eci_p.apply(&nj.position_m),
+        dcm_eci_p.apply(&nj.velocity_m_s),
+        earth,
+    );
     let insertion = Insertion::from_state(
         dcm_eci_p.apply(&sol.exo.final_r_m()),
         dcm_eci_p.apply(&sol.exo.final_v_m_s()),
+        earth,
     );
     let fold =
         |f: &dyn Fn(&ascent_endo::NodeSolution) -> f64| nodes.iter().map(f).fold(0.0, f64::max);
@@ -195,7 +200,7 @@ pub(super) fn plan_linked(
         arcs,
         final_mass_kg: sol.final_mass_kg(),
         insertion_time_s: sol.final_time_s(),
-        insertion_error: insertion_errors(&mission.target, &insertion),
+        insertion_error: insertion_errors(&mission.target, &insertion, &mission.earth.earth),
         insertion,
         n_intervals: nodes.len().saturating_sub(1),
         link_iterations: sol.history.len(),
@@ -238,7 +243,10 @@ struct Sample {
 impl LinkedPlanReport {
     /// Computes [`Self::verdict`] (the last stage burns at insertion).
     fn with_verdict(mut self, mission: &MissionConfig) -> Self {
-        let lowest = self.table().ok().and_then(|t| super::lowest_altitude_of_table(&t));
+        let lowest = self
+            .table()
+            .ok()
+            .and_then(|t| super::lowest_altitude_of_table(&t, &mission.earth.earth));
         let stage_index = self
             .arcs
             .iter()
@@ -333,19 +341,16 @@ impl LinkedPlanReport {
         let rows = self.samples();
         let p_eci = self.frames.dcm_p_eci();
         let ned_eci = self.frames.dcm_ned_eci();
-        let r0 = ascent_models::earth::EQUATORIAL_RADIUS_M;
+        let earth = *self.frames.site.earth();
+        let r0 = earth.equatorial_radius_m;
         let col = |name: &str, unit: &str, f: &dyn Fn(&Sample) -> f64| {
             Column::new(name, unit, rows.iter().map(f).collect())
         };
         let py = |s: &Sample| pitch_yaw_rad(Some(&p_eci), &s.u);
         let ned =
             |s: &Sample| ascent_frames::YawPitchRoll::yaw_pitch_of_axis_rad(&ned_eci.apply(&s.u));
-        let geo = |s: &Sample| {
-            ascent_frames::geodesy::geodetic_altitude_m(&ascent_frames::geodesy::eci_to_ecef(
-                &s.r, s.t_s,
-            ))
-            .unwrap_or(f64::NAN)
-        };
+        // The ellipsoid is symmetric about ECI Z: the ECI position gives the geodetic height.
+        let geo = |s: &Sample| earth.geodetic_altitude_m(&s.r).unwrap_or(f64::NAN);
         Table::new(vec![
             col(names::T_S, "s", &|s| s.t_s),
             col(names::R_ECI_X_M, "m", &|s| s.r.x),

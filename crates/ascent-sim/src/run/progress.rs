@@ -22,12 +22,15 @@ pub struct Progress<'a, G: Guidance> {
     next_print_s: f64,
     failures: u64,
     cycles: u64,
+    reference_radius_m: f64,
 }
 
 impl<'a, G: Guidance> Progress<'a, G> {
-    /// Wraps `inner`; prints only when `enabled`.
-    pub fn new(inner: &'a mut G, label: &'a str, enabled: bool) -> Self {
+    /// Wraps `inner`; prints only when `enabled`; altitudes above `reference_radius_m` (R₀ of
+    /// the mission Earth).
+    pub fn new(inner: &'a mut G, label: &'a str, enabled: bool, reference_radius_m: f64) -> Self {
         Self {
+            reference_radius_m,
             inner,
             label,
             enabled,
@@ -59,7 +62,7 @@ impl<G: Guidance> Guidance for Progress<'_, G> {
                     "  … {}: t = {:.0} s, altitude {:.1} km, speed {:.0} m/s, mass {:.0} kg, {} of {} guidance cycles failed ({:.0} s wall)",
                     self.label,
                     t_s,
-                    (nav.r_eci_m.norm() - ascent_models::earth::EQUATORIAL_RADIUS_M) / 1e3,
+                    (nav.r_eci_m.norm() - self.reference_radius_m) / 1e3,
                     nav.v_eci_m_s.norm(),
                     nav.mass_kg,
                     self.failures,

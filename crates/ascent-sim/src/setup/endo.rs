@@ -63,7 +63,7 @@ use ascent_endo::{
     ModelParams, PhaseParams, ProfileWind, Solution, Start, VacuumGuess, WindField,
     solve_free_final_time, target_energy_nd,
 };
-use ascent_frames::launch::{earth_rotation_in, north_pole_in, orbit_normal_eci};
+use ascent_frames::launch::{north_pole_in, orbit_normal_eci};
 use ascent_frames::{Dcm, Eci, Plumbline, Scales};
 use ascent_models::atmosphere::{Atmosphere, ExponentialAtmosphere, Us76};
 use ascent_models::propulsion::Propulsion;
@@ -489,7 +489,7 @@ pub(crate) fn endo_setup_with(
     let frames = crate::run::launch_frames(mission)
         .ok_or_else(|| unsupported("a launch site/inclination without a launch azimuth".into()))?;
     let dcm_p_eci = frames.dcm_p_eci();
-    let scales = Scales::earth();
+    let scales = mission.earth.earth.scales();
     let north_p = north_pole_in(&dcm_p_eci);
     let surface_radius_m = frames.site.radius_m();
     let target_err = |source| SetupError::Target {
@@ -561,7 +561,7 @@ pub(crate) fn endo_setup_with(
         atmosphere,
         guidance_wind,
         wind,
-        earth_rotation_p_rad_s: earth_rotation_in(&dcm_p_eci),
+        earth_rotation_p_rad_s: mission.earth.earth.rotation_in(&dcm_p_eci),
         north_p,
         surface_radius_m,
         q_alpha_limit_pa_rad,

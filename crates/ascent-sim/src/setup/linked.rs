@@ -451,12 +451,13 @@ pub fn linked_setup(
         }
         _ => Vec::new(),
     };
-    let proxy =
-        endo_proxy_target(&mission.target).ok_or_else(|| SetupError::UnsupportedTarget {
+    let proxy = endo_proxy_target(&mission.target, &mission.earth.earth).ok_or_else(|| {
+        SetupError::UnsupportedTarget {
             file: file.clone(),
             mode: mission.target.mode_name(),
             what: "the cold start needs a radius, a speed and an inclination at insertion".into(),
-        })?;
+        }
+    })?;
     let first = stages[0]
         .events
         .pieces(
@@ -556,14 +557,15 @@ fn time_junction_stage(
 /// # Errors
 /// [`SetupError::Target`] for target conditions the modes crate rejects.
 pub fn eci_terminal(mission: &MissionConfig) -> Result<Terminal, SetupError> {
-    terminal_conditions(mission, &EciAxes::identity(), &ascent_frames::Scales::earth())
+    terminal_conditions(mission, &EciAxes::identity(), &mission.earth.earth.scales())
 }
 
 /// The insertion target as an endo terminal set for the cold start (module doc): the target's
 /// radius, speed, inclination and (where it has one) node; an orbit given by its elements is
-/// entered at perigee, horizontally. `None` for an element set without a size or inclination.
-pub fn endo_proxy_target(target: &TargetSpec) -> Option<TargetSpec> {
-    let mu = ascent_frames::wgs84::MU_M3_S2;
+/// entered at perigee, horizontally (μ of `earth`). `None` for an element set without a size
+/// or inclination.
+pub fn endo_proxy_target(target: &TargetSpec, earth: &ascent_frames::Earth) -> Option<TargetSpec> {
+    let mu = earth.mu_m3_s2;
     let at_perigee = |a: f64, e: f64| {
         let rp = a * (1.0 - e);
         (rp, (mu * (1.0 + e) / rp).sqrt())
