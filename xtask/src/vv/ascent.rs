@@ -423,12 +423,13 @@ fn collocation_section(rec: &AscentRecord) -> String {
         let Some(m) = json["cases"][key]["m_f_kg"].as_f64() else { continue };
         md.push_str(&collocation_row(f, "", m));
     }
-    // The Delta III benchmark: our own collocation of the benchmark's equations with a 5 s
-    // vertical rise and WGS-84 constants (variant C of docs/vv/delta-iii-crosscheck.md).
+    // The Delta III benchmark: our own collocation of the benchmark's equations and constants
+    // with a 5 s vertical rise (variant B of docs/vv/delta-iii-crosscheck.md; the fixture flies
+    // the benchmark's Earth from its site file's `earth` block).
     let d3 = super::workspace_root().join("docs/vv/delta-iii-crosscheck.json");
     if let Ok(text) = std::fs::read_to_string(&d3)
         && let Ok(json) = serde_json::from_str::<serde_json::Value>(&text)
-        && let Some(m) = json["variants"]["C"]["m_f_kg"].as_f64()
+        && let Some(m) = json["variants"]["B"]["m_f_kg"].as_f64()
         && let Some(f) = rec.flights.iter().find(|f| f.name.starts_with("Delta III"))
     {
         md.push_str(&collocation_row(f, " ¹", m));
@@ -437,8 +438,8 @@ fn collocation_section(rec: &AscentRecord) -> String {
         md.push_str(&format!(
             "\n¹ `docs/vv/delta-iii-crosscheck.md` (`xtask/crosscheck/run_delta_iii.sh`): the \
              benchmark's own equations (drag along the air-relative velocity, constant thrust), \
-             with the 5 s vertical rise we fly and WGS-84 constants. The benchmark as published \
-             (no rise, its own constants): {a:.1} kg in that collocation, {published:.2} kg \
+             with its own Earth constants and the 5 s vertical rise we fly. The benchmark as \
+             published (no rise): {a:.1} kg in that collocation, {published:.2} kg \
              published (GPOPS-II); the rise costs ≈ 19 kg. Our fixture resolves the drag in body \
              axes as C_A = C_D, C_N = C_D sin α (pure drag to second order in α, \
              `fixtures/aero/delta-iii-drag.ron`).\n",
@@ -507,9 +508,11 @@ const DISCUSSION: &str = r#"
   ones from 75.2 s to 150.4 s, stage 1 to 261 s (τ₁), stage 2 to a 0.73-eccentricity orbit
   given by a, e, i, Ω and ω. The guidance cuts stage 0's burn into three endo phases at the
   booster events (`setup/stage_pieces.rs`). What we fly differs from the benchmark: a 5 s
-  vertical rise (≈ 19 kg in the collocation), WGS-84 μ, R₀ and ω_E (< 0.01 kg), and the drag
-  resolved in body axes to second order in α (the exact resolution stalls our endo solver, the
-  `ascent-endo` crate doc, Limitations); the site sits at the benchmark's sphere radius.
+  vertical rise (≈ 19 kg in the collocation) and the drag resolved in body axes to second order
+  in α (the exact resolution stalls our endo solver, the `ascent-endo` crate doc,
+  Limitations). The Earth is the benchmark's (μ = 3.986012e14 m³/s², a sphere of
+  R_e = 6,378,145 m, ω_E = 7.29211585e-5 rad/s: the `earth` block of its site file), the site on
+  that sphere.
 - **Yaw.** The report's Ares I yaw is "practically constant and only about 2.5 degrees
   different from the usual launch azimuth" (§12.2.2, Fig. 42); the column is the mean NED yaw
   over the first stage after 20 s minus asin(cos i / cos φ_c).

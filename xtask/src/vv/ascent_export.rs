@@ -6,7 +6,8 @@
 //!
 //! The file carries the *model* only, sampled from the Rust types so that the Python side uses
 //! the same numbers and tables (it reuses no Rust code):
-//! - the Earth constants (WGS-84 μ and ω_E of `ascent_frames::wgs84` / `ascent_models::earth`),
+//! - the Earth constants (WGS-84 μ and ω_E, `ascent_frames::Earth::WGS84`; the exported missions
+//!   are refused unless they fly WGS-84),
 //!   the pad's ECI position at lift-off (ECI frozen at lift-off, X through Greenwich rotated by
 //!   the mission's θ₀, §3.1) and its geocentric radius R_site (the atmosphere's altitude is
 //!   |r| − R_site, the sphere through the pad, as `setup::endo` uses), the launch azimuth of

@@ -99,14 +99,39 @@ impl EarthSettings {
     }
 }
 
-/// Validates the `earth` block at `at` of `src`.
+/// Validates the `earth` block at `at` of `src`; the fields it leaves out are listed in
+/// `defaults` with their WGS-84 values.
 pub fn earth_from_dto(
     src: &Source,
     at: &str,
     dto: &EarthDto,
     origin: EarthOrigin,
+    defaults: &mut Vec<String>,
 ) -> Result<EarthSettings, ConfigError> {
     let wgs = Earth::WGS84;
+    let written = [
+        dto.mu_m3_s2.is_some(),
+        dto.equatorial_radius_m.is_some(),
+        dto.flattening.is_some(),
+        dto.rotation_rate_rad_s.is_some(),
+        dto.j2.is_some(),
+    ];
+    let wgs_values = [
+        "3.986004418e14 (WGS-84)",
+        "6378137 (WGS-84)",
+        "1/298.257223563 (WGS-84)",
+        "7.292115e-5 (WGS-84)",
+        "1.08262668e-3 (EGM96)",
+    ];
+    for (((field, _, _), given), value) in Earth::bounds().zip(written).zip(wgs_values) {
+        if !given {
+            defaults.push(format!("{} = {value}", join(at, field)));
+        }
+    }
+    if dto.j2_gravity.is_none() {
+        defaults
+            .push(format!("{} = false (central gravity in the simulator)", join(at, "j2_gravity")));
+    }
     let given = [
         dto.mu_m3_s2.unwrap_or(wgs.mu_m3_s2),
         dto.equatorial_radius_m.unwrap_or(wgs.equatorial_radius_m),

@@ -155,7 +155,7 @@ pub fn load_mission(src: &Source) -> Result<MissionConfig, ConfigError> {
     let mut site = referenced(src, "launch_site", &dto.launch_site, load_site)?;
     let earth = match &dto.earth {
         Some(e) => {
-            let earth = earth_from_dto(src, "earth", e, EarthOrigin::Mission)?;
+            let earth = earth_from_dto(src, "earth", e, EarthOrigin::Mission, &mut defaults)?;
             site.site = site.on(&earth.earth).map_err(|source| ConfigError::Frame {
                 site: src.site("earth"),
                 field: "earth".into(),

@@ -91,14 +91,14 @@ fn site_from_dto(src: &Source, dto: SiteDto) -> Result<SiteConfig, ConfigError> 
     let lon = src.within("longitude_deg", dto.longitude_deg, -360.0, 360.0, " deg")?;
     let alt = src.within("altitude_m", dto.altitude_m, -1000.0, 10000.0, " m")?;
     let (lat_rad, lon_rad) = (lat.to_radians(), lon.to_radians());
+    let mut defaults = Vec::new();
     let earth = match &dto.earth {
-        Some(e) => earth_from_dto(src, "earth", e, EarthOrigin::Site)?,
+        Some(e) => earth_from_dto(src, "earth", e, EarthOrigin::Site, &mut defaults)?,
         None => EarthSettings::default(),
     };
     let site = place(dto.latitude_kind, &earth.earth, lat_rad, lon_rad, alt).map_err(|source| {
         ConfigError::Frame { site: src.site("latitude_deg"), field: "latitude_deg".into(), source }
     })?;
-    let mut defaults = Vec::new();
     if src.map.location_of("latitude_kind").is_none() {
         defaults.push("latitude_kind = Geodetic".into());
     }

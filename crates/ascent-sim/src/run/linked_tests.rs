@@ -231,6 +231,10 @@ fn linked_cycle_state_runs_the_flights_own_cycle() {
 fn delta_iii_flies_ground_lit_and_air_lit_boosters_to_its_element_set() {
     use crate::flight::EventKind;
     let m = mission("delta-iii.ron");
+    // The benchmark's own Earth, from the site file: a sphere of 6,378,145 m, μ = 3.986012e14.
+    assert_eq!(m.earth.origin, crate::config::earth::EarthOrigin::Site);
+    assert_eq!(m.earth.earth.mu_m3_s2, 3.986012e14);
+    assert!((m.site.site.radius_m() - 6_378_145.0).abs() < 1e-6);
     let r = fly(&m, &FlyOptions::standard()).unwrap();
     assert!(r.inserted && r.verdict.feasible(), "{:?} {:?}", r.outcome, r.verdict);
     assert_eq!(r.guidance.n_failures, 0);
