@@ -459,7 +459,7 @@ mod tests {
         }
     }
 
-    /// Through a wind profile with the closed loop's settings (FD Jacobian, Newton tolerance
+    /// Through a wind profile with the closed loop's settings (AD Jacobian, Newton tolerance
     /// 1e-10 with stalls accepted at 1e-7, energy tolerance 1e-7: `ascent-sim` `setup::endo`):
     /// 12 chained warm cycles (10 s apart, each from the bordered solution), solved by both
     /// methods from the same previous solution, agree in t_f and final state, without fallback.
@@ -473,7 +473,7 @@ mod tests {
         let opts = |method| {
             let mut o = FinalTimeOptions::auto(30);
             o.warm_method = method;
-            o.continuation.newton.jacobian = crate::JacobianMethod::FiniteDifference;
+            o.continuation.newton.jacobian = crate::JacobianMethod::ForwardAd;
             o.continuation.newton.tolerance = 1e-10;
             o.continuation.newton.acceptable_tolerance = 1e-7;
             o.energy_tolerance_nd = 1e-7;

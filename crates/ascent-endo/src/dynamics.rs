@@ -578,17 +578,39 @@ impl EndoModel {
         let p = taylor1d(alt, s.pressure_pa, s.d_pressure_d_alt_pa_m, p2);
         let a_snd =
             taylor1d(alt, s.speed_of_sound_m_s, s.d_speed_of_sound_d_alt_1_s, a2) / sc.speed_m_s();
-        // Wind (eq. 14): first-order Taylor around the real position.
+        // Wind (eq. 14): Taylor expansion around the real position, first order, plus the
+        // second-order term when `D` carries second derivatives (the costate's ∂V_w/∂r makes
+        // the wind's second derivatives part of the Jacobian of f). The second derivatives are
+        // central differences of the analytic gradient over ±ALT_STEP_M along each axis, as
+        // for the atmosphere above.
         let r0 = r.re();
-        let w = self.wind.wind(&(r0 * sc.length_m()));
+        let r0_m = r0 * sc.length_m();
+        let w = self.wind.wind(&r0_m);
         let g_nd = w.gradient_1_s * sc.time_s();
         let vw0 = w.velocity_m_s / sc.speed_m_s();
         let dr = r.sub(&V3::constant(&r0));
-        let vw = V3([
+        let mut vw = V3([
             dr.0[0] * g_nd[(0, 0)] + dr.0[1] * g_nd[(0, 1)] + dr.0[2] * g_nd[(0, 2)] + vw0[0],
             dr.0[0] * g_nd[(1, 0)] + dr.0[1] * g_nd[(1, 1)] + dr.0[2] * g_nd[(1, 2)] + vw0[1],
             dr.0[0] * g_nd[(2, 0)] + dr.0[1] * g_nd[(2, 1)] + dr.0[2] * g_nd[(2, 2)] + vw0[2],
         ]);
+        if second && w.gradient_1_s != Matrix3::zeros() {
+            // ∂G/∂r_k in nd: (G(r0 + h e_k) − G(r0 − h e_k)) / (2h), h = ALT_STEP_M.
+            let h_nd = ALT_STEP_M / sc.length_m();
+            for k in 0..3 {
+                let mut step = Vector3::zeros();
+                step[k] = ALT_STEP_M;
+                let up = self.wind.wind(&(r0_m + step)).gradient_1_s;
+                let dn = self.wind.wind(&(r0_m - step)).gradient_1_s;
+                let dg_nd = (up - dn) * (sc.time_s() / (2.0 * h_nd));
+                // ½ Σ_j Σ_k ∂G_ij/∂r_k dr_j dr_k.
+                for i in 0..3 {
+                    let row =
+                        dr.0[0] * dg_nd[(i, 0)] + dr.0[1] * dg_nd[(i, 1)] + dr.0[2] * dg_nd[(i, 2)];
+                    vw.0[i] += row * dr.0[k] * 0.5;
+                }
+            }
+        }
         let omega = V3::<D>::constant(&self.omega_nd);
         let vr = v.sub(&omega.cross(r)).sub(&vw);
         let vr2 = vr.dot(&vr);

@@ -93,8 +93,8 @@
 
 //! ## Limitations
 //! - No q ≤ q_max arc inside the TPBVP (jump conditions of eq. 47 are not modelled).
-//! - The wind's second spatial derivatives are neglected in the AD Jacobian (first-order
-//!   wind Taylor model); the FD Jacobian has the same model.
+//! - The wind's second spatial derivatives in the AD Jacobian are central differences of its
+//!   analytic gradient over ±10 m (as the atmosphere's second derivatives), not analytic.
 //! - α is the total angle of attack in [0, Φ]; the grid fallback ([`AlphaStatus::NoBracket`])
 //!   is flagged, not an error. Aero tables are C¹ inside, C⁰ at their edges (clamping).
 //! - f contains ∂C/∂M and ∂C/∂α, so its Jacobian contains second derivatives of the aero

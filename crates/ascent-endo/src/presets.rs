@@ -4,8 +4,8 @@
 //! defaults, measured on the X-33 surrogate of §6.2 (calm and through the wind library) and
 //! used by `ascent-sim`'s endo phase; a library user flying this solver gets the same settings:
 //! - the Newton and energy tolerances of every closed-loop solve ([`NEWTON_TOLERANCE_ND`],
-//!   [`NEWTON_ACCEPTABLE_ND`], [`ENERGY_TOLERANCE_ND`]) and when to use the finite-difference
-//!   Jacobian (a wind profile), together in [`closed_loop_final_time_options`];
+//!   [`NEWTON_ACCEPTABLE_ND`], [`ENERGY_TOLERANCE_ND`]) with the forward-AD Jacobian, together
+//!   in [`closed_loop_final_time_options`];
 //! - the graded closed-loop mesh ([`CLOSED_LOOP_MESH_GRADING`]) and the warm retries on meshes
 //!   with one more interval each ([`CLOSED_LOOP_MESH_RETRIES`]);
 //! - the retry list of cold-start final times ([`COLD_FINAL_TIME_OFFSETS_S`]);
@@ -13,7 +13,7 @@
 //!   [`CLOSED_LOOP_TERMINAL_WINDOW_S`]).
 
 use crate::final_time::FinalTimeOptions;
-use crate::transcription::{JacobianMethod, MeshGrading};
+use crate::transcription::MeshGrading;
 
 /// Newton tolerance on ‖E‖₂ (nd) of the closed-loop endo solves. The crate's default 1e-9,
 /// with its energy tolerance 1e-9, stalls the §6.1 secant at |J − J*| ≈ 2–3e-9 (J carries
@@ -67,17 +67,12 @@ pub const CLOSED_LOOP_TERMINAL_WINDOW_S: f64 = 30.0;
 
 /// The final-time search options of every closed-loop solve on `n_intervals` intervals:
 /// [`FinalTimeOptions::auto`] with [`NEWTON_TOLERANCE_ND`], [`NEWTON_ACCEPTABLE_ND`] and
-/// [`ENERGY_TOLERANCE_ND`]; with a wind profile (`with_wind`) the finite-difference Jacobian.
-pub fn closed_loop_final_time_options(n_intervals: usize, with_wind: bool) -> FinalTimeOptions {
+/// [`ENERGY_TOLERANCE_ND`], the forward-AD Jacobian (calm or in a wind: the AD carries the
+/// wind's second derivatives, `dynamics`' environment).
+pub fn closed_loop_final_time_options(n_intervals: usize) -> FinalTimeOptions {
     let mut o = FinalTimeOptions::auto(n_intervals);
     o.continuation.newton.tolerance = NEWTON_TOLERANCE_ND;
     o.continuation.newton.acceptable_tolerance = NEWTON_ACCEPTABLE_ND;
     o.energy_tolerance_nd = ENERGY_TOLERANCE_ND;
-    if with_wind {
-        // Central differences of f evaluate the wind at the perturbed positions, so they
-        // carry the wind's second derivatives that the AD Jacobian leaves out (measured on
-        // pair 0: the first failed warm cycle moved from t = 13 s with AD to t = 49 s).
-        o.continuation.newton.jacobian = JacobianMethod::FiniteDifference;
-    }
     o
 }

@@ -168,7 +168,8 @@ fn fd_jacobian(model: &EndoModel, t: f64, y: &[f64; NY], rel: f64) -> Block {
 }
 
 /// ∂f/∂y by forward AD (through the α root and the AD costate) agrees with central
-/// differences of f, unconstrained and on the qα arc. As in the costate property test, the
+/// differences of f, unconstrained and on the qα arc, calm and in a wind (the wind's second
+/// derivatives enter through the costate's ∂V_w/∂r). As in the costate property test, the
 /// central difference is an oracle only where f is smooth on the scale of its step: f contains
 /// ∂C/∂M and ∂C/∂α of the PCHIP aero tables, whose second derivatives jump at table knots, and
 /// the US-76 layer kinks. A sample whose central differences at two steps disagree (a knot or
@@ -179,9 +180,10 @@ fn jacobian_blocks_ad_match_finite_differences() {
     const MAX_REJECTED: usize = 4;
     let mut r = rand_pcg::Pcg64Mcg::seed_from_u64(7);
     let (mut case, mut rejected) = (0, 0);
-    while case < 12 {
+    while case < 18 {
         let constrained = case % 2 == 1;
-        let (model, t, y) = random_point(&mut r, constrained);
+        let windy = case % 3 == 2;
+        let (model, t, y) = random_point_in(&mut r, constrained, windy);
         let (mesh, tc) = jacobian_test_system(&model);
         let sys =
             FdSystem { model: &model, mesh: &mesh, x0: [0.0; 6], terminal: &tc, alpha_hints: None };
@@ -199,7 +201,7 @@ fn jacobian_blocks_ad_match_finite_differences() {
         let status = rhs(&model, t, &y).control.status;
         assert!(
             err <= AD_FD_REL_TOL * scale,
-            "case {case} ({status:?}): |AD − FD| = {err:e}, scale {scale:e}"
+            "case {case} ({status:?}, windy {windy}): |AD − FD| = {err:e}, scale {scale:e}"
         );
         case += 1;
     }
@@ -210,7 +212,17 @@ fn jacobian_blocks_ad_match_finite_differences() {
 /// `constrained`): altitude 2–60 km, speed 200–2500 m/s, flight-path angle 0.3–1.2 rad, p_V up
 /// to 0.2 rad off V_r, p_r components in [−1, 1].
 fn random_point(r: &mut rand_pcg::Pcg64Mcg, constrained: bool) -> (EndoModel, f64, [f64; NY]) {
-    let model = x33_model(if constrained { Some(Q_ALPHA_LIMIT) } else { None }, None);
+    random_point_in(r, constrained, false)
+}
+
+/// As [`random_point`], in the testkit's jet-like wind profile when `windy`.
+fn random_point_in(
+    r: &mut rand_pcg::Pcg64Mcg,
+    constrained: bool,
+    windy: bool,
+) -> (EndoModel, f64, [f64; NY]) {
+    let q_alpha = if constrained { Some(Q_ALPHA_LIMIT) } else { None };
+    let model = crate::testkit::x33_model_full(LAUNCH_MASS_KG, q_alpha, None, windy);
     let alt = r.random_range(2_000.0..60_000.0);
     let speed = r.random_range(200.0..2500.0);
     let gamma = r.random_range(0.3..1.2);

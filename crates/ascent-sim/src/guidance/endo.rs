@@ -53,7 +53,8 @@
 //! velocity by a load-relief limiter only where the sensed |qα| would exceed Q_α, at every
 //! derivative evaluation ([`crate::flight::AirRelativeAttitude`],
 //! [`crate::flight::AlphaBlend::Planned`]). The told wind is the pair's smoothed profile
-//! resampled to 1 km ([`crate::setup::endo::GUIDANCE_WIND_STEP_M`], FD Jacobian,
+//! resampled to 1 km ([`crate::setup::endo::GUIDANCE_WIND_STEP_M`], the AD Jacobian with the
+//! wind's second derivatives,
 //! [`crate::setup::endo::EndoSetup::final_time_options`]), **corrected every cycle by the wind
 //! the vehicle senses** ([`EndoGuidanceOptions::wind_estimate`], default on): a Kalman filter
 //! over altitude estimates the short and persistent parts of the sensed − told difference

@@ -299,12 +299,9 @@ impl LinkedPhase {
 
     /// The fixed-point options of a cycle: τ₁, `endo_intervals`, and the endo Newton settings
     /// of the endo closed loop ([`ascent_endo::presets::closed_loop_final_time_options`]:
-    /// its tolerances, the FD Jacobian with a wind).
+    /// its tolerances, the forward-AD Jacobian).
     fn link_options(&self, tau1_s: f64, endo_intervals: usize) -> LinkOptions {
-        let preset = ascent_endo::presets::closed_loop_final_time_options(
-            endo_intervals,
-            self.setup.endo.wind.is_some(),
-        );
+        let preset = ascent_endo::presets::closed_loop_final_time_options(endo_intervals);
         LinkOptions {
             junction_time_s: tau1_s,
             endo_intervals,

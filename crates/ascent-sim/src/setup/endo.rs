@@ -224,9 +224,9 @@ impl EndoSetup {
 
     /// The final-time search options of every solve: the closed-loop preset of `ascent-endo`
     /// ([`ascent_endo::presets::closed_loop_final_time_options`]: [`NEWTON_TOLERANCE_ND`],
-    /// [`NEWTON_ACCEPTABLE_ND`], [`ENERGY_TOLERANCE_ND`], the FD Jacobian with a wind).
+    /// [`NEWTON_ACCEPTABLE_ND`], [`ENERGY_TOLERANCE_ND`], the forward-AD Jacobian).
     pub fn final_time_options(&self, n_intervals: usize) -> FinalTimeOptions {
-        ascent_endo::presets::closed_loop_final_time_options(n_intervals, self.wind.is_some())
+        ascent_endo::presets::closed_loop_final_time_options(n_intervals)
     }
 
     /// The mesh of the closed-loop solves with `n_intervals` intervals
