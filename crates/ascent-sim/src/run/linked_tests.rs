@@ -112,16 +112,20 @@ fn time_junctions_the_exo_arcs_cannot_fly_are_refused() {
     assert_eq!((s.junction_stage, s.exo_stage_offset()), (0, 0));
 }
 
-/// The RLV of `rlv-nominal.ron` to other terminal sets of `ascent-modes` after the link (§9):
-/// Mode 43 (a, e, i, insertion at perigee) into a slightly elliptic orbit, and general element
-/// targeting with the argument of perigee (a, e, i, Ω, ω; the insertion point free). Each
-/// inserts with no failed cycle and meets its own elements.
+/// The RLV of `rlv-nominal.ron` to the other terminal sets of `ascent-modes` after the link
+/// (§9): Mode 31 (a, e, i; insertion point free) and Mode 41 (with the node) into a slightly
+/// elliptic orbit of 200 km perigee (a circle leaves their insertion point undefined:
+/// `CircularDegenerate`), Mode 43 (insertion at perigee) into a slightly elliptic orbit, Mode 44 (insertion
+/// at apogee, 200 km) and general element targeting with the argument of perigee (a, e, i, Ω,
+/// ω; the insertion point free). Each inserts with no failed cycle and meets its own elements
+/// (Mode 51, the Table 15 target, is the nominal flight).
 #[test]
 fn rlv_links_to_other_terminal_sets() {
     use crate::config::{ElementTargets, TargetSpec};
     let r0 = ascent_models::earth::EQUATORIAL_RADIUS_M;
     let base = mission("rlv-nominal.ron");
     let i = 49.1_f64.to_radians();
+    let raan = (-107.5_f64).to_radians();
     let (rp, e) = (r0 + 200e3, 0.01);
     let a = rp / (1.0 - e);
     let mut mode43 = base.clone();
@@ -132,11 +136,28 @@ fn rlv_links_to_other_terminal_sets() {
         semi_major_axis_m: Some(a),
         eccentricity: Some(e),
         inclination_rad: Some(i),
-        raan_rad: Some((-107.5_f64).to_radians()),
+        raan_rad: Some(raan),
         arg_perigee_rad: Some(60.0_f64.to_radians()),
         ..ElementTargets::default()
     });
-    for m in [mode43, elements] {
+    let mut mode31 = base.clone();
+    mode31.target =
+        TargetSpec::Mode31 { semi_major_axis_m: a, eccentricity: e, inclination_rad: i };
+    let mut mode41 = base.clone();
+    mode41.target = TargetSpec::Mode41 {
+        semi_major_axis_m: a,
+        eccentricity: e,
+        inclination_rad: i,
+        raan_rad: raan,
+    };
+    let mut mode44 = base.clone();
+    let e44 = 0.005;
+    mode44.target = TargetSpec::Mode44 {
+        semi_major_axis_m: (r0 + 200e3) / (1.0 + e44),
+        eccentricity: e44,
+        inclination_rad: i,
+    };
+    for m in [mode31, mode41, mode43, mode44, elements] {
         let r = fly(&m, &FlyOptions::standard()).unwrap();
         assert!(
             r.inserted && r.verdict.feasible(),
@@ -152,6 +173,16 @@ fn rlv_links_to_other_terminal_sets() {
         assert!(err.di_rad.unwrap().abs().to_degrees() < 1e-3, "{}: {err:?}", m.target.mode_name());
         if let Some(dw) = err.dargp_rad {
             assert!(dw.abs().to_degrees() < 0.05, "{err:?}");
+        }
+        if let Some(dn) = err.draan_rad {
+            assert!(dn.abs().to_degrees() < 1e-3, "{}: {err:?}", m.target.mode_name());
+        }
+        if let TargetSpec::Mode44 { .. } = m.target {
+            let nu = r.insertion.elements.unwrap().true_anomaly_rad.to_degrees();
+            assert!(
+                (nu.rem_euclid(360.0) - 180.0).abs() < 0.05,
+                "Mode 44 inserts at apogee: ν {nu}"
+            );
         }
     }
 }
