@@ -39,8 +39,8 @@
 //! inserts within 0.1 mm either way, case 39 within 6 cm. Default [`DEFAULT_TERMINAL_HOLD_S`]
 //! = 10 s, the value the exo crate's own closed-loop harness uses.
 //!
-//! In the hold the steering is open loop, but the **cut-off instant** is not: every hold cycle
-//! re-predicts it from the sensed state ([`ExoGuidanceOptions::sensed_cutoff`],
+//! In the hold neither the **cut-off instant** nor the steering is open loop. Every hold cycle
+//! re-predicts the cut-off from the sensed state ([`ExoGuidanceOptions::sensed_cutoff`],
 //! [`sensed_cutoff_s`]): the thrust Δv sensed over the last cycle (the velocity change minus
 //! gravity) and the mass burnt give the effective exhaust speed v_e the vehicle actually has
 //! (rocket equation), and the time to go is the burn that delivers the velocity still
@@ -50,6 +50,10 @@
 //! thrust error over a 10 s hold at ≈ 40 m/s² is ≈ 1 m/s; the Ares I Monte Carlo,
 //! docs/monte-carlo.md). This is the velocity-to-go cut-off of explicit guidance (PEG's t_go
 //! from v_go and the sensed acceleration).
+//! The held steering is corrected for the same sensed thrust ([`terminal_steering`],
+//! [`ExoGuidanceOptions::terminal_steering`]): a pitch correction linear in time brings the
+//! predicted radius and radial speed at the sensed cut-off back to the plan's (the J-2X thrust
+//! draw otherwise sets the Ares I r_f spread, ≈ 2.8 m std).
 //!
 //! Where the degeneration starts depends on the target: case 40 (Mode 46, γ* = −2°) lost
 //! convergence at t_go ≈ 11 s before the exo-speed changes of `ascent-exo` (LU steps, the ω of
@@ -116,6 +120,13 @@ pub struct HeldPlan {
     pub gravity_t_go_s: f64,
     /// The current cut-off prediction, s since lift-off (the planned one until re-predicted).
     pub cutoff_s: f64,
+    /// Radius of the plan's cut-off state, m (the target of the terminal steering).
+    pub cutoff_radius_m: f64,
+    /// Radial speed of the plan's cut-off state, m/s.
+    pub cutoff_radial_speed_m_s: f64,
+    /// The terminal steering correction in force (`None`: the held law as planned;
+    /// [`terminal_steering`]).
+    pub steering: Option<terminal_steering::SteeringCorrection>,
 }
 
 impl HeldPlan {
@@ -136,19 +147,20 @@ impl HeldPlan {
         let w = (at_cut.v_m_s - at_now.v_m_s - gravity_m_s2(&at_now.r_m, mu_m3_s2) * t_go).norm();
         let delta_v = ve_model_m_s * (at_now.mass_kg / at_cut.mass_kg).ln();
         let delta_v_scale = delta_v / w;
+        let cutoff_radius_m = at_cut.r_m.norm();
         (t_go > 0.0 && delta_v_scale.is_finite() && delta_v_scale > 0.0).then_some(Self {
             v_cutoff_m_s: at_cut.v_m_s,
             delta_v_scale,
             gravity_t_go_s: t_go,
             cutoff_s,
+            cutoff_radius_m,
+            cutoff_radial_speed_m_s: at_cut.r_m.dot(&at_cut.v_m_s) / cutoff_radius_m,
+            steering: None,
         })
     }
 }
 
-/// Inverse-square gravity of `mu_m3_s2` at `r_m`, m/s².
-fn gravity_m_s2(r_m: &Vector3<f64>, mu_m3_s2: f64) -> Vector3<f64> {
-    -mu_m3_s2 * r_m / r_m.norm().powi(3)
-}
+use terminal_steering::{SensedThrust, gravity_m_s2};
 
 /// The cut-off instant re-predicted from the sensed state (module doc, "Terminal phase"), s
 /// since lift-off, or `None` when the two navigation samples `prev`, `now` (0.1 to 5 s apart,
@@ -167,18 +179,8 @@ pub fn sensed_cutoff_s(
     plan: &HeldPlan,
     mu_m3_s2: f64,
 ) -> Option<f64> {
-    let dt = now.t_s - prev.t_s;
-    if !(0.1..=5.0).contains(&dt) {
-        return None;
-    }
-    let mdot = (prev.mass_kg - now.mass_kg) / dt;
-    let r_mid = 0.5 * (prev.r_eci_m + now.r_eci_m);
-    let thrust_dv = (now.v_eci_m_s - prev.v_eci_m_s - gravity_m_s2(&r_mid, mu_m3_s2) * dt).norm();
-    if !(mdot > 0.0 && thrust_dv > 0.0) {
-        return None;
-    }
-    // The rocket equation over the sample interval (constant thrust and ṁ).
-    let ve = thrust_dv / (prev.mass_kg / now.mass_kg).ln();
+    let sensed = SensedThrust::from_samples(prev, now, mu_m3_s2)?;
+    let (ve, mdot) = (sensed.exhaust_speed_m_s, sensed.mass_flow_kg_s);
     let t_go_now = plan.cutoff_s - now.t_s;
     let g_t_go = gravity_m_s2(&now.r_eci_m, mu_m3_s2) * plan.gravity_t_go_s;
     let w = (plan.v_cutoff_m_s - now.v_eci_m_s - g_t_go).norm();
@@ -218,6 +220,10 @@ pub struct ExoGuidanceOptions {
     /// acceleration and mass flow (module doc, "Terminal phase"); off: the held solution's
     /// cut-off.
     pub sensed_cutoff: bool,
+    /// Correct the held steering in every terminal-hold cycle so that the sensed thrust still
+    /// reaches the plan's cut-off radius and radial speed ([`terminal_steering`]); needs
+    /// `sensed_cutoff`. Off: the held law as planned.
+    pub terminal_steering: bool,
     /// Guidance faults injected into the solve cycles (tests of the failure handling; `None`:
     /// none).
     pub injected_faults: Option<ascent_link::InjectedFaults>,
@@ -233,6 +239,7 @@ impl ExoGuidanceOptions {
             terminal_window_s: DEFAULT_TERMINAL_WINDOW_S,
             period_s: 1.0,
             sensed_cutoff: true,
+            terminal_steering: true,
             injected_faults: None,
         }
     }
@@ -624,8 +631,9 @@ impl PhaseSolver for ExoPhase {
             let ve_model = stage.map_or(f64::NAN, |s| s.thrust_newton / s.mass_flow_kg_s);
             match HeldPlan::new(&a.solution, a.t0_s, t_s, planned_cut, ve_model, mu) {
                 Some(fresh) => {
-                    let cutoff_s = self.held.map_or(fresh.cutoff_s, |h| h.cutoff_s);
-                    self.held = Some(HeldPlan { cutoff_s, ..fresh });
+                    let (cutoff_s, steering) =
+                        self.held.map_or((fresh.cutoff_s, None), |h| (h.cutoff_s, h.steering));
+                    self.held = Some(HeldPlan { cutoff_s, steering, ..fresh });
                 }
                 None => {
                     if let Some(h) = self.held.as_mut() {
@@ -640,6 +648,30 @@ impl PhaseSolver for ExoPhase {
                     held.cutoff_s = t;
                 }
                 if held.cutoff_s > t_s {
+                    if self.options.terminal_steering {
+                        let sensed = self
+                            .last_nav
+                            .and_then(|prev| SensedThrust::from_samples(&prev, input.nav, mu));
+                        if let Some(thrust) = sensed
+                            && let Some(c) = terminal_steering::solve_correction(
+                                input.nav,
+                                &cmd.direction,
+                                &thrust,
+                                held.cutoff_s,
+                                held.cutoff_radius_m,
+                                held.cutoff_radial_speed_m_s,
+                                mu,
+                            )
+                        {
+                            held.steering = Some(c);
+                        }
+                        let law = held.steering.and_then(|c| {
+                            c.corrected_law(&cmd.direction, t_s, held.cutoff_s + 1.0)
+                        });
+                        if let Some(law) = law {
+                            cmd.direction = law;
+                        }
+                    }
                     cmd = cmd.with_cutoff_at(held.cutoff_s);
                 } else {
                     // The burn is due to end already: cut off now.
@@ -681,6 +713,7 @@ impl Guidance for ExoGuidance {
 
 pub mod endo;
 pub mod linked;
+pub mod terminal_steering;
 
 pub use endo::{
     AttitudeLaw, DEFAULT_ENDO_ATTITUDE, DEFAULT_ENDO_TERMINAL_HOLD_S,

@@ -254,8 +254,12 @@ const ARES1_DISCUSSION: &str = r#"
 - **Cut-off**: in the exo guidance's terminal hold the cut-off instant is re-predicted every
   cycle from the sensed thrust Δv and mass flow (`ascent_sim::guidance`, "Terminal phase"):
   a J-2X thrust the guidance is not told would otherwise become a speed error at insertion of
-  ≈ 1 m/s per 1σ. The steering over the hold stays open loop, which is what r_f's spread
-  measures.
+  ≈ 1 m/s per 1σ. The held steering is corrected every hold cycle for the same sensed thrust
+  (`ascent_sim::guidance::terminal_steering`: a pitch correction linear in time that brings
+  the predicted radius and radial speed at the sensed cut-off to the plan's). Without it the
+  J-2X thrust draw becomes the r_f spread (2.7–2.9 m std, correlation −0.999 with the draw,
+  measured on the first 60 runs and on the whole campaign before the correction); with it r_f
+  and γ_f are at the millimetre and 1e-7° level, and the spread of a comes from V_f.
 - **m_f** is ≈ 4.5 t above Table 20: the surrogate Ares I (aerodynamics, RSRM-shaped SRB
   trace) has a ≈ 4 t propellant margin on the nominal mission (`docs/vv/ascent.md`); the
   spread of m_f is the comparable figure.
@@ -272,7 +276,7 @@ const RLV_DISCUSSION: &str = r#"
   200 dispersed runs reach orbit. Dispersions: Table 16 as corrected in report-notes.md, no
   atmosphere dispersion (§12.1 names only Table 16 and the winds).
 - **Cut-off**: as for Ares I, the exo guidance's terminal hold re-predicts the cut-off from the
-  sensed thrust (`docs/vv/ares1.md`).
+  sensed thrust and corrects the held steering for it (`docs/vv/ares1.md`).
 "#;
 
 /// `cargo xtask vv ares1|rlv [--check]`.

@@ -86,6 +86,9 @@ fn the_sensed_cutoff_follows_the_sensed_thrust() {
         delta_v_scale: 1.0,
         gravity_t_go_s: cut - 10.0,
         cutoff_s: cut,
+        cutoff_radius_m: f64::NAN,
+        cutoff_radial_speed_m_s: f64::NAN,
+        steering: None,
     };
     let on_plan = sensed_cutoff_s(&nav(9.0, 1.0), &nav(10.0, 1.0), &plan, 0.0).unwrap();
     assert!((on_plan - cut).abs() < 1e-9, "{on_plan}");

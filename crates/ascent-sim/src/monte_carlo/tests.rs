@@ -189,7 +189,7 @@ fn campaign_csv(m: &MissionConfig, threads: usize, shard: Shard) -> (RunTable, S
     (table, csv)
 }
 
-/// 4 dispersed Ares I runs: one thread, two threads, and two shards merged give the same
+/// 4 dispersed Ares I runs: one thread, two threads, and three shards merged give the same
 /// `runs.csv`, `summary.json` and `summary.md` bytes; every run is recorded.
 #[test]
 fn a_campaign_is_the_same_for_any_thread_count_and_sharding() {
@@ -202,10 +202,10 @@ fn a_campaign_is_the_same_for_any_thread_count_and_sharding() {
     assert!(t1.rows.iter().all(|r| r.r_m.is_finite()), "every run flew: {:?}", t1.rows);
     let base = std::env::temp_dir().join(format!("ascent-mc-test-{}", std::process::id()));
     let mut dirs = Vec::new();
-    for k in 0..2 {
-        let shard = Shard { index: k, count: 2 };
+    for k in 0..3 {
+        let shard = Shard { index: k, count: 3 };
         let (table, _) = campaign_csv(&m, 1, shard);
-        assert!(table.rows.iter().all(|r| r.run % 2 == k));
+        assert!(table.rows.iter().all(|r| r.run % 3 == k));
         let summary = CampaignSummary::new(&m.name, seed, 4, Some(shard.to_string()), &table);
         let dir = base.join(format!("shard-{k}"));
         write_campaign(&dir, &table, &summary).unwrap();
@@ -243,6 +243,6 @@ fn a_campaign_is_the_same_for_any_thread_count_and_sharding() {
     );
     // A missing shard is refused, naming the missing runs.
     let e = merge_dirs(&dirs[..1]).unwrap_err().to_string();
-    assert!(e.contains("missing runs 1, 3"), "{e}");
+    assert!(e.contains("missing runs 1, 2"), "{e}");
     let _ = std::fs::remove_dir_all(&base);
 }

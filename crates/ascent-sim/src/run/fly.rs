@@ -61,6 +61,9 @@ pub struct FlyOptions {
     /// in the terminal hold from the sensed thrust acceleration
     /// ([`crate::guidance::ExoGuidanceOptions::sensed_cutoff`]; default on).
     pub exo_sensed_cutoff: bool,
+    /// Exo guidance: correct the held steering in the terminal hold for the sensed thrust
+    /// ([`crate::guidance::ExoGuidanceOptions::terminal_steering`]; default on).
+    pub exo_terminal_steering: bool,
     /// Guidance faults injected into every phase's solve cycles (tests of the failure
     /// handling, [`ascent_link::InjectedFaults`]; `None`: none).
     pub injected_faults: Option<ascent_link::InjectedFaults>,
@@ -109,6 +112,7 @@ impl FlyOptions {
             endo_attitude: crate::guidance::DEFAULT_ENDO_ATTITUDE,
             endo_wind_estimate: true,
             exo_sensed_cutoff: true,
+            exo_terminal_steering: true,
             injected_faults: None,
             max_consecutive_failures: Some(DEFAULT_MAX_CONSECUTIVE_FAILURES),
             progress: false,
@@ -425,6 +429,7 @@ pub(super) fn fly_exo(
             .unwrap_or(crate::guidance::DEFAULT_TERMINAL_HOLD_S),
         period_s,
         sensed_cutoff: options.exo_sensed_cutoff,
+        terminal_steering: options.exo_terminal_steering,
         injected_faults: options.injected_faults,
         ..ExoGuidanceOptions::standard()
     };

@@ -91,6 +91,7 @@ fn run_linked_probe(
     guidance_options.attitude = options.endo_attitude;
     guidance_options.exo.period_s = period_s;
     guidance_options.exo.sensed_cutoff = options.exo_sensed_cutoff;
+    guidance_options.exo.terminal_steering = options.exo_terminal_steering;
     guidance_options.exo.injected_faults = options.injected_faults;
     guidance_options.injected_faults = options.injected_faults;
     if let Some(hold_s) = options.terminal_hold_s {

@@ -190,7 +190,9 @@ fn rlv_links_to_other_terminal_sets() {
 /// A J-2X 0.5 % stronger than the guidance's model (≈ 2σ of Table 19): with the cut-off
 /// re-predicted from the sensed acceleration in the terminal hold the insertion speed stays on
 /// target; with the held cut-off the extra thrust over the 10 s hold becomes a speed error of
-/// the order of 1 m/s (the Ares I Monte Carlo's failure mode, docs/monte-carlo.md).
+/// the order of 1 m/s (the Ares I Monte Carlo's failure mode, docs/monte-carlo.md). With the
+/// held steering as planned (no terminal steering correction) the same thrust leaves metres
+/// of radius error; with the correction, millimetres.
 #[test]
 fn the_sensed_cutoff_absorbs_a_thrust_dispersion_the_guidance_is_not_told() {
     use crate::config::monte_carlo::{DispersionParameter, DispersionScale};
@@ -205,15 +207,24 @@ fn the_sensed_cutoff_absorbs_a_thrust_dispersion_the_guidance_is_not_told() {
         vehicle: Some(dispersed_vehicle(&m.model, &draws).unwrap()),
         ..FlownDispersions::NOMINAL
     };
-    let fly_with = |sensed| {
-        let options = FlyOptions { exo_sensed_cutoff: sensed, ..FlyOptions::standard() };
+    let fly_with = |sensed, steering| {
+        let options = FlyOptions {
+            exo_sensed_cutoff: sensed,
+            exo_terminal_steering: steering,
+            ..FlyOptions::standard()
+        };
         fly_dispersed(&m, &options, None, &flown).unwrap()
     };
-    let sensed = fly_with(true);
+    let sensed = fly_with(true, true);
     assert!(sensed.inserted && sensed.verdict.feasible(), "{:?}", sensed.verdict);
-    let dv = sensed.insertion_error.dv_m_s.unwrap();
-    assert!(dv.abs() < 0.05, "sensed cut-off: ΔV {dv} m/s");
-    let held = fly_with(false);
+    let e = &sensed.insertion_error;
+    assert!(e.dv_m_s.unwrap().abs() < 0.05, "sensed cut-off: {e:?}");
+    assert!(e.dr_m.unwrap().abs() < 0.05, "terminal steering: {e:?}");
+    assert!(e.dfpa_rad.unwrap().abs().to_degrees() < 1e-4, "terminal steering: {e:?}");
+    let planned = fly_with(true, false);
+    let dr_planned = planned.insertion_error.dr_m.unwrap();
+    assert!(dr_planned.abs() > 1.0, "held steering: Δr {dr_planned} m");
+    let held = fly_with(false, false);
     let dv_held = held.insertion_error.dv_m_s.unwrap();
     assert!(dv_held.abs() > 0.5, "held cut-off: ΔV {dv_held} m/s");
 }
