@@ -16,7 +16,12 @@
 //! - the crate graph drawn in `docs/architecture.md` ("Crate map and layers") is the one the
 //!   manifests declare ([`check_documented_graph`]);
 //! - no unused dependency: every `[dependencies]` entry of a crate is named in its sources, and
-//!   every `[workspace.dependencies]` entry is used by a member ([`check_unused_dependencies`]).
+//!   every `[workspace.dependencies]` entry is used by a member ([`check_unused_dependencies`]);
+//! - habits ([`check_habits`]): `#[ignore]` only with a reason string; no environment reads
+//!   (`std::env::var`) in library source (test-only files — `tests.rs`, `*_tests.rs`, a `tests/`
+//!   folder — may read diagnostics switches); every cargo step of `.ci/run` that resolves the
+//!   dependency graph runs with `--locked` (the committed `Cargo.lock`; `cargo xtask` through
+//!   its alias in `.cargo/config.toml`).
 //!
 //! The manifests are parsed line by line (no TOML crate): our manifests only use the
 //! `name.workspace = true` and `name = { … }` forms, and the check fails loudly on anything else
@@ -429,6 +434,76 @@ pub fn check_simulator_imports(root: &Path) -> Vec<Violation> {
     out
 }
 
+/// Whether `file` is test-only by its name (module doc, habits).
+fn is_test_file(file: &Path) -> bool {
+    let name = file.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    name == "tests.rs"
+        || name.ends_with("_tests.rs")
+        || file.components().any(|c| c.as_os_str() == "tests" || c.as_os_str() == "benches")
+}
+
+/// Cargo subcommands of `.ci/run` that need no `--locked` (they resolve no dependency graph).
+const CI_UNLOCKED_COMMANDS: &[&str] = &["fmt", "--version"];
+
+/// Check the habits of the module doc: reasons on `#[ignore]`, no environment reads in library
+/// source, `--locked` cargo steps in CI.
+pub fn check_habits(root: &Path) -> Vec<Violation> {
+    let mut out = Vec::new();
+    let bare_ignore = ["#[ignore", "]"].concat();
+    let env_read = ["env::", "var"].concat();
+    for file in rust_files(root) {
+        let Ok(text) = fs::read_to_string(&file) else { continue };
+        let library = file.starts_with(root.join("crates")) && !is_test_file(&file);
+        for (n, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            if code.contains(&bare_ignore) {
+                out.push(Violation {
+                    file: file.clone(),
+                    message: format!(
+                        "line {}: `{bare_ignore}` without a reason (write `#[ignore = \"why\"]`)",
+                        n + 1
+                    ),
+                });
+            }
+            if library && code.contains(&env_read) {
+                out.push(Violation {
+                    file: file.clone(),
+                    message: format!(
+                        "line {}: library code reads the environment; pass an explicit option",
+                        n + 1
+                    ),
+                });
+            }
+        }
+    }
+    // `cargo xtask` is the alias of `.cargo/config.toml`: locked when the alias is.
+    let alias_locked = fs::read_to_string(root.join(".cargo/config.toml")).is_ok_and(|c| {
+        c.lines().any(|l| l.trim_start().starts_with("xtask") && l.contains("--locked"))
+    });
+    let ci = root.join(".ci/run");
+    if let Ok(text) = fs::read_to_string(&ci) {
+        for (n, line) in text.lines().enumerate() {
+            let code = line.split('#').next().unwrap_or("").trim();
+            let Some(at) = code.split_whitespace().position(|w| w == "cargo") else { continue };
+            let words: Vec<&str> = code.split_whitespace().skip(at + 1).collect();
+            let first = words.first().copied().unwrap_or("");
+            if code.starts_with("echo")
+                || CI_UNLOCKED_COMMANDS.contains(&first)
+                || (first == "xtask" && alias_locked)
+            {
+                continue;
+            }
+            if !words.contains(&"--locked") {
+                out.push(Violation {
+                    file: ci.clone(),
+                    message: format!("line {}: cargo step without `--locked`: {code}", n + 1),
+                });
+            }
+        }
+    }
+    out
+}
+
 /// Run every check; print violations; error if any.
 pub fn run() -> anyhow::Result<()> {
     let root = workspace_root();
@@ -437,6 +512,7 @@ pub fn run() -> anyhow::Result<()> {
     all.extend(check_simulator_imports(&root));
     all.extend(check_documented_graph(&root));
     all.extend(check_unused_dependencies(&root));
+    all.extend(check_habits(&root));
     for v in &all {
         eprintln!("{}: {}", v.file.display(), v.message);
     }
@@ -476,6 +552,31 @@ mod tests {
     #[test]
     fn no_dependency_is_unused() {
         assert_clean(check_unused_dependencies(&workspace_root()));
+    }
+
+    #[test]
+    fn ignores_have_reasons_libraries_read_no_environment_and_ci_is_locked() {
+        assert_clean(check_habits(&workspace_root()));
+    }
+
+    #[test]
+    fn the_habit_checker_catches_each_habit() {
+        let dir = std::env::temp_dir().join(format!("ascent-tidy-habits-{}", std::process::id()));
+        let src = dir.join("crates/ascent-x/src");
+        fs::create_dir_all(&src).unwrap();
+        fs::create_dir_all(dir.join(".ci")).unwrap();
+        let ignore = ["#[ignore", "]"].concat();
+        let env = ["std::env::", "var(\"X\")"].concat();
+        fs::write(src.join("lib.rs"), format!("//! x\n{ignore}\nfn f() {{ {env}; }}\n")).unwrap();
+        fs::write(src.join("run_tests.rs"), format!("//! x\nfn g() {{ {env}; }}\n")).unwrap();
+        fs::write(dir.join(".ci/run"), "cargo fmt --all --check\ncargo test --workspace\n")
+            .unwrap();
+        let v = check_habits(&dir);
+        let msgs: Vec<&str> = v.iter().map(|v| v.message.as_str()).collect();
+        assert_eq!(v.len(), 3, "{msgs:?}");
+        assert!(msgs[0].contains("without a reason") && msgs[1].contains("environment"));
+        assert!(msgs[2].contains("cargo test --workspace"), "{msgs:?}");
+        let _ = fs::remove_dir_all(&dir);
     }
 
     #[test]

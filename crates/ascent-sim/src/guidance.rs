@@ -64,7 +64,7 @@
 //! go: that cycle is recorded as [`CycleKind::EarlyHold`] (counted in
 //! [`GuidanceStats::n_early_hold`], not as a failure — it returns a valid command, the held
 //! law) and the last good solution is flown to its cut-off. A failure earlier in the flight is
-//! a failure (counted, retried cold next cycle).
+//! a failure (counted; the next cycle re-solves warm from the last good solution).
 //!
 //! ## Staging
 //! Each cycle rebuilds the problem from the simulator's discrete state ([`VehicleStatus`]):
@@ -245,12 +245,14 @@ impl ExoGuidanceOptions {
     }
 
     /// The cycle policy: the terminal hold and window; after a failed cycle the next one starts
-    /// cold.
+    /// warm from the last good solution (a cold start after every failure lands some
+    /// burn–coast–burn cases on another extremal: exo case 22 lost 400 kg with every 5th cycle
+    /// failing, docs/vv/adaptive.md), cold only when that warm start fails.
     pub fn policy(&self) -> CyclePolicy {
         CyclePolicy {
             terminal_hold_s: self.terminal_hold_s,
             terminal_window_s: self.terminal_window_s,
-            warm_after_failure: false,
+            warm_after_failure: true,
         }
     }
 }

@@ -9,9 +9,11 @@
 //! cargo xtask vv ascent-fly [--replay FILE] [--out FILE]
 //! cargo xtask vv link [--check]
 //! cargo xtask vv ascent [--check]
+//! cargo xtask vv adaptive [--check]
 //! cargo xtask bench [NAME]
 //! ```
 
+mod adaptive;
 mod ascent;
 mod ascent_export;
 mod ascent_fly;
@@ -71,7 +73,10 @@ tables:
                   loop, calm and through wind pairs (docs/vv/ascent.md, docs/vv/ascent.json)
   ares1 [--check] the §12.2 Ares I Monte Carlo, 500 runs, beside Table 20 (docs/vv/ares1.md|json;
                   --check re-flies the first 16 runs)
-  rlv [--check]   the §12.1 RLV Monte Carlo, 200 runs (docs/vv/rlv.md|json)";
+  rlv [--check]   the §12.1 RLV Monte Carlo, 200 runs (docs/vv/rlv.md|json)
+  adaptive [--check]
+                  injected guidance faults over the exo cases and X-33 missions, J2 in the
+                  simulator (docs/vv/adaptive.md|json; --check re-flies a subset)";
 
 /// Dispatches `cargo xtask vv <table> …`.
 pub fn run(args: &[String]) -> anyhow::Result<()> {
@@ -84,6 +89,7 @@ pub fn run(args: &[String]) -> anyhow::Result<()> {
         Some("ascent-fly") => ascent_fly::run(&args[1..]),
         Some("link") => link::run(&args[1..]),
         Some("ascent") => ascent::run(&args[1..]),
+        Some("adaptive") => adaptive::run(&args[1..]),
         Some(name @ ("ares1" | "rlv")) => campaign::run(name, &args[1..]),
         Some("-h" | "--help" | "help") => {
             println!("{USAGE}");
