@@ -51,6 +51,17 @@ pub(crate) fn x33_mission(edit: impl Fn(String) -> String) -> String {
     edit(text)
 }
 
+/// The X-33 mission with `block` written before its `initial_state`, loaded from `dir`.
+fn x33_with_block(dir: &TempDir, block: &str) -> Result<MissionConfig, ConfigError> {
+    let p = dir.write(
+        "m.ron",
+        x33_mission(|t| {
+            t.replace("initial_state: OnPad", &format!("{block}\n    initial_state: OnPad"))
+        }),
+    );
+    load_mission_file(&p)
+}
+
 fn err_of(r: Result<Loaded, ConfigError>) -> ConfigError {
     match r {
         Ok(_) => panic!("accepted"),
@@ -345,15 +356,7 @@ fn the_locator_records_a_bounded_number_of_values() {
 fn the_attitude_block_defaults_to_heads_up_and_rejects_unknown_conventions() {
     use ascent_frames::RollConvention;
     let dir = TempDir::new("attitude");
-    let with = |block: &str| {
-        let p = dir.write(
-            "m.ron",
-            x33_mission(|t| {
-                t.replace("initial_state: OnPad", &format!("{block}\n    initial_state: OnPad"))
-            }),
-        );
-        load_mission_file(&p)
-    };
+    let with = |block: &str| x33_with_block(&dir, block);
     let m = with("").expect("no block");
     assert_eq!(m.attitude.body_frame, RollConvention::HeadsUp);
     assert!(m.defaults.iter().any(|d| d.starts_with("attitude.body_frame = HeadsUp")));
@@ -382,15 +385,7 @@ fn the_earth_block_sets_the_mission_earth_and_its_site() {
     use super::earth::EarthOrigin;
     use ascent_frames::Earth;
     let dir = TempDir::new("earth");
-    let with = |block: &str| {
-        let p = dir.write(
-            "m.ron",
-            x33_mission(|t| {
-                t.replace("initial_state: OnPad", &format!("{block}\n    initial_state: OnPad"))
-            }),
-        );
-        load_mission_file(&p)
-    };
+    let with = |block: &str| x33_with_block(&dir, block);
     let m = with("").expect("no block");
     assert_eq!(m.earth.earth, Earth::WGS84);
     assert!(!m.earth.j2_gravity);
