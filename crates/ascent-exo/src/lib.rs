@@ -55,7 +55,8 @@
 //! to eq. (19)–(20) and better conditioned.
 //!
 //! ## Assumptions
-//! - Vacuum, non-rotating spherical Earth, μ = 3.986004418e14 m³/s², R₀ = 6,378,137 m.
+//! - Vacuum, non-rotating spherical Earth: WGS-84's μ = 3.986004418e14 m³/s² and
+//!   R₀ = 6,378,137 m unless the problem carries other scales ([`ExoProblem::with_scales`]).
 //! - Linear gravity g = −ω²r in burns, ω = √(μ/r̄³) per arc with r̄ the mean of the arc's end
 //!   radii on the converged trajectory (fixed-point passes in `solver.rs`); inverse-square
 //!   gravity (Kepler) for the state in coasts, linear-gravity costate (eq. 15) in coasts, as the
