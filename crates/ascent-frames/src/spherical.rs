@@ -123,10 +123,8 @@ pub fn earth_relative_spherical_to_eci(
     t_since_launch_s: f64,
 ) -> Result<CartesianState, FrameError> {
     finite("t_since_launch_s", t_since_launch_s)?;
-    let ecef = s.to_cartesian_local()?;
-    let rot = rot_z(EARTH_ROTATION_RATE_RAD_S * t_since_launch_s);
-    let v_inertial_ecef = ecef.v_m_s + earth_rotation_eci_rad_s().cross(&ecef.r_m);
-    Ok(CartesianState { r_m: rot * ecef.r_m, v_m_s: rot * v_inertial_ecef })
+    let earth = crate::earth::Earth::WGS84;
+    earth.earth_relative_spherical_to_eci(s, earth.rotation_rate_rad_s * t_since_launch_s)
 }
 
 impl crate::earth::Earth {

@@ -82,6 +82,7 @@ use ascent_exo::{ArcKind, ExoError, ExoProblem, ExoSolution, SolverOptions, solv
 use ascent_frames::Scales;
 use ascent_link::{ClosedLoop, CyclePolicy, PhaseSolver, SolveCounters};
 use nalgebra::Vector3;
+use terminal_steering::{SensedThrust, gravity_m_s2};
 
 pub use ascent_link::{CycleKind, CycleRecord, GuidanceStats};
 
@@ -130,6 +131,37 @@ pub struct HeldPlan {
 }
 
 impl HeldPlan {
+    /// Replaces `cmd`'s direction law by the terminal steering correction of this cycle
+    /// ([`terminal_steering`]): re-solved from `nav` and the `sensed` thrust where it can be,
+    /// else the last one kept; the law as planned while there is none.
+    fn steer(
+        &mut self,
+        cmd: &mut Command,
+        t_s: f64,
+        nav: &NavState,
+        sensed: Option<&SensedThrust>,
+        mu_m3_s2: f64,
+    ) {
+        if let Some(thrust) = sensed
+            && let Some(c) = terminal_steering::solve_correction(
+                nav,
+                &cmd.direction,
+                thrust,
+                self.cutoff_s,
+                self.cutoff_radius_m,
+                self.cutoff_radial_speed_m_s,
+                mu_m3_s2,
+            )
+        {
+            self.steering = Some(c);
+        }
+        let law =
+            self.steering.and_then(|c| c.corrected_law(&cmd.direction, t_s, self.cutoff_s + 1.0));
+        if let Some(law) = law {
+            cmd.direction = law;
+        }
+    }
+
     /// The final burn of `solution` (anchored at `t0_s`) held from `t_s` with its cut-off at
     /// `cutoff_s`, `ve_model_m_s` the exhaust speed the guidance models for the stage (`None`
     /// when the plan gives no usable ratio).
@@ -160,8 +192,6 @@ impl HeldPlan {
     }
 }
 
-use terminal_steering::{SensedThrust, gravity_m_s2};
-
 /// The cut-off instant re-predicted from the sensed state (module doc, "Terminal phase"), s
 /// since lift-off, or `None` when the two navigation samples `prev`, `now` (0.1 to 5 s apart,
 /// burning in between) do not give a usable thrust Δv and mass flow, or the result moves the
@@ -179,7 +209,16 @@ pub fn sensed_cutoff_s(
     plan: &HeldPlan,
     mu_m3_s2: f64,
 ) -> Option<f64> {
-    let sensed = SensedThrust::from_samples(prev, now, mu_m3_s2)?;
+    cutoff_from_sensed(now, plan, &SensedThrust::from_samples(prev, now, mu_m3_s2)?, mu_m3_s2)
+}
+
+/// [`sensed_cutoff_s`] from the thrust already sensed between the two samples.
+fn cutoff_from_sensed(
+    now: &NavState,
+    plan: &HeldPlan,
+    sensed: &SensedThrust,
+    mu_m3_s2: f64,
+) -> Option<f64> {
     let (ve, mdot) = (sensed.exhaust_speed_m_s, sensed.mass_flow_kg_s);
     let t_go_now = plan.cutoff_s - now.t_s;
     let g_t_go = gravity_m_s2(&now.r_eci_m, mu_m3_s2) * plan.gravity_t_go_s;
@@ -644,35 +683,16 @@ impl PhaseSolver for ExoPhase {
                 }
             }
             if let Some(held) = self.held.as_mut() {
-                if let Some(prev) = self.last_nav
-                    && let Some(t) = sensed_cutoff_s(&prev, input.nav, held, mu)
+                let sensed =
+                    self.last_nav.and_then(|prev| SensedThrust::from_samples(&prev, input.nav, mu));
+                if let Some(s) = &sensed
+                    && let Some(t) = cutoff_from_sensed(input.nav, held, s, mu)
                 {
                     held.cutoff_s = t;
                 }
                 if held.cutoff_s > t_s {
                     if self.options.terminal_steering {
-                        let sensed = self
-                            .last_nav
-                            .and_then(|prev| SensedThrust::from_samples(&prev, input.nav, mu));
-                        if let Some(thrust) = sensed
-                            && let Some(c) = terminal_steering::solve_correction(
-                                input.nav,
-                                &cmd.direction,
-                                &thrust,
-                                held.cutoff_s,
-                                held.cutoff_radius_m,
-                                held.cutoff_radial_speed_m_s,
-                                mu,
-                            )
-                        {
-                            held.steering = Some(c);
-                        }
-                        let law = held.steering.and_then(|c| {
-                            c.corrected_law(&cmd.direction, t_s, held.cutoff_s + 1.0)
-                        });
-                        if let Some(law) = law {
-                            cmd.direction = law;
-                        }
+                        held.steer(&mut cmd, t_s, input.nav, sensed.as_ref(), mu);
                     }
                     cmd = cmd.with_cutoff_at(held.cutoff_s);
                 } else {

@@ -41,14 +41,20 @@ pub(crate) fn fixtures() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
 }
 
+/// The fixture mission `name` (under `fixtures/missions/`, one or two folders deep) with its
+/// vehicle and site references made absolute, so that it loads from any directory.
+pub(crate) fn fixture_mission_text(name: &str) -> String {
+    let f = fixtures();
+    let text = std::fs::read_to_string(f.join("missions").join(name)).expect("fixture");
+    text.replace("\"../../vehicles/", &format!("\"{}/vehicles/", f.display()))
+        .replace("\"../../sites/", &format!("\"{}/sites/", f.display()))
+        .replace("\"../vehicles/", &format!("\"{}/vehicles/", f.display()))
+        .replace("\"../sites/", &format!("\"{}/sites/", f.display()))
+}
+
 /// The X-33 mission with absolute references, then `edit` applied.
 pub(crate) fn x33_mission(edit: impl Fn(String) -> String) -> String {
-    let f = fixtures();
-    let text = std::fs::read_to_string(f.join("missions/endo/x33-i51.6.ron")).expect("fixture");
-    let text = text
-        .replace("../../vehicles/", &format!("{}/vehicles/", f.display()))
-        .replace("../../sites/", &format!("{}/sites/", f.display()));
-    edit(text)
+    edit(fixture_mission_text("endo/x33-i51.6.ron"))
 }
 
 /// The X-33 mission with `block` written before its `initial_state`, loaded from `dir`.

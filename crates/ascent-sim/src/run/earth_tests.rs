@@ -6,20 +6,17 @@
 
 use super::*;
 use crate::config::load_mission_file;
-use crate::config::tests::{TempDir, fixtures};
+use crate::config::tests::{TempDir, fixture_mission_text};
 use ascent_frames::Earth;
 
 /// The fixture mission `name` (under `fixtures/missions/`) with absolute references and
 /// `block` inserted before its `initial_state`.
 fn with_block(dir: &TempDir, name: &str, block: &str) -> crate::config::MissionConfig {
-    let f = fixtures();
-    let text = std::fs::read_to_string(f.join("missions").join(name)).expect("fixture");
-    let text = text
-        .replace("\"../../vehicles/", &format!("\"{}/vehicles/", f.display()))
-        .replace("\"../../sites/", &format!("\"{}/sites/", f.display()))
-        .replace("\"../vehicles/", &format!("\"{}/vehicles/", f.display()))
-        .replace("\"../sites/", &format!("\"{}/sites/", f.display()))
-        .replacen("initial_state:", &format!("{block}\n    initial_state:"), 1);
+    let text = fixture_mission_text(name).replacen(
+        "initial_state:",
+        &format!("{block}\n    initial_state:"),
+        1,
+    );
     let p = dir.write("mission.ron", text);
     load_mission_file(&p).unwrap_or_else(|e| panic!("{name} with {block}: {e}"))
 }
